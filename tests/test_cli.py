@@ -19,6 +19,7 @@ REQUIRED_KEYS = {
     "history", "simulations", "rhs_evaluations", "outputs", "elapsed_s", "condition", "aircraft",
 }
 VARIABLES = {"collective_deg", "lateral_cyclic_deg", "longitudinal_cyclic_deg", "pedal_deg", "pitch_deg", "roll_deg"}
+RESIDUAL_KEYS = {"udot_m_s2", "vdot_m_s2", "wdot_m_s2", "pdot_rad_s2", "qdot_rad_s2", "rdot_rad_s2"}
 
 
 def run(capsys, *argv):
@@ -158,7 +159,7 @@ def test_plot_convergence_from_dict(tmp_path):
         {
             "iteration": k,
             "variables": {v: 5.0 * (1 - 0.5**k) for v in VARIABLES},
-            "residuals": {r: 10.0**-k for r in ("du", "dv", "dw", "dp", "dq", "dr")} | {"dv": 0.0},
+            "residuals": {r: 10.0**-k for r in RESIDUAL_KEYS} | {"vdot_m_s2": 0.0},
             "residual_norm": 2.0 * 10.0**-k,
         }
         for k in range(4)
@@ -181,11 +182,14 @@ def test_simulate_hold_prints_accelerations_and_writes_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "simulate", "--hold", "--collective", "8", "--revolutions", "2", "--average", "1",
                        "--csv", str(csv))
     assert code == 0
-    for name in ("du", "dv", "dw", "dp", "dq", "dr"):
+    for name in ("udot", "vdot", "wdot", "pdot", "qdot", "rdot"):
         assert f"\n  {name} " in out
     assert "m/s^2" in out and "rad/s^2" in out and "thrust N" in out and "main" in out
     lines = csv.read_text().splitlines()
-    assert lines[0].startswith("t_s,u,v,w,")
+    header = lines[0].split(",")
+    assert header[:4] == ["t_s", "u_m_s", "v_m_s", "w_m_s"]
+    assert len(header) == len(set(header))  # unique: pandas and xarray read it as it is
+    assert {"main.inflow_m_s", "main.thrust_N", "main.beta0_rad", "udot_m_s2", "phi_rad"} <= set(header)
     assert len(lines) == 1 + 2 * 36 + 1
     assert [p.name for p in tmp_path.iterdir()] == ["hist.csv"]
 
@@ -196,7 +200,7 @@ def test_simulate_json_stdout(capsys):
     assert code == 0
     d = json.loads(out)
     assert d["mode"] == "free" and d["finite"] is True
-    assert set(d["accelerations"]) == {"du", "dv", "dw", "dp", "dq", "dr"}
+    assert set(d["accelerations"]) == RESIDUAL_KEYS
     assert d["outputs"]["main.thrust_N"] > 0 and "total_power_W" in d["outputs"]
 
 
@@ -208,7 +212,7 @@ def test_trim_hover_json_stdout(capsys):
     assert d["converged"] is True and d["status"] == "converged"
     assert d["iterations"] <= 8 and d["residual_norm"] < d["epsilon"] == 1e-3
     assert set(d["variables"]) == VARIABLES
-    assert set(d["residuals"]) == {"du", "dv", "dw", "dp", "dq", "dr"}
+    assert set(d["residuals"]) == RESIDUAL_KEYS
     assert len(d["history"]) == d["iterations"] + 1
     assert d["simulations"] > 0 and d["rhs_evaluations"] > 0 and d["elapsed_s"] > 0
     assert d["outputs"]["main.thrust_N"] > 5000 and d["outputs"]["main.power_W"] > 1e4

@@ -222,7 +222,7 @@ def test_fuselage_drag_opposes_motion(bell206):
     sim = Simulator(ac)
     for fc in (
         FlightCondition(speed_m_s=30.0),
-        FlightCondition(lateral_m_s=10.0),
+        FlightCondition(lateral_speed_m_s=10.0),
         FlightCondition(climb_m_s=5.0),
     ):
         x0 = sim.initial_state(fc)
@@ -232,7 +232,7 @@ def test_fuselage_drag_opposes_motion(bell206):
 
 
 def test_state_and_output_names(bell206_sim):
-    p = bell206_sim.packed
+    p = bell206_sim
     assert p.state_names[:14] == (
         "u",
         "v",
@@ -249,14 +249,14 @@ def test_state_and_output_names(bell206_sim):
         "azimuth",
         "omega",
     )
-    assert p.state_names[14:] == ("main.vi", "main.flap0", "main.flap0_rate", "tail.vi")
-    assert p.output_names[:7] == ("du", "dv", "dw", "dp", "dq", "dr", "domega")
+    assert p.state_names[14:] == ("main.inflow", "main.flap0", "main.flap0_rate", "tail.inflow")
+    assert p.output_names[:7] == ("udot", "vdot", "wdot", "pdot", "qdot", "rdot", "omega_dot")
     for rotor in ("main", "tail"):
         for k in (
             "thrust",
             "torque",
             "power",
-            "vi",
+            "inflow",
             "beta0",
             "beta1c",
             "beta1s",
@@ -307,3 +307,25 @@ def test_time_step_is_a_whole_fraction_of_a_revolution(bell206_sim):
     sim = bell206_sim
     assert sim.steps_per_rev == 36 and sim.method == "rk3"
     assert sim.dt_s * sim.steps_per_rev * sim.omega_main_rad_s == pytest.approx(2 * math.pi)
+
+
+def test_signal_keys_are_unique_and_carry_units(bell206_sim):
+    """Every state and output has one entry in the signal table; the CSV header (state keys, then the
+    outputs that are not states) has no duplicate, and every key ends in its unit's suffix."""
+    from rotortrim import signals as S
+
+    sim = bell206_sim
+    for sigs in (sim.state_signals, sim.output_signals):
+        assert [s.index for s in sigs] == list(range(len(sigs)))
+        assert len({s.name for s in sigs}) == len(sigs)
+        for s in sigs:
+            suffix = S.unit_suffix(s.unit)
+            assert s.key == (f"{s.name}_{suffix}" if suffix else s.name)
+    r = sim.run(sim.initial_state(FlightCondition()), None, FlightCondition(), revolutions=1,
+                average_revolutions=1, record=True)
+    keys, data = r.csv_columns()
+    assert len(keys) == len(set(keys)) == data.shape[1]
+    assert keys[0] == "t_s" and "main.inflow_m_s" in keys and "main.thrust_N" in keys
+    # the induced velocity is a state and an output: written once, as the state
+    j = keys.index("main.inflow_m_s")
+    np.testing.assert_array_equal(data[:, j], r.history[:, sim.state_names.index("main.inflow")])

@@ -102,21 +102,21 @@ def test_hover_thrust_blade_element_momentum(rotor_aircraft, linear_airfoil, col
     r = settle(sim, hover(), {"collective": coll_deg}, revolutions=30, record=True)
 
     # the inflow lag has settled: v_i no longer changes from one revolution to the next
-    vi_hist = r.history[:, r.state_names.index("main.vi")]
+    vi_hist = r.history[:, r.state_names.index("main.inflow")]
     assert abs(vi_hist[-1] - vi_hist[-1 - SPR]) < 1e-9 * vi_hist[-1]
 
     thrust = r.average("main.thrust")
     ct = thrust / (RHO * AREA * TIP_SPEED**2)
     ct_ref, lam_ref = momentum_hover_ct(solidity(2), math.radians(coll_deg), math.radians(twist_deg))
     assert ct == pytest.approx(ct_ref, rel=0.02)
-    assert r.average("main.vi") / TIP_SPEED == pytest.approx(lam_ref, rel=0.02)
+    assert r.average("main.inflow") / TIP_SPEED == pytest.approx(lam_ref, rel=0.02)
 
     # and to solver precision against the same blade-element sum done independently (exact inflow angle)
     t_exact, vi_exact = exact_uniform_inflow_thrust(
         linear_airfoil, 2, stations, math.radians(coll_deg), math.radians(twist_deg)
     )
     assert thrust == pytest.approx(t_exact, rel=1e-6)
-    assert r.average("main.vi") == pytest.approx(vi_exact, rel=1e-6)
+    assert r.average("main.inflow") == pytest.approx(vi_exact, rel=1e-6)
 
 
 @pytest.mark.parametrize("hub, n_blades", [("teetering", 2), ("articulated", 3)])
@@ -124,7 +124,7 @@ def test_hover_power_is_induced_power_for_zero_drag(rotor_aircraft, hub, n_blade
     """Zero profile drag, axisymmetric hover: P = T v_i exactly (every element's force is normal to its wind)."""
     sim = Simulator(rotor_aircraft(hub=hub, n_blades=n_blades, twist_deg=-8.0))
     r = settle(sim, hover(), {"collective": 8.0})
-    assert r.average("main.power") == pytest.approx(r.average("main.thrust") * r.average("main.vi"), rel=1e-9)
+    assert r.average("main.power") == pytest.approx(r.average("main.thrust") * r.average("main.inflow"), rel=1e-9)
     assert r.average("main.power") == pytest.approx(r.average("main.torque") * OMEGA_RAD_S, rel=1e-12)
 
 
@@ -141,7 +141,7 @@ def test_hover_induced_velocity_momentum_theory(rotor_aircraft, hub, n_blades, c
     )
     sim = Simulator(ac)
     r = settle(sim, hover(), {"collective": 8.0})
-    assert r.average("main.vi") == pytest.approx(
+    assert r.average("main.inflow") == pytest.approx(
         math.sqrt(r.average("main.thrust") / (2 * RHO * AREA)), rel=1e-6
     )
 
@@ -160,14 +160,14 @@ def test_hover_induced_velocity_momentum_theory(rotor_aircraft, hub, n_blades, c
 def test_forward_flight_induced_velocity_glauert(rotor_aircraft, hub, n_blades, speed, lateral, tilt, climb):
     """v_i = T / (2 rho A sqrt(V_xy^2 + (V_c + v_i)^2)), V_xy and V_c from the hub velocity in the shaft frame."""
     sim = Simulator(rotor_aircraft(hub=hub, n_blades=n_blades, twist_deg=-8.0, tilt_fwd_deg=tilt))
-    fc = FlightCondition(speed_m_s=speed, lateral_m_s=lateral, climb_m_s=climb, density_kg_m3=RHO)
+    fc = FlightCondition(speed_m_s=speed, lateral_speed_m_s=lateral, climb_m_s=climb, density_kg_m3=RHO)
     x0 = sim.initial_state(fc, pitch_rad=-0.02, roll_rad=0.03)
     r = sim.run(
         x0, {"collective": 8.0, "longitudinal_cyclic": 2.0}, fc, revolutions=20, average_revolutions=2
     )
     vs = hub_velocity_shaft(sim, x0)
     v_xy, v_c = math.hypot(vs[0], vs[1]), -vs[2]
-    vi, thrust = r.average("main.vi"), r.average("main.thrust")
+    vi, thrust = r.average("main.inflow"), r.average("main.thrust")
     assert v_xy > 0.9 * math.hypot(speed, lateral)
     assert vi == pytest.approx(thrust / (2 * RHO * AREA * math.hypot(v_xy, v_c + vi)), rel=3e-4)
 
@@ -184,10 +184,10 @@ def test_axial_climb_is_a_propeller_in_forward_flight(rotor_aircraft, speed):
         sim = Simulator(rotor_aircraft(twist_deg=-8.0, tilt_fwd_deg=tilt))
         r = settle(sim, fc, {"collective": 8.0})
         out.append(r)
-        thrust, vi = r.average("main.thrust"), r.average("main.vi")
+        thrust, vi = r.average("main.thrust"), r.average("main.inflow")
         assert vi == pytest.approx(-speed / 2 + math.sqrt(speed**2 / 4 + thrust / (2 * RHO * AREA)), rel=1e-9)
     climb, prop = out
-    for k in ("thrust", "power", "vi"):
+    for k in ("thrust", "power", "inflow"):
         assert prop.average(f"main.{k}") == pytest.approx(climb.average(f"main.{k}"), rel=1e-9)
     # the propeller pushes forward (+x body), the climbing rotor upward (-z body)
     assert prop.average("main.fx") == pytest.approx(prop.average("main.thrust"), rel=1e-9)
@@ -210,7 +210,7 @@ def test_forward_flight_thrust_and_flapping_closed_form(rotor_aircraft, speed, t
     r = sim.run(x0, {"collective": 8.0}, fc, revolutions=20, average_revolutions=2)
     vs = hub_velocity_shaft(sim, x0)
     mu = vs[0] / TIP_SPEED
-    lam = (r.average("main.vi") - vs[2]) / TIP_SPEED
+    lam = (r.average("main.inflow") - vs[2]) / TIP_SPEED
     th0 = coll - 0.75 * twist
     ct = r.average("main.thrust") / (RHO * AREA * TIP_SPEED**2)
     ct_ref = solidity(2) * LIFT_SLOPE / 2 * (th0 * (1 / 3 + mu**2 / 2) + twist * (1 + mu**2) / 4 - lam / 2)
@@ -261,7 +261,7 @@ def test_energy_balance_zero_drag(rotor_aircraft, hub, n_blades, speed, tilt, cl
         last = r.history[-1 - 2 * spr : -1]  # the averaged samples
         n_x = len(r.state_names)
         t_vi = np.mean(
-            last[:, n_x + r.output_names.index("main.thrust")] * last[:, r.state_names.index("main.vi")]
+            last[:, n_x + r.output_names.index("main.thrust")] * last[:, r.state_names.index("main.inflow")]
         )
         f_shaft = shaft_matrix(sim).T @ rotor_vector(r, "f")
         power = r.average("main.power")
@@ -305,7 +305,7 @@ def test_hub_offset_adds_r_cross_f(rotor_aircraft):
     )
 
 
-MIRROR_SAME = ("thrust", "power", "torque", "vi", "beta0", "beta1c", "beta1s", "fx", "fz", "my")
+MIRROR_SAME = ("thrust", "power", "torque", "inflow", "beta0", "beta1c", "beta1s", "fx", "fz", "my")
 MIRROR_FLIP = ("fy", "mx", "mz")
 
 
@@ -389,7 +389,7 @@ def test_flap_natural_frequency_in_vacuum(rotor_aircraft, hub, n_blades, e, spri
     )
     fc = FlightCondition(density_kg_m3=1e-6)
     x0 = sim.initial_state(fc)
-    i = sim.packed.state_names.index("main.flap0")
+    i = sim.state_names.index("main.flap0")
     x0[i] = math.radians(0.2)
     r = sim.run(x0, None, fc, revolutions=10, average_revolutions=1, record=True)
     inertia, moment = blade_inertia(e)
@@ -411,7 +411,7 @@ def test_hover_coning_lock_number(rotor_aircraft, coll_deg, twist_deg, spring):
     )
     r = settle(sim, hover(), {"collective": coll_deg})
     inertia, moment = blade_inertia()
-    lam = r.average("main.vi") / TIP_SPEED
+    lam = r.average("main.inflow") / TIP_SPEED
     th75, ttw = math.radians(coll_deg), math.radians(twist_deg)
     nu2 = 1 + spring / (inertia * OMEGA_RAD_S**2)
     beta0 = (
@@ -583,7 +583,7 @@ def test_horizontal_stabiliser_lift_and_induced_drag(bare_aircraft, linear_airfo
 @pytest.mark.parametrize("phi, theta", [(0.0, 0.0), (0.4, 0.0), (0.0, -0.3), (-0.5, 0.35)])
 def test_condition_velocity_is_earth_wind_in_body_axes(phi, theta):
     """velocity_body = C_eb^T v_earth (3-2-1 Euler angles, heading zero), and the air speed is preserved."""
-    fc = FlightCondition(speed_m_s=30.0, lateral_m_s=-7.0, climb_m_s=4.0, sideslip_deg=12.0)
+    fc = FlightCondition(speed_m_s=30.0, lateral_speed_m_s=-7.0, climb_m_s=4.0, sideslip_deg=12.0)
     ve = fc.velocity_earth()
     b = math.radians(12.0)
     np.testing.assert_allclose(
@@ -618,7 +618,7 @@ def test_free_drivetrain_speed_equation(bell206):
     rhs = (
         q_engine - y[:, out("main.torque")] - gear_tail * y[:, out("tail.torque")]
     ) / ac.drivetrain.polar_inertia_kgm2
-    np.testing.assert_allclose(y[:, out("domega")], rhs, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(y[:, out("omega_dot")], rhs, rtol=1e-12, atol=1e-12)
     omega = r.history[:, r.state_names.index("omega")]
     assert omega[-1] < omega[0]  # engine torque below the rotors' demand: the rotor slows down
     # the main rotor passes no shaft torque to the body: its yaw moment is only the in-plane hub moment
@@ -705,7 +705,7 @@ def test_torque_free_body_conserves_angular_momentum(bare_aircraft):
     """Free mode, no loads: H_earth = C_eb I omega and the rotational energy are constant, the earth-axis
     velocity changes by g t only (tests the Euler kinematics, omega x I omega and -omega x V together)."""
     sim = Simulator(bare_aircraft, method="rk4", steps_per_rev=144)
-    fc = FlightCondition(speed_m_s=20.0, lateral_m_s=3.0, climb_m_s=2.0)
+    fc = FlightCondition(speed_m_s=20.0, lateral_speed_m_s=3.0, climb_m_s=2.0)
     x0 = sim.initial_state(fc, pitch_rad=0.1, roll_rad=-0.2, rates_rad_s=(0.3, 0.5, -0.4))
     revs = 5
     r = sim.run(x0, None, fc, revolutions=revs, average_revolutions=1, hold=False)
@@ -750,7 +750,7 @@ def test_integrator_order_on_flap_oscillator(rotor_aircraft, null_airfoil, metho
         sim = Simulator(ac, method=method, steps_per_rev=spr)
         fc = FlightCondition()
         x0 = sim.initial_state(fc)
-        i = sim.packed.state_names.index("main.flap0")
+        i = sim.state_names.index("main.flap0")
         x0[i] = b0
         env = fc.environment()
         env[L.E_G] = 0.0

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rotortrim.aircraft import load_aircraft
-from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, VARIABLE_NAMES, glauert_inflow, trim
+from rotortrim.problems.rotorcraft import VARIABLE_NAMES, glauert_inflow, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator
 
@@ -42,7 +42,7 @@ def test_result_contents(hover, bell):
     assert hover.success
     d = hover.to_dict()
     assert set(d["variables"]) == {f"{n}_deg" for n in VARIABLE_NAMES}
-    assert set(d["residuals"]) == set(RESIDUAL_NAMES)
+    assert set(d["residuals"]) == {s.key for s in hover.problem.residual_signals}
     assert d["residual_norm"] < 1e-3 and d["iterations"] == len(d["history"]) - 1
     assert d["simulations"] > 0 and d["rhs_evaluations"] > 0
     out = d["outputs"]
@@ -68,18 +68,18 @@ def test_settled_state_starts_a_trimmed_free_flight(hover, bell):
 def test_weight_and_cg_overrides(bell, hover):
     heavy = trim(bell, FlightCondition(), mass_kg=1600.0)
     assert heavy.success
-    assert heavy.variables_deg["collective_deg"] > hover.variables_deg["collective_deg"] + 0.3
+    assert heavy.variables["collective_deg"] > hover.variables["collective_deg"] + 0.3
     assert heavy.to_dict()["outputs"]["main.thrust_N"] == pytest.approx(1600.0 * G, rel=0.03)
     # CG 10 cm forward of the hub: the nose drops and the disc is tilted aft to hold it
     fwd = trim(bell, FlightCondition(), cg_m=(0.1, 0.0, 0.0))
     assert fwd.success
-    assert fwd.variables_deg["pitch_deg"] < hover.variables_deg["pitch_deg"]
+    assert fwd.variables["pitch_deg"] < hover.variables["pitch_deg"]
 
 
 def test_density_altitude_needs_more_collective(bell, hover):
     high = trim(bell, FlightCondition(altitude_m=2000.0))
     assert high.success
-    assert high.variables_deg["collective_deg"] > hover.variables_deg["collective_deg"]
+    assert high.variables["collective_deg"] > hover.variables["collective_deg"]
     assert high.to_dict()["outputs"]["main.power_W"] > hover.to_dict()["outputs"]["main.power_W"]
 
 

@@ -113,7 +113,7 @@ class LightAeroplaneHold(TrimProblem):
         _, q_prop = propeller(omega, self.V)
         return (throttle * Q_MAX - q_prop) / I_ROT
 
-    def evaluate(self, X, warm_start=None):
+    def evaluate(self, X, warm_start=None, stencil=None):
         X = np.atleast_2d(np.asarray(X, dtype=float))
         theta, de, throttle = X.T
         omega = np.full(X.shape[0], self.omega_start if warm_start is None else warm_start["omega"])
@@ -248,7 +248,7 @@ class ForcedOscillatorHold(TrimProblem):
         force = G + Fc * np.cos(psi) + Fs * np.sin(psi)
         return dbeta, force - 2.0 * self.zeta * self.omega * dbeta - self.omega**2 * beta
 
-    def evaluate(self, X, warm_start=None):
+    def evaluate(self, X, warm_start=None, stencil=None):
         X = np.atleast_2d(np.asarray(X, dtype=float))
         G, Fc, Fs = X.T
         beta, dbeta = np.zeros(X.shape[0]), np.zeros(X.shape[0])

@@ -39,7 +39,7 @@ class Recorder(TrimProblem):
         self.calls: list[tuple[np.ndarray, object]] = []
         self.with_states = states
 
-    def evaluate(self, X, warm_start=None):
+    def evaluate(self, X, warm_start=None, stencil=None):
         self.calls.append((np.array(X, copy=True), warm_start))
         R = np.array([np.asarray(self.fun(x), dtype=float) for x in X])
         states = [("state", tuple(x)) for x in X] if self.with_states else None
@@ -404,7 +404,7 @@ def test_problem_raising_is_reported():
         residuals = (Residual("r"),)
         n = 0
 
-        def evaluate(self, X, warm_start=None):
+        def evaluate(self, X, warm_start=None, stencil=None):
             self.n += 1
             if self.n > 1:
                 raise RuntimeError("simulation blew up")
@@ -418,7 +418,7 @@ def test_problem_raising_is_reported():
     json.dumps(res.to_dict(), allow_nan=False)
 
     class BadShape(Flaky):
-        def evaluate(self, X, warm_start=None):
+        def evaluate(self, X, warm_start=None, stencil=None):
             return Evaluation(np.zeros((1, 3)))
 
     res = solve(BadShape(), [1.0])

@@ -1,10 +1,66 @@
 """rotortrim: robust hold-mode trim of time-domain rotorcraft simulations, with a real blade-element model.
 
-Layers (each imports only the ones below it): cli -> analysis -> problems -> trim | sim -> model -> aircraft.
+The front door (each name is imported on first use, so ``import rotortrim`` is cheap)::
+
+    import rotortrim
+    res = rotortrim.trim("bell206", speed_m_s=30)      # name, path or Aircraft; condition or its fields
+    res.success, res.variables, res.operating_point
+    run = rotortrim.simulate(from_trim=res, hold=False, revolutions=60)
+    ac = rotortrim.load_aircraft("bell206")
+
+Layers (each imports only the ones below it): cli, api, analysis -> problems -> solver | sim -> model ->
+aircraft, airfoils; ``signals`` (the vocabulary) and ``_io`` (file writing) are read by all.
 """
 
-from rotortrim import _numba_cache
+from __future__ import annotations
 
-_numba_cache.configure()
+import importlib
+from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
+
+# public name -> module that defines it
+_EXPORTS = {
+    "trim": "rotortrim.api",
+    "simulate": "rotortrim.api",
+    "load_aircraft": "rotortrim.aircraft",
+    "Aircraft": "rotortrim.aircraft",
+    "DefinitionError": "rotortrim.aircraft",
+    "FlightCondition": "rotortrim.sim.condition",
+    "SimulationResult": "rotortrim.sim.simulator",
+    "TrimSettings": "rotortrim.problems.rotorcraft",
+    "TrimAxis": "rotortrim.problems.rotorcraft",
+    "TrimFailure": "rotortrim.problems.rotorcraft",
+    "RotorcraftTrimResult": "rotortrim.problems.rotorcraft",
+    "OperatingPoint": "rotortrim.problems.rotorcraft",
+    "Signal": "rotortrim.signals",
+}
+
+__all__ = ["__version__", *sorted(_EXPORTS)]
+
+if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
+    from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft  # noqa: F401
+    from rotortrim.api import simulate, trim  # noqa: F401
+    from rotortrim.problems.rotorcraft import (  # noqa: F401
+        OperatingPoint,
+        RotorcraftTrimResult,
+        TrimAxis,
+        TrimFailure,
+        TrimSettings,
+    )
+    from rotortrim.signals import Signal  # noqa: F401
+    from rotortrim.sim.condition import FlightCondition  # noqa: F401
+    from rotortrim.sim.simulator import SimulationResult  # noqa: F401
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'rotortrim' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))

@@ -3,39 +3,78 @@
 numba checks only the timestamp of the file that defines a cached function, not of the functions it calls
 in other modules, so an edit to ``model/rotor.py`` would leave a stale ``aircraft_rhs`` in the cache.
 Keying the cache folder by the content of all kernel sources makes every edit start a fresh cache.
-Runs when rotortrim is imported, before any kernel is defined (numba reads the folder when a cached function
-is decorated, so this works even when numba itself was imported first). A user's own ``NUMBA_CACHE_DIR`` is
-respected.
+
+:func:`configure` runs when the first kernel module is imported (``rotortrim/model/__init__.py``), before
+any kernel is defined: numba reads its cache folder when a cached function is decorated. It sets numba's
+own configuration (``numba.core.config.CACHE_DIR``), never ``os.environ``, so the user's other code and
+subprocesses see their own environment unchanged. A user's ``NUMBA_CACHE_DIR`` is respected. Folders of
+other kernel versions are pruned: the :data:`KEEP` most recently used are kept (another installed version
+may still be using one), older ones are deleted.
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
-import sys
+import shutil
+import time
 from pathlib import Path
 
 _KERNEL_DIRS = ("model", "sim")
 _KERNEL_FILES = ("aircraft/layout.py",)
+#: Cache folders (kernel versions) kept besides the current one.
+KEEP = 4
+_configured: Path | None = None
 
 
-def configure() -> None:
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        return
+def cache_root() -> Path:
+    """``$XDG_CACHE_HOME/rotortrim/numba`` (default ``~/.cache/rotortrim/numba``)."""
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "rotortrim" / "numba"
+
+
+def kernel_hash() -> str:
+    """First 16 hex digits of the SHA-256 of every kernel source file (names and contents)."""
     root = Path(__file__).resolve().parent
     h = hashlib.sha256()
     files = [p for d in _KERNEL_DIRS for p in sorted((root / d).glob("*.py"))] + [root / f for f in _KERNEL_FILES]
     for p in files:
         h.update(p.name.encode())
         h.update(p.read_bytes())
-    base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "rotortrim" / "numba"
-    target = base / h.hexdigest()[:16]
+    return h.hexdigest()[:16]
+
+
+def prune(base: Path, current: Path, keep: int = KEEP) -> list[Path]:
+    """Delete cache folders under ``base`` other than ``current`` and the ``keep`` most recently used;
+    returns the folders deleted. Errors (a folder in use elsewhere, no permission) are ignored."""
+    try:
+        others = [p for p in base.iterdir() if p.is_dir() and p != current]
+    except OSError:
+        return []
+    others.sort(key=lambda p: p.stat().st_mtime, reverse=True)
+    removed = []
+    for p in others[keep:]:
+        shutil.rmtree(p, ignore_errors=True)
+        removed.append(p)
+    return removed
+
+
+def configure() -> Path | None:
+    """Set numba's cache folder to the content-keyed one; returns it (``None`` when the user set
+    ``NUMBA_CACHE_DIR`` or the folder cannot be created)."""
+    global _configured
+    if _configured is not None or os.environ.get("NUMBA_CACHE_DIR"):
+        return _configured
+    base = cache_root()
+    target = base / kernel_hash()
     try:
         target.mkdir(parents=True, exist_ok=True)
+        now = time.time()
+        os.utime(target, (now, now))  # "most recently used", for prune()
     except OSError:
-        return  # read-only home: numba falls back to its own default
-    os.environ["NUMBA_CACHE_DIR"] = str(target)
-    if "numba" in sys.modules:  # numba read the environment at its own import: tell its config directly
-        from numba.core import config
+        return None  # read-only home: numba falls back to its own default
+    from numba.core import config
 
-        config.CACHE_DIR = str(target)
+    config.CACHE_DIR = str(target)
+    prune(base, target)
+    _configured = target
+    return target

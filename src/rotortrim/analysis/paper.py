@@ -30,13 +30,14 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from rotortrim import signals as S
+from rotortrim._io import atomic_write, atomic_write_text
 from rotortrim.aircraft import Aircraft, load_aircraft
 from rotortrim.aircraft import layout as L
 from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, VARIABLE_NAMES, TrimSettings, trim
@@ -85,8 +86,8 @@ ROBUSTNESS_CASES: tuple[tuple[str, dict[str, float]], ...] = (
     ("30 m/s, sideslip -10 deg", {"speed_m_s": 30.0, "sideslip_deg": -10.0}),
     ("20 m/s, climb 5 m/s", {"speed_m_s": 20.0, "climb_m_s": 5.0}),
     ("30 m/s, descent 5 m/s", {"speed_m_s": 30.0, "climb_m_s": -5.0}),
-    ("sideways 10 m/s (to the right)", {"lateral_m_s": 10.0}),
-    ("20 m/s + 5 m/s right + climb 3 m/s", {"speed_m_s": 20.0, "lateral_m_s": 5.0, "climb_m_s": 3.0}),
+    ("sideways 10 m/s (to the right)", {"lateral_speed_m_s": 10.0}),
+    ("20 m/s + 5 m/s right + climb 3 m/s", {"speed_m_s": 20.0, "lateral_speed_m_s": 5.0, "climb_m_s": 3.0}),
 )
 
 # the paper's symbols
@@ -99,13 +100,14 @@ VARIABLE_LABELS = {
     "roll": r"$\phi_F$ roll",
 }
 RESIDUAL_LABELS = {
-    "du": r"$\dot u$ [m/s$^2$]",
-    "dv": r"$\dot v$ [m/s$^2$]",
-    "dw": r"$\dot w$ [m/s$^2$]",
-    "dp": r"$\dot p$ [rad/s$^2$]",
-    "dq": r"$\dot q$ [rad/s$^2$]",
-    "dr": r"$\dot r$ [rad/s$^2$]",
+    "udot": r"$\dot u$ [m/s$^2$]",
+    "vdot": r"$\dot v$ [m/s$^2$]",
+    "wdot": r"$\dot w$ [m/s$^2$]",
+    "pdot": r"$\dot p$ [rad/s$^2$]",
+    "qdot": r"$\dot q$ [rad/s$^2$]",
+    "rdot": r"$\dot r$ [rad/s$^2$]",
 }
+_RESIDUAL_KEYS = {s.name: s.key for s in S.ACCELERATIONS}
 
 
 # ----------------------------------------------------------------------------------------------- results
@@ -169,7 +171,7 @@ class PaperResult:
     def plot(self, path: str | os.PathLike, dpi: int = 110) -> Path:
         """Draw the figure into the PNG file ``path`` (written atomically); returns the path."""
         fig = self.figure()
-        _atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=dpi), binary=True)
+        atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=dpi), binary=True)
         return Path(path)
 
     def to_dict(self, include_data: bool = True) -> dict:
@@ -219,26 +221,9 @@ def _trim(ac: Aircraft, condition: FlightCondition, include_history: bool = True
     return trim(ac, condition, **kw).to_dict(include_history=include_history)
 
 
-def _atomic_write(path: str | os.PathLike, write: Callable[[Any], None], binary: bool = False) -> None:
-    """Write through a temporary file in the same folder and ``os.replace`` it onto ``path``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as fh:
-            write(fh)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-
-
 def _write_text(path: str | os.PathLike, text: str) -> None:
-    _atomic_write(path, lambda fh: fh.write(text))
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, text)
 
 
 def _history_series(d: dict) -> dict:
@@ -247,12 +232,10 @@ def _history_series(d: dict) -> dict:
     return {
         "iteration": [h["iteration"] for h in hist],
         "variables_deg": {n: [h["variables"][f"{n}_deg"] for h in hist] for n in VARIABLE_NAMES},
-        "residuals": {n: [h["residuals"][n] for h in hist] for n in RESIDUAL_NAMES},
+        "residuals": {n: [h["residuals"][_RESIDUAL_KEYS[n]] for h in hist] for n in RESIDUAL_NAMES},
         "residual_norm": [h["residual_norm"] for h in hist],
         # step k (from iterate k to k+1): which variables the limiter cut
-        "limited": [
-            [VARIABLE_NAMES[j] for j, b in enumerate(h["limited"]) if b] for h in hist if h["limited"] is not None
-        ],
+        "limited": [list(h["limited"]) for h in hist if h["limited"] is not None],
     }
 
 

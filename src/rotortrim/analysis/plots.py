@@ -8,13 +8,11 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
-VARIABLES = ("collective", "lateral_cyclic", "longitudinal_cyclic", "pedal", "pitch", "roll")
-RESIDUALS = (("du", "m/s²"), ("dv", "m/s²"), ("dw", "m/s²"), ("dp", "rad/s²"), ("dq", "rad/s²"),
-             ("dr", "rad/s²"))
+from rotortrim import signals as S
+from rotortrim._io import atomic_write
 
 
 def _as_dict(result: Any) -> dict:
@@ -31,15 +29,7 @@ def _finite(v) -> float:
 
 def _atomic_savefig(fig, path: Path) -> None:
     fmt = path.suffix.lstrip(".").lower() or "png"
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format=fmt, dpi=120)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_write(path, lambda fh: fig.savefig(fh, format=fmt, dpi=120), binary=True)
 
 
 def plot_convergence(result: Any, path: str | os.PathLike, title: str | None = None) -> Path:
@@ -69,18 +59,23 @@ def plot_convergence(result: Any, path: str | os.PathLike, title: str | None = N
     FigureCanvasAgg(fig)
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
 
-    for name in VARIABLES:
-        ys = [_finite(h["variables"].get(f"{name}_deg")) for h in history]
-        ax1.plot(its, ys, marker="o", ms=4, label=name.replace("_", " "))
-    ax1.set_ylabel("trim variable [deg]")
+    units = d.get("units", {})
+    for key in history[0]["variables"]:
+        ys = [_finite(h["variables"].get(key)) for h in history]
+        unit = units.get(key, "")
+        name = key.removesuffix("_" + S.unit_suffix(unit)) if unit else key
+        ax1.plot(its, ys, marker="o", ms=4, label=f"{name.replace('_', ' ')} [{unit}]" if unit else name)
+    ax1.set_ylabel("trim variable")
     ax1.grid(True, alpha=0.3)
     ax1.legend(loc="best", fontsize=8, ncol=2)
 
     tiny = 1e-300
-    for name, unit in RESIDUALS:
-        ys = [abs(_finite(h["residuals"].get(name))) for h in history]
+    for key in history[0]["residuals"]:
+        ys = [abs(_finite(h["residuals"].get(key))) for h in history]
         ys = [y if y > 0 else tiny if y == 0 else math.nan for y in ys]
-        ax2.semilogy(its, ys, marker=".", lw=1, label=f"|{name}| [{unit}]")
+        unit = units.get(key, "")
+        name = key.removesuffix("_" + S.unit_suffix(unit)) if unit else key
+        ax2.semilogy(its, ys, marker=".", lw=1, label=f"|{name}| [{unit}]" if unit else f"|{name}|")
     norms = [_finite(h.get("residual_norm")) for h in history]
     ax2.semilogy(its, [n if n > 0 else math.nan for n in norms], color="k", lw=2.2, marker="o", ms=5,
                  label="norm")

@@ -14,11 +14,12 @@ import math
 import os
 import re
 import sys
-import tempfile
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from rotortrim import signals as S
+from rotortrim._io import atomic_write
 from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft, with_overrides
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.trim.result import to_jsonable
@@ -172,7 +173,7 @@ def flagify(message: str, flags: dict[str, str]) -> str:
 
 CONDITION_FLAGS = {
     "speed_m_s": "--speed",
-    "lateral_m_s": "--lateral",
+    "lateral_speed_m_s": "--lateral-speed",
     "climb_m_s": "--climb",
     "sideslip_deg": "--sideslip",
     "altitude_m": "--altitude",
@@ -201,8 +202,9 @@ def add_condition_args(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("flight condition")
     g.add_argument("--speed", type=number("m/s"), default=0.0, metavar="V",
                    help="horizontal airspeed along the flight path [m/s] (default 0: hover)")
-    g.add_argument("--lateral", type=number("m/s"), default=0.0, metavar="VY",
-                   help="horizontal airspeed to the right of the flight path [m/s] (default 0)")
+    g.add_argument("--lateral-speed", "--lateral", dest="lateral_speed", type=number("m/s"), default=0.0,
+                   metavar="VY", help="horizontal airspeed to the right of the flight path [m/s] (default 0; "
+                   "--lateral is the old spelling)")
     g.add_argument("--climb", type=number("m/s"), default=0.0, metavar="VZ",
                    help="rate of climb [m/s], negative for descent (default 0)")
     g.add_argument("--sideslip", type=number("deg"), default=0.0, metavar="DEG",
@@ -220,7 +222,7 @@ def condition_from_args(args: argparse.Namespace) -> FlightCondition:
     try:
         return FlightCondition(
             speed_m_s=args.speed,
-            lateral_m_s=args.lateral,
+            lateral_speed_m_s=args.lateral_speed,
             climb_m_s=args.climb,
             sideslip_deg=args.sideslip,
             altitude_m=args.altitude,
@@ -252,7 +254,7 @@ def aircraft_from_args(args: argparse.Namespace) -> Aircraft:
 def describe_condition(c: FlightCondition) -> str:
     """One line: the flight condition with units."""
     text = (
-        f"speed {c.speed_m_s:g} m/s, lateral {c.lateral_m_s:g} m/s, climb {c.climb_m_s:g} m/s, "
+        f"speed {c.speed_m_s:g} m/s, lateral speed {c.lateral_speed_m_s:g} m/s, climb {c.climb_m_s:g} m/s, "
         f"sideslip {c.sideslip_deg:g} deg, altitude {c.altitude_m:g} m"
     )
     if c.density_kg_m3 is not None:
@@ -263,21 +265,6 @@ def describe_condition(c: FlightCondition) -> str:
 
 
 # ---------------------------------------------------------------------------------------------- output
-
-
-def atomic_write(path: str | os.PathLike, write: Callable[[Any], None], binary: bool = False) -> None:
-    """Call ``write(file)`` on a temporary file in the folder of ``path``, then rename it onto ``path``:
-    ``path`` is either the old file or the complete new one, never half-written."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as fh:
-            write(fh)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def json_text(data: Any) -> str:
@@ -323,29 +310,31 @@ def table(headers: Sequence[str], rows: Iterable[Sequence[str]], indent: str = "
     return "\n".join([line(headers), *(line(r) for r in rows)])
 
 
+#: The per-rotor columns of the rotor tables: (output name, header, display scale, format).
+ROTOR_COLUMNS = (("thrust", 1.0, ".1f"), ("power", 1e-3, ".2f"), ("torque", 1.0, ".1f"), ("inflow", 1.0, ".3f"),
+                 ("beta0", 1.0, ".3f"), ("beta1c", 1.0, ".3f"), ("beta1s", 1.0, ".3f"))
+_ROTOR_SIGNALS = {s.name.removeprefix("ROTOR."): s for s in S.ROTOR_OUTPUTS}
+
+
+def _rotor_header(name: str, scale: float) -> str:
+    sig = _ROTOR_SIGNALS[name]
+    unit = "kW" if (sig.unit == "W" and scale == 1e-3) else sig.display_unit
+    return f"{name} {unit}"
+
+
+ROTOR_HEADERS = ("rotor", *(_rotor_header(n, k) for n, k, _ in ROTOR_COLUMNS))
+
+
 def rotor_rows(outputs: dict[str, float]) -> list[list[str]]:
-    """Rows ``rotor, thrust N, power kW, torque N m, inflow m/s, beta0/1c/1s deg`` from named outputs
-    (``"main.thrust_N"`` ...)."""
-    rotors = [k.removesuffix(".thrust_N") for k in outputs if k.endswith(".thrust_N")]
-
-    def g(key):
-        return outputs.get(key)
-
+    """One row per rotor of named outputs in display keys (``"main.thrust_N"`` ...), columns
+    :data:`ROTOR_HEADERS`."""
+    thrust_suffix = "." + _ROTOR_SIGNALS["thrust"].display_key.removeprefix("ROTOR.")
+    rotors = [k.removesuffix(thrust_suffix) for k in outputs if k.endswith(thrust_suffix)]
     rows = []
     for r in rotors:
-        power = g(f"{r}.power_W")
-        rows.append([
-            r,
-            fmt(g(f"{r}.thrust_N"), ".1f"),
-            fmt(None if power is None else power / 1e3, ".2f"),
-            fmt(g(f"{r}.torque_Nm"), ".1f"),
-            fmt(g(f"{r}.inflow_m_s"), ".3f"),
-            fmt(g(f"{r}.beta0_deg"), ".3f"),
-            fmt(g(f"{r}.beta1c_deg"), ".3f"),
-            fmt(g(f"{r}.beta1s_deg"), ".3f"),
-        ])
+        row = [r]
+        for name, scale, spec in ROTOR_COLUMNS:
+            v = outputs.get(_ROTOR_SIGNALS[name].display_key.replace("ROTOR", r, 1))
+            row.append(fmt(None if v is None else v * scale, spec))
+        rows.append(row)
     return rows
-
-
-ROTOR_HEADERS = ("rotor", "thrust N", "power kW", "torque N m", "inflow m/s", "beta0 deg", "beta1c deg",
-                 "beta1s deg")

@@ -11,29 +11,22 @@ import argparse
 import math
 import sys
 
+from rotortrim import __version__
+from rotortrim import signals as S
 from rotortrim.cli import common as C
 from rotortrim.problems.rotorcraft import TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS, Simulator
 
-CONTROL_FLAGS = {
-    "collective": "--collective",
-    "lateral_cyclic": "--lateral-cyclic",
-    "longitudinal_cyclic": "--longitudinal-cyclic",
-    "pedal": "--pedal",
-}
+#: control name -> flag (the control signals of rotortrim.signals)
+CONTROL_FLAGS = {s.name: "--" + s.name.replace("_", "-") for s in S.CONTROLS}
 RUN_FLAGS = {
     "revolutions": "--revolutions",
-    "average_revolutions": "--average",
+    "average_revolutions": "--average-revolutions",
     "steps_per_rev": "--steps-per-rev",
-    "method": "--method",
+    "method": "--integrator",
+    "integrator": "--integrator",
 }
-ACCELERATIONS = (("du", "m/s^2"), ("dv", "m/s^2"), ("dw", "m/s^2"), ("dp", "rad/s^2"), ("dq", "rad/s^2"),
-                 ("dr", "rad/s^2"))
-# units of the per-rotor averaged outputs of the simulator (SI, angles in rad) and their names in the JSON
-ROTOR_OUTPUTS = (("thrust", "thrust_N", 1.0), ("torque", "torque_Nm", 1.0), ("power", "power_W", 1.0),
-                 ("vi", "inflow_m_s", 1.0), ("beta0", "beta0_deg", 180.0 / math.pi),
-                 ("beta1c", "beta1c_deg", 180.0 / math.pi), ("beta1s", "beta1s_deg", 180.0 / math.pi))
 
 
 def add_parser(subparsers) -> None:
@@ -56,9 +49,9 @@ def add_parser(subparsers) -> None:
     C.add_aircraft_args(p)
     C.add_condition_args(p)
     g = p.add_argument_group("controls and attitude [deg]")
-    for name, flag in CONTROL_FLAGS.items():
-        g.add_argument(flag, dest=name, type=C.number("deg"), default=0.0, metavar="DEG",
-                       help=f"{name.replace('_', ' ')} [deg] (default 0)")
+    for sig in S.CONTROLS:
+        g.add_argument(CONTROL_FLAGS[sig.name], dest=sig.name, type=C.number("deg"), default=0.0, metavar="DEG",
+                       help=f"{sig.description} [deg] (default 0)")
     g.add_argument("--pitch", type=C.number("deg"), default=0.0, metavar="DEG",
                    help="fuselage pitch attitude, nose up positive [deg] (default 0)")
     g.add_argument("--roll", type=C.number("deg"), default=0.0, metavar="DEG",
@@ -66,10 +59,12 @@ def add_parser(subparsers) -> None:
     r = p.add_argument_group("run")
     r.add_argument("--revolutions", type=C.number("main-rotor revolutions", ge=1, integer=True), default=12,
                    metavar="N", help="run length in main-rotor revolutions (default 12)")
-    r.add_argument("--average", type=C.number("revolutions", ge=1, integer=True), default=2, metavar="N",
-                   help="average the outputs over the last N revolutions (default 2)")
-    r.add_argument("--method", choices=tuple(METHODS), default="rk3",
-                   help="integration method (default rk3, Bogacki-Shampine as Simulink ode3)")
+    r.add_argument("--average-revolutions", "--average", dest="average_revolutions",
+                   type=C.number("revolutions", ge=1, integer=True), default=2, metavar="N",
+                   help="average the outputs over the last N revolutions (default 2; --average is the old spelling)")
+    r.add_argument("--integrator", "--method", dest="integrator", choices=tuple(METHODS), default="rk3",
+                   help="time integrator (default rk3, Bogacki-Shampine as Simulink ode3; --method is the old "
+                   "spelling)")
     r.add_argument("--steps-per-rev", type=C.number("steps", ge=4, le=3600, integer=True), default=36,
                    metavar="N", help="integration steps per main-rotor revolution (default 36: 10 deg of azimuth)")
     o = p.add_argument_group("output")
@@ -81,8 +76,9 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.average > args.revolutions:
-        raise C.CliError(f"--average {args.average}: must not exceed --revolutions ({args.revolutions})")
+    if args.average_revolutions > args.revolutions:
+        raise C.CliError(f"--average-revolutions {args.average_revolutions}: must not exceed --revolutions "
+                         f"({args.revolutions})")
     aircraft = C.aircraft_from_args(args)
     condition = C.condition_from_args(args)
     internal = None
@@ -90,19 +86,20 @@ def run(args: argparse.Namespace) -> int:
         given = [f for n, f in (*CONTROL_FLAGS.items(), ("pitch", "--pitch"), ("roll", "--roll")) if getattr(args, n)]
         if given:
             raise C.CliError(f"{', '.join(given)}: not allowed with --from-trim (the trim sets the controls and attitude)")
-        trimmed = trim(aircraft, condition, settings=TrimSettings(method=args.method, steps_per_rev=args.steps_per_rev))
+        settings = TrimSettings(integrator=args.integrator, steps_per_rev=args.steps_per_rev)
+        trimmed = trim(aircraft, condition, settings=settings)
         if not trimmed.success:
-            print(f"rotortrim simulate: the trim did not converge: {trimmed.result.message}", file=sys.stderr)
+            print(f"rotortrim simulate: the trim did not converge: {trimmed.message}", file=sys.stderr)
             return C.EXIT_FAILED
-        for name, value in trimmed.variables_deg.items():
-            setattr(args, name.removesuffix("_deg"), value)
+        for sig, value in zip(trimmed.variable_signals, trimmed.x, strict=True):
+            setattr(args, sig.name, math.degrees(value))
         internal = trimmed.state
     try:
-        sim = Simulator(aircraft, method=args.method, steps_per_rev=args.steps_per_rev)
+        sim = Simulator(aircraft, method=args.integrator, steps_per_rev=args.steps_per_rev)
         x0 = sim.initial_state(condition, math.radians(args.pitch), math.radians(args.roll), internal=internal)
         controls = {name: getattr(args, name) for name in CONTROL_FLAGS}
         res = sim.run(x0, controls, condition, revolutions=args.revolutions,
-                      average_revolutions=args.average, hold=args.hold, record=args.csv is not None)
+                      average_revolutions=args.average_revolutions, hold=args.hold, record=args.csv is not None)
     except ValueError as exc:
         if isinstance(exc, C.CliError):
             raise
@@ -122,67 +119,61 @@ def run(args: argparse.Namespace) -> int:
 
 
 def summary(args, aircraft_name, condition, sim: Simulator, res) -> dict:
-    """The JSON document of a run (see docs/cli.md)."""
-    names = res.output_names
-    averages = {n: float(v) for n, v in zip(names, res.averages, strict=True)}
-    outputs: dict[str, float] = {}
-    total = 0.0
-    for rotor in sim.packed.rotor_names:
-        for key, label, factor in ROTOR_OUTPUTS:
-            if f"{rotor}.{key}" in averages:
-                outputs[f"{rotor}.{label}"] = averages[f"{rotor}.{key}"] * factor
-        total += averages.get(f"{rotor}.power", 0.0)
-    outputs["total_power_W"] = total
-    state = {n: float(v) for n, v in zip(res.state_names, res.state, strict=True)}
+    """The JSON document of a run (see docs/cli.md): every value keyed by its signal's key, with its unit."""
+    outputs = {sig.display_key: float(v) * sig.display_factor
+               for sig, v in zip(res.output_signals, res.averages, strict=True) if sig.index >= len(S.ACCELERATIONS)}
+    outputs[S.TOTAL_POWER.key] = float(sum(res.average(f"{r}.power") for r in sim.packed.rotor_names))
+    units = {sig.key: sig.unit for sig in res.output_signals[: len(S.ACCELERATIONS)]}
+    units |= {sig.display_key: sig.display_unit for sig in res.output_signals[len(S.ACCELERATIONS):]}
+    units |= {sig.key: sig.unit for sig in res.state_signals}
+    units[S.TOTAL_POWER.key] = S.TOTAL_POWER.unit
     return {
+        "rotortrim_version": __version__,
         "mode": "hold" if res.hold else "free",
         "finite": bool(res.meta.get("finite", True)),
-        "aircraft": aircraft_name,
-        "condition": condition.to_dict(),
+        "aircraft": {"name": aircraft_name, "source": sim.aircraft.source},
+        "condition": condition.describe(),
         "controls_deg": {f"{n}_deg": getattr(args, n) for n in CONTROL_FLAGS},
         "attitude_deg": {"pitch_deg": args.pitch, "roll_deg": args.roll},
         "from_trim": bool(args.from_trim),
-        "method": sim.method,
-        "steps_per_rev": sim.steps_per_rev,
-        "dt_s": sim.dt_s,
-        "revolutions": args.revolutions,
-        "average_revolutions": args.average,
-        "duration_s": sim.steps(args.revolutions) * sim.dt_s,
+        "integrator": {"integrator": sim.method, "steps_per_rev": sim.steps_per_rev, "dt_s": sim.dt_s,
+                       "revolutions": args.revolutions, "average_revolutions": args.average_revolutions,
+                       "duration_s": sim.steps(args.revolutions) * sim.dt_s},
         "rhs_evaluations": int(res.rhs_evaluations),
-        "accelerations": {n: averages[n] for n, _ in ACCELERATIONS},
-        "domega_rad_s2": averages.get("domega"),
+        "accelerations": {sig.key: float(res.averages[sig.index]) for sig in res.output_signals[: len(S.ACCELERATIONS)]},
         "outputs": outputs,
-        "averages": averages,
-        "final_state": state,
+        "final_state": res.state_named(),
+        "units": units,
         "csv": args.csv,
     }
 
 
 def report(d: dict) -> str:
     """The readable text of a run."""
-    cond = d["condition"]
+    cond = FlightCondition(**{k: d["condition"][k] for k in FlightCondition.fields()})
+    run = d["integrator"]
     lines = [
-        f"rotortrim simulate ({d['mode']} {'mode' if d['mode'] == 'hold' else 'flight'}): {d['aircraft']}, "
-        + C.describe_condition(FlightCondition(**cond)),
+        f"rotortrim simulate ({d['mode']} {'mode' if d['mode'] == 'hold' else 'flight'}): {d['aircraft']['name']}, "
+        + C.describe_condition(cond),
         "controls: " + ", ".join(f"{k.removesuffix('_deg').replace('_', ' ')} {v:g}"
                                  for k, v in d["controls_deg"].items())
         + f" deg; pitch {d['attitude_deg']['pitch_deg']:g} deg, roll {d['attitude_deg']['roll_deg']:g} deg",
-        f"run: {d['revolutions']} revolutions ({d['duration_s']:.3f} s), {d['method']}, "
-        f"{d['steps_per_rev']} steps/rev (dt {d['dt_s'] * 1e3:.3f} ms), {d['rhs_evaluations']} rhs evaluations",
+        f"run: {run['revolutions']} revolutions ({run['duration_s']:.3f} s), {run['integrator']}, "
+        f"{run['steps_per_rev']} steps/rev (dt {run['dt_s'] * 1e3:.3f} ms), {d['rhs_evaluations']} rhs evaluations",
         "",
-        f"accelerations averaged over the last {d['average_revolutions']} revolution"
-        + ("s" if d["average_revolutions"] != 1 else ""),
+        f"accelerations averaged over the last {run['average_revolutions']} revolution"
+        + ("s" if run["average_revolutions"] != 1 else ""),
     ]
     acc = d["accelerations"]
     rows = []
-    for name, unit in ACCELERATIONS:
-        v = acc[name]
-        extra = f"({math.degrees(v):.4g} deg/s^2)" if unit == "rad/s^2" and math.isfinite(v) else ""
-        rows.append([name, f"{v:.4e}", unit, extra])
-    if d.get("domega_rad_s2") is not None:
-        rows.append(["domega", f"{d['domega_rad_s2']:.4e}", "rad/s^2", "(rotor speed)"])
+    for sig in (*S.ACCELERATIONS, *S.DRIVETRAIN_OUTPUTS):
+        v = acc.get(sig.key, d["outputs"].get(sig.key))
+        if v is None:
+            continue
+        extra = f"({math.degrees(v):.4g} deg/s^2)" if sig.unit == "rad/s^2" and math.isfinite(v) else ""
+        rows.append([sig.name, f"{v:.4e}", sig.unit, extra])
     lines.append(C.table(("", "value", "unit", ""), rows))
-    norm = math.sqrt(sum(acc[n] ** 2 for n, _ in ACCELERATIONS))
+    norm = math.sqrt(sum(v**2 for v in acc.values()))
     lines.append(f"  norm {norm:.4e} (sqrt of the sum of squares, as the trim's convergence test)")
     lines.append("")
     lines.append("rotors (averaged)")
@@ -193,9 +184,9 @@ def report(d: dict) -> str:
     lines.append(
         "final state: u {u:.3f}, v {v:.3f}, w {w:.3f} m/s; p {p:.3f}, q {q:.3f}, r {r:.3f} deg/s; "
         "roll {phi:.3f}, pitch {theta:.3f}, heading {psi:.3f} deg".format(
-            u=s["u"], v=s["v"], w=s["w"],
-            p=math.degrees(s["p"]), q=math.degrees(s["q"]), r=math.degrees(s["r"]),
-            phi=math.degrees(s["phi"]), theta=math.degrees(s["theta"]), psi=math.degrees(s["psi"]),
+            u=s["u_m_s"], v=s["v_m_s"], w=s["w_m_s"],
+            p=math.degrees(s["p_rad_s"]), q=math.degrees(s["q_rad_s"]), r=math.degrees(s["r_rad_s"]),
+            phi=math.degrees(s["phi_rad"]), theta=math.degrees(s["theta_rad"]), psi=math.degrees(s["psi_rad"]),
         )
     )
     if d["csv"]:

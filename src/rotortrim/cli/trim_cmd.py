@@ -9,8 +9,9 @@ import argparse
 import inspect
 import sys
 
+from rotortrim import signals as S
 from rotortrim.cli import common as C
-from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, SOLVER_DEFAULTS, VARIABLE_NAMES, TrimSettings, trim
+from rotortrim.problems.rotorcraft import DEFAULT_AXES, SOLVER_DEFAULTS, TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS
 from rotortrim.trim import GLOBALIZATIONS, JACOBIAN_METHODS, JACOBIAN_UPDATES, LIMITERS
@@ -30,16 +31,16 @@ FLAGS = {
     "warm_revolutions": "--warm-revolutions",
     "average_revolutions": "--average-revolutions",
     "steps_per_rev": "--steps-per-rev",
-    "method": "--method",
+    "integrator": "--integrator",
     "jacobian_update": "--jacobian-update",
     "jacobian": "--jacobian",
     "limiter": "--limiter",
     "globalization": "--globalization",
     "initial value": "--initial",
 }
-RESIDUAL_UNITS = dict(zip(RESIDUAL_NAMES, ("m/s^2",) * 3 + ("rad/s^2",) * 3, strict=True))
-SHORT = {"collective": "coll", "lateral_cyclic": "lat", "longitudinal_cyclic": "lon", "pedal": "ped",
-         "pitch": "pitch", "roll": "roll"}
+VARIABLES = tuple(a.signal for a in DEFAULT_AXES)
+# short column names of the convergence table
+SHORT = {"collective": "coll", "lateral_cyclic": "lat", "longitudinal_cyclic": "lon", "pedal": "ped"}
 
 
 def add_parser(subparsers) -> None:
@@ -59,10 +60,10 @@ def add_parser(subparsers) -> None:
     s.add_argument("--max-iterations", type=C.number("iterations", ge=1, integer=True),
                    default=_TRIM_DEFAULTS["max_iterations"], metavar="N",
                    help=f"most Newton iterations (default {_TRIM_DEFAULTS['max_iterations']})")
-    s.add_argument("--initial", type=C.assignment(VARIABLE_NAMES, "deg"), nargs="+", action="extend",
-                   metavar="NAME=VALUE", default=[],
-                   help=f"initial guess [deg], e.g. --initial collective=8 pitch=-2; names: {', '.join(VARIABLE_NAMES)} "
-                   "(default: all zero)")
+    s.add_argument("--initial", type=C.assignment([v.name for v in VARIABLES], "deg"), nargs="+",
+                   action="extend", metavar="NAME=VALUE", default=[],
+                   help="initial guess [deg], e.g. --initial collective=8 pitch=-2; names: "
+                   f"{', '.join(v.name for v in VARIABLES)} (default: all zero)")
     s.add_argument("--jacobian", choices=sorted(JACOBIAN_METHODS), default=None,
                    help=f"finite-difference Jacobian (default {_SOLVER_DEFAULTS['jacobian']}: base + 6 runs)")
     s.add_argument("--jacobian-update", choices=JACOBIAN_UPDATES, default=None,
@@ -87,8 +88,9 @@ def add_parser(subparsers) -> None:
     r.add_argument("--average-revolutions", type=C.number("revolutions", ge=1, integer=True),
                    default=_SETTINGS.average_revolutions, metavar="N",
                    help=f"average the accelerations over the last N revolutions (default {_SETTINGS.average_revolutions})")
-    r.add_argument("--method", choices=tuple(METHODS), default=_SETTINGS.method,
-                   help=f"integration method (default {_SETTINGS.method})")
+    r.add_argument("--integrator", "--method", dest="integrator", choices=tuple(METHODS),
+                   default=_SETTINGS.integrator,
+                   help=f"time integrator (default {_SETTINGS.integrator}; --method is the old spelling)")
     r.add_argument("--steps-per-rev", type=C.number("steps", ge=4, le=3600, integer=True),
                    default=_SETTINGS.steps_per_rev, metavar="N",
                    help=f"integration steps per main-rotor revolution (default {_SETTINGS.steps_per_rev})")
@@ -106,7 +108,7 @@ def _settings(args) -> TrimSettings:
             cold_revolutions=args.cold_revolutions,
             warm_revolutions=args.warm_revolutions,
             average_revolutions=args.average_revolutions,
-            method=args.method,
+            integrator=args.integrator,
             steps_per_rev=args.steps_per_rev,
         )
     except ValueError as exc:
@@ -143,13 +145,20 @@ def run(args: argparse.Namespace) -> int:
 
 def report(d: dict, args: argparse.Namespace | None = None) -> str:
     """The readable text of a trim result dict (:meth:`RotorcraftTrimResult.to_dict`)."""
-    lines = [f"rotortrim trim: {d['aircraft']}, " + C.describe_condition(FlightCondition(**d["condition"]))]
+    cond = FlightCondition(**{k: d["condition"][k] for k in FlightCondition.fields()})
+    lines = [f"rotortrim trim: {d['aircraft']['name']}, " + C.describe_condition(cond)]
     lines.append(("CONVERGED: " if d["converged"] else "NOT CONVERGED: ") + str(d["message"]))
     if not d["converged"]:
         lines.append("  (the values below are those of the best iterate)")
     lines.append("")
-    var_rows = [[k.removesuffix("_deg"), C.fmt(v, ".4f"), "deg"] for k, v in d["variables"].items()]
-    res_rows = [[k, C.fmt(v, ".3e"), RESIDUAL_UNITS.get(k, "")] for k, v in d["residuals"].items()]
+    units = d.get("units", {})
+
+    def name_of(key):
+        unit = units.get(key, "")
+        return key.removesuffix("_" + S.unit_suffix(unit)) if unit else key
+
+    var_rows = [[name_of(k), C.fmt(v, ".4f"), units.get(k, "")] for k, v in d["variables"].items()]
+    res_rows = [[name_of(k), C.fmt(v, ".3e"), units.get(k, "")] for k, v in d["residuals"].items()]
     left = C.table(("variable", "value", "unit"), var_rows).splitlines()
     right = C.table(("residual", "value", "unit"), res_rows).splitlines()
     width = max(len(s) for s in left)
@@ -176,19 +185,18 @@ def report(d: dict, args: argparse.Namespace | None = None) -> str:
     if d.get("history"):
         lines.append("")
         lines.append("convergence (variables in deg at each iterate; step = largest change taken from it)")
-        headers = ["it", "norm", *(SHORT.get(n, n) for n in VARIABLE_NAMES), "step", "cond", "limited"]
+        keys = list(d["variables"])
+        headers = ["it", "norm", *(SHORT.get(name_of(k), name_of(k)) for k in keys), "step", "cond", "limited"]
         rows = []
         for h in d["history"]:
             v = h["variables"]
-            step = h.get("step_deg")
-            steps = [abs(s) for s in step if s is not None] if step else []
-            limited = h.get("limited")
-            lim = ",".join(SHORT.get(n, n) for n, b in zip(VARIABLE_NAMES, limited, strict=True) if b) \
-                if limited else ""
+            step = h.get("step")
+            steps = [abs(s) for s in step.values() if s is not None] if step else []
+            lim = ",".join(SHORT.get(n, n) for n in h.get("limited") or ())
             rows.append([
                 str(h["iteration"]),
                 C.fmt(h["residual_norm"], ".3e"),
-                *(C.fmt(v.get(f"{n}_deg"), ".3f") for n in VARIABLE_NAMES),
+                *(C.fmt(v.get(k), ".3f") for k in keys),
                 C.fmt(max(steps), ".3f") if steps else "-",
                 C.fmt(h.get("jacobian_condition"), ".3g"),
                 lim or "-",

@@ -1,9 +1,12 @@
-"""The built-in model's trim problem: six controls/attitudes against six averaged body accelerations.
+"""The built-in model's trim problem: trim variables mapped to what they drive, against averaged accelerations.
 
-Variables (rad): collective, lateral_cyclic, longitudinal_cyclic, pedal, pitch, roll. Residuals: the body
-accelerations du, dv, dw [m/s^2] and dp, dq, dr [rad/s^2] averaged over whole main-rotor revolutions at the
-end of a hold-mode run (Friedman & Rand 2008). Each :meth:`RotorcraftTrim.evaluate` runs every row of the
-batch in parallel (:meth:`Simulator.run_batch`).
+Each trim variable is a :class:`TrimAxis` (in the spirit of JSBSim's ``FGTrimAxis``): it names what it
+drives (a control input of the model, an attitude, or a flight-condition quantity) and the residual it
+mostly balances. The paper's six (Friedman & Rand 2008) are :data:`DEFAULT_AXES`: collective, lateral and
+longitudinal cyclic, pedal (controls) and pitch, roll (attitudes). The residuals are body accelerations
+(:data:`rotortrim.signals.ACCELERATIONS`) averaged over whole main-rotor revolutions at the end of a
+hold-mode run. :meth:`RotorcraftTrim.evaluate` runs every row of a batch in parallel
+(:meth:`Simulator.run_batch`).
 
 Run lengths: a run that starts cold (rotor at rest in flap, inflow at its momentum value for the weight)
 settles for ``cold_revolutions``; a run started from a settled state (``warm_start``) for
@@ -16,23 +19,103 @@ converged residual is that of the periodic solution.
 from __future__ import annotations
 
 import math
+import os
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from rotortrim import __version__
+from rotortrim import signals as S
 from rotortrim.aircraft import layout as L
 from rotortrim.aircraft.definition import Aircraft
-from rotortrim.aircraft.loader import with_overrides
-from rotortrim.sim.condition import FlightCondition
-from rotortrim.sim.simulator import Simulator
+from rotortrim.aircraft.loader import load_aircraft, with_overrides
+from rotortrim.sim.condition import FlightCondition, real_number
+from rotortrim.sim.simulator import METHODS, Simulator
 from rotortrim.trim import Evaluation, Residual, TrimProblem, Variable, solve
-from rotortrim.trim.result import TrimResult
+from rotortrim.trim.jacobian import Stencil
+from rotortrim.trim.result import TrimResult, to_jsonable
 
 DEG = math.pi / 180.0
 
-VARIABLE_NAMES = ("collective", "lateral_cyclic", "longitudinal_cyclic", "pedal", "pitch", "roll")
-RESIDUAL_NAMES = ("du", "dv", "dw", "dp", "dq", "dr")
+
+@dataclass(frozen=True)
+class TrimAxis:
+    """One trim variable and what it drives.
+
+    Attributes
+    ----------
+    variable : str
+        The trim variable's name (``"collective"``).
+    drives : str
+        ``"control"`` (a control input, :data:`rotortrim.signals.CONTROLS`), ``"attitude"`` (``theta`` or
+        ``phi`` of :data:`rotortrim.signals.BODY_STATES`) or ``"condition"`` (a field of
+        :class:`FlightCondition`, e.g. ``climb_m_s``).
+    target : str
+        The control, attitude state or condition field it sets.
+    balances : str
+        The residual it mostly balances (as ``FGTrimAxis`` pairs a state with a control): documentation
+        and the order of the tables; the Newton step couples every variable with every residual.
+    """
+
+    variable: str
+    drives: str
+    target: str
+    balances: str
+
+    def __post_init__(self):
+        allowed = {
+            "control": [s.name for s in S.CONTROLS],
+            "attitude": ["theta", "phi"],
+            "condition": [f for f in FlightCondition.fields() if f not in ("density_kg_m3", "temperature_K")],
+        }
+        if self.drives not in allowed:
+            raise ValueError(f"TrimAxis {self.variable!r}: drives = {self.drives!r}; allowed: {', '.join(allowed)}")
+        if self.target not in allowed[self.drives]:
+            raise ValueError(
+                f"TrimAxis {self.variable!r}: target = {self.target!r} for a {self.drives}; "
+                f"allowed: {', '.join(allowed[self.drives])}"
+            )
+        S.find(S.ACCELERATIONS + S.DRIVETRAIN_OUTPUTS, self.balances)
+
+    @property
+    def signal(self) -> S.Signal:
+        """The variable as a :class:`~rotortrim.signals.Signal` (unit from what it drives)."""
+        if self.drives == "control":
+            base = S.find(S.CONTROLS, self.target)
+            return S.Signal(self.variable, base.unit, base.description)
+        if self.drives == "attitude":
+            base = S.find(S.BODY_STATES, self.target)
+            return S.Signal(self.variable, base.unit, f"fuselage {base.description}")
+        name = self.target.rsplit("_", 2)[0] if self.target.endswith("_m_s") else self.target.rsplit("_", 1)[0]
+        base = S.find(S.CONDITION, name)
+        return S.Signal(self.variable, base.unit, base.description)
+
+
+#: The paper's six trim variables (Friedman & Rand 2008, section III), each with what it drives.
+DEFAULT_AXES: tuple[TrimAxis, ...] = (
+    TrimAxis("collective", "control", "collective", "wdot"),
+    TrimAxis("lateral_cyclic", "control", "lateral_cyclic", "pdot"),
+    TrimAxis("longitudinal_cyclic", "control", "longitudinal_cyclic", "qdot"),
+    TrimAxis("pedal", "control", "pedal", "rdot"),
+    TrimAxis("pitch", "attitude", "theta", "udot"),
+    TrimAxis("roll", "attitude", "phi", "vdot"),
+)
+#: The paper's six residuals: the averaged body accelerations.
+DEFAULT_RESIDUALS: tuple[str, ...] = tuple(s.name for s in S.ACCELERATIONS)
+
+VARIABLE_NAMES = tuple(a.variable for a in DEFAULT_AXES)
+RESIDUAL_NAMES = DEFAULT_RESIDUALS
+
+# Per unit of a trim variable: (scale, finite-difference perturbation, bounds) in that unit; the limiter
+# (max_step_deg) applies to angles. Angles: the paper's 5 deg scale, 0.02 deg perturbation, +-60 deg.
+_VARIABLE_SETTINGS = {
+    "rad": (5.0 * DEG, 0.02 * DEG, 60.0 * DEG),
+    "m/s": (1.0, 1e-3, 150.0),
+    "deg": (5.0, 0.02, 90.0),
+    "m": (100.0, 0.1, 20000.0),
+}
 
 
 # Solver options of the built-in model's trim where they differ from the paper's (rotortrim.trim.solve's
@@ -44,26 +127,36 @@ RESIDUAL_NAMES = ("du", "dv", "dw", "dp", "dq", "dr")
 SOLVER_DEFAULTS = {"warm_start": True, "limiter": "box", "probe_convergence": True}
 
 
+def axis_variables(axes: Sequence[TrimAxis], max_step_deg: float = 5.0) -> tuple[Variable, ...]:
+    """The solver's :class:`Variable` s of ``axes``: angles limited to ``max_step_deg`` per iteration
+    (the paper's 5 deg), scaled by 5 deg, perturbed by 0.02 deg, bounded to +-60 deg."""
+    out = []
+    for a in axes:
+        sig = a.signal
+        scale, h, bound = _VARIABLE_SETTINGS[sig.unit]
+        lim = max_step_deg * DEG if sig.unit == "rad" else (max_step_deg if sig.unit == "deg" else 5.0 * scale)
+        out.append(Variable(a.variable, unit=sig.unit, scale=scale, perturbation=h, max_step=lim,
+                            lower=-bound, upper=bound))
+    return tuple(out)
+
+
 def default_variables(max_step_deg: float = 5.0) -> tuple[Variable, ...]:
-    """Six trim variables in rad, limited to ``max_step_deg`` per iteration (the paper's 5 deg)."""
-    lim = max_step_deg * DEG
-    return tuple(
-        Variable(name, unit="rad", scale=5.0 * DEG, perturbation=0.02 * DEG, max_step=lim, lower=-60 * DEG, upper=60 * DEG)
-        for name in VARIABLE_NAMES
-    )
+    """The paper's six trim variables in rad (see :func:`axis_variables`)."""
+    return axis_variables(DEFAULT_AXES, max_step_deg)
 
 
 def default_residuals() -> tuple[Residual, ...]:
-    return tuple(Residual(n, unit="m/s^2" if i < 3 else "rad/s^2") for i, n in enumerate(RESIDUAL_NAMES))
+    """The paper's six residuals: udot, vdot, wdot [m/s^2], pdot, qdot, rdot [rad/s^2]."""
+    return tuple(Residual(s.name, unit=s.unit) for s in S.ACCELERATIONS)
 
 
 @dataclass(frozen=True)
 class SettledState:
     """The end of a hold-mode run, as the solver hands it back for warm starts (opaque to the solver).
 
-    ``state`` is the model state at the end of the run at variables ``x`` [rad]; ``sensitivity``
-    (n_variables, n_states), when the run was the base of a finite-difference batch, is how the end state
-    moved with the variables across that batch. A run at variables x' then starts from
+    ``state`` is the model state at the end of the run at variables ``x`` (in the variables' units);
+    ``sensitivity`` (n_variables, n_states), when the run was the base of a finite-difference stencil, is
+    how the end state moved with the variables across that stencil. A run at variables x' then starts from
     ``state + (x' - x) @ sensitivity``: rotor flap and inflow already near where they will settle, so the
     transient left after a short run is second order in the step.
     """
@@ -75,25 +168,48 @@ class SettledState:
 
 @dataclass(frozen=True)
 class TrimSettings:
-    """Hold-mode run lengths (whole main-rotor revolutions) and integration settings."""
+    """Hold-mode run lengths (whole main-rotor revolutions) and time integration.
+
+    Attributes
+    ----------
+    cold_revolutions : int
+        Length of a run from a cold start [revolutions].
+    warm_revolutions : int
+        Length of a run from a settled state [revolutions].
+    average_revolutions : int
+        The residuals are averaged over the last this many revolutions of a run.
+    integrator : str
+        Time integrator (``rotortrim.sim.simulator.METHODS``: ``rk3``, ``rk4``, ``euler``).
+    steps_per_rev : int
+        Integration steps per main-rotor revolution (36: 10 deg of azimuth, the paper's step).
+    predict_state : bool
+        Start warm runs from the first-order prediction of their settled state.
+    """
 
     cold_revolutions: int = 4  # measured: 4, 5, 6 gave 73, 76, 80 iterations over 20 zero-guess cases
     warm_revolutions: int = 3
     average_revolutions: int = 1
-    method: str = "rk3"
+    integrator: str = "rk3"
     steps_per_rev: int = 36
-    predict_state: bool = True  # start warm runs from the first-order prediction of their settled state
+    predict_state: bool = True
 
     def __post_init__(self):
-        for k in ("cold_revolutions", "warm_revolutions", "average_revolutions"):
+        for k in ("cold_revolutions", "warm_revolutions", "average_revolutions", "steps_per_rev"):
             v = getattr(self, k)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                raise ValueError(f"{k} = {v!r}: must be a whole number of revolutions >= 1")
+            if isinstance(v, bool | np.bool_) or not isinstance(v, int | np.integer) or v < 1:
+                raise ValueError(f"{k} = {v!r}: must be a whole number >= 1")
+            object.__setattr__(self, k, int(v))
         if self.average_revolutions > min(self.cold_revolutions, self.warm_revolutions):
             raise ValueError(
                 f"average_revolutions = {self.average_revolutions}: must not exceed cold_revolutions "
                 f"({self.cold_revolutions}) and warm_revolutions ({self.warm_revolutions})"
             )
+        if self.integrator not in METHODS:
+            raise ValueError(f"integrator = {self.integrator!r}: unknown; allowed: {', '.join(METHODS)}")
+
+    def to_dict(self) -> dict:
+        """The settings as plain data."""
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
 class RotorcraftTrim(TrimProblem):
@@ -102,9 +218,17 @@ class RotorcraftTrim(TrimProblem):
     Parameters
     ----------
     aircraft : Aircraft
+        The validated definition.
     condition : FlightCondition
+        The flight condition; a ``condition`` axis overrides its field per run.
     settings : TrimSettings, optional
-    max_step_deg : limiter per iteration [deg]
+        Run lengths and integrator.
+    max_step_deg : float, optional
+        Limiter per iteration for angle variables [deg] (the paper's 5 deg).
+    axes : sequence of TrimAxis, optional
+        The trim variables and what they drive (default :data:`DEFAULT_AXES`).
+    residuals : sequence of str, optional
+        The residuals, names of averaged outputs (default :data:`DEFAULT_RESIDUALS`).
     """
 
     def __init__(
@@ -113,20 +237,54 @@ class RotorcraftTrim(TrimProblem):
         condition: FlightCondition,
         settings: TrimSettings | None = None,
         max_step_deg: float = 5.0,
+        axes: Sequence[TrimAxis] = DEFAULT_AXES,
+        residuals: Sequence[str] = DEFAULT_RESIDUALS,
     ):
         self.aircraft = aircraft
         self.condition = condition
         self.settings = settings or TrimSettings()
-        self.simulator = Simulator(aircraft, method=self.settings.method, steps_per_rev=self.settings.steps_per_rev)
-        self.variables = default_variables(max_step_deg)
-        self.residuals = default_residuals()
+        self.simulator = Simulator(aircraft, method=self.settings.integrator, steps_per_rev=self.settings.steps_per_rev)
+        self.axes = tuple(axes)
+        names = [a.variable for a in self.axes]
+        if len(set(names)) != len(names):
+            raise ValueError(f"trim axes: variable names must be unique, got {names}")
+        self.variables = axis_variables(self.axes, max_step_deg)
+        out = self.simulator.output_signals
+        self.residual_signals = tuple(S.find(out, n) for n in residuals)
+        self.residuals = tuple(Residual(s.name, unit=s.unit) for s in self.residual_signals)
+        self._residual_index = np.array([s.index for s in self.residual_signals], dtype=int)
+        control_index = {s.name: s.index for s in S.CONTROLS}
+        self._controls = [(j, control_index[a.target]) for j, a in enumerate(self.axes) if a.drives == "control"]
+        att = {a.target: j for j, a in enumerate(self.axes) if a.drives == "attitude"}
+        self._pitch, self._roll = att.get("theta"), att.get("phi")
+        self._conditions = [(j, a.target) for j, a in enumerate(self.axes) if a.drives == "condition"]
         self.environment = condition.environment()
 
+    # -- the variable map ----------------------------------------------------------------------------
+    def controls(self, X: np.ndarray) -> np.ndarray:
+        """Control inputs (n_runs, ``layout.N_U``) [rad] of a batch: the control axes' values, 0 elsewhere."""
+        U = np.zeros((X.shape[0], L.N_U))
+        for j, k in self._controls:
+            U[:, k] = X[:, j]
+        return U
+
+    def attitude(self, row: np.ndarray) -> tuple[float, float]:
+        """(pitch, roll) [rad] of one row (0 for an attitude that is not a trim variable)."""
+        return (0.0 if self._pitch is None else float(row[self._pitch]),
+                0.0 if self._roll is None else float(row[self._roll]))
+
+    def condition_of(self, row: np.ndarray) -> FlightCondition:
+        """The flight condition of one row (the base condition with its condition axes applied)."""
+        if not self._conditions:
+            return self.condition
+        return self.condition.replace(**{f: float(row[j]) for j, f in self._conditions})
+
     # -- state construction --------------------------------------------------------------------------
-    def cold_state(self, pitch_rad: float, roll_rad: float) -> np.ndarray:
+    def cold_state(self, pitch_rad: float, roll_rad: float, condition: FlightCondition | None = None) -> np.ndarray:
         """Rotor at rest in flap; each lifting rotor's inflow at Glauert's value for its share of the weight."""
+        condition = condition or self.condition
         sim = self.simulator
-        x = sim.initial_state(self.condition, pitch_rad, roll_rad)
+        x = sim.initial_state(condition, pitch_rad, roll_rad)
         p = sim.packed
         rho = self.environment[L.E_RHO]
         weight = p.mp[L.M_MASS] * self.environment[L.E_G]
@@ -145,29 +303,40 @@ class RotorcraftTrim(TrimProblem):
         if isinstance(warm_start, np.ndarray):
             warm_start = SettledState(x=None, state=warm_start, sensitivity=None)
         for k, row in enumerate(X):
+            pitch, roll = self.attitude(row)
+            cond = self.condition_of(row)
             if warm_start is None:
-                x0[k] = self.cold_state(row[4], row[5])
+                x0[k] = self.cold_state(pitch, roll, cond)
                 continue
             internal = warm_start.state
             if self.settings.predict_state and warm_start.sensitivity is not None:
                 internal = internal + (row - warm_start.x) @ warm_start.sensitivity
-            x0[k] = sim.initial_state(self.condition, row[4], row[5], internal=internal)
+            x0[k] = sim.initial_state(cond, pitch, roll, internal=internal)
         return x0
 
     # -- TrimProblem ---------------------------------------------------------------------------------
-    def evaluate(self, X: np.ndarray, warm_start: Any = None) -> Evaluation:
+    def evaluate(self, X: np.ndarray, warm_start: Any = None, stencil: Stencil | None = None) -> Evaluation:
+        """Hold-mode runs of every row of ``X`` (see :class:`~rotortrim.trim.TrimProblem`, rules 2-5).
+
+        Variables in their units (rad for controls and attitudes); residuals in SI. With a ``stencil``,
+        the base run's settled state carries the sensitivity of the end state to the variables, measured
+        across the stencil, for the first-order prediction of later warm starts.
+        """
         X = np.atleast_2d(np.asarray(X, dtype=float))
         s = self.settings
         revs = s.cold_revolutions if warm_start is None else s.warm_revolutions
         x0 = self.states_for(X, warm_start)
-        controls = X[:, 0:4]
+        environment = self.environment
+        if self._conditions:
+            environment = np.array([self.condition_of(row).environment() for row in X])
         out = self.simulator.run_batch(
-            x0, controls, self.environment, revolutions=revs, average_revolutions=s.average_revolutions, hold=True
+            x0, self.controls(X), environment, revolutions=revs, average_revolutions=s.average_revolutions,
+            hold=True,
         )
         sensitivity = None
-        if X.shape[0] > X.shape[1]:
-            # d(settled internal state)/d(variables) from the batch (the finite-difference stencil):
-            # least squares of the end states' differences on the variables' differences
+        if stencil is not None:
+            # d(settled internal state)/d(variables) across the stencil: least squares of the end states'
+            # differences on the variables' differences (rule 3: X is stencil.X, base point in row 0)
             dX = X[1:] - X[0]
             dS = out.states[1:] - out.states[0]
             dS[:, : L.N_BODY_STATES] = 0.0
@@ -175,7 +344,7 @@ class RotorcraftTrim(TrimProblem):
         states = [SettledState(x=X[k].copy(), state=out.states[k], sensitivity=sensitivity if k == 0 else None)
                   for k in range(X.shape[0])]
         return Evaluation(
-            residuals=out.averages[:, 0:6].copy(),
+            residuals=out.averages[:, self._residual_index].copy(),
             states=states,
             outputs=[self.outputs(y) for y in out.averages],
             rhs_evaluations=int(out.rhs_evaluations.sum()),
@@ -183,22 +352,13 @@ class RotorcraftTrim(TrimProblem):
         )
 
     def outputs(self, y: np.ndarray) -> dict[str, float]:
-        """Named averaged outputs of one run: per rotor thrust [N], torque [N m], power [W], induced velocity
-        [m/s], flapping [deg]; total rotor power [W]."""
-        p = self.simulator.packed
-        d: dict[str, float] = {}
-        total = 0.0
-        for i, name in enumerate(p.rotor_names):
-            o = int(p.rp[i, L.R_OOFF])
-            d[f"{name}.thrust_N"] = float(y[o + L.RO_THRUST])
-            d[f"{name}.torque_Nm"] = float(y[o + L.RO_TORQUE])
-            d[f"{name}.power_W"] = float(y[o + L.RO_POWER])
-            d[f"{name}.inflow_m_s"] = float(y[o + L.RO_VI])
-            d[f"{name}.beta0_deg"] = math.degrees(y[o + L.RO_BETA0])
-            d[f"{name}.beta1c_deg"] = math.degrees(y[o + L.RO_BETA1C])
-            d[f"{name}.beta1s_deg"] = math.degrees(y[o + L.RO_BETA1S])
-            total += float(y[o + L.RO_POWER])
-        d["total_power_W"] = total
+        """Named averaged outputs of one run in display units (:attr:`Signal.display_key`): every output
+        that is not a residual (per rotor thrust, torque, power, inflow, flapping, hub loads; component
+        loads; the drivetrain acceleration) and the total rotor power."""
+        residual = {s.name for s in self.residual_signals}
+        d = {s.display_key: float(y[s.index]) * s.display_factor
+             for s in self.simulator.output_signals if s.name not in residual}
+        d[S.TOTAL_POWER.key] = float(sum(d[f"{n}.power_W"] for n in self.simulator.packed.rotor_names))
         return d
 
 
@@ -227,111 +387,417 @@ def glauert_inflow(thrust_N: float, rho: float, area_m2: float, v_shaft: np.ndar
     return v
 
 
+# ------------------------------------------------------------------------------------------------ results
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """The trimmed states and inputs, named, in SI (angles in rad), in the model's own vector order.
+
+    ``x`` is the whole model state (the rigid body first: u, v, w, p, q, r, phi, theta, psi, x_n, y_e,
+    z_d, then the drivetrain and each rotor's inflow and flap states, settled) and ``u`` the control
+    inputs: pass them as ``xeq``, ``ueq`` to python-control's ``linearize`` of a system with these
+    ``state_names`` and ``input_names``, or read the rigid-body part (:attr:`rigid_body`) into a JSBSim
+    initial-conditions file (``ubody``, ``vbody``, ``wbody``, ``p``, ``q``, ``r``, ``phi``, ``theta``,
+    ``psi``: the same order, converted to its units).
+    """
+
+    state_names: tuple[str, ...]
+    state_units: tuple[str, ...]
+    x: np.ndarray
+    input_names: tuple[str, ...]
+    input_units: tuple[str, ...]
+    u: np.ndarray
+
+    @property
+    def states(self) -> dict[str, float]:
+        """``{SI key: value}`` of every state (``u_m_s``, ``theta_rad``, ``main.flap0_rad`` ...)."""
+        return {_key(n, u): float(v) for n, u, v in zip(self.state_names, self.state_units, self.x, strict=True)}
+
+    @property
+    def inputs(self) -> dict[str, float]:
+        """``{SI key: value}`` of the control inputs (``collective_rad`` ...)."""
+        return {_key(n, u): float(v) for n, u, v in zip(self.input_names, self.input_units, self.u, strict=True)}
+
+    @property
+    def rigid_body(self) -> dict[str, float]:
+        """The twelve rigid-body states ``{SI key: value}``, in the order u, v, w, p, q, r, phi, theta, psi,
+        x_n, y_e, z_d."""
+        return {s.key: float(self.x[s.index]) for s in S.BODY_STATES}
+
+    def to_dict(self) -> dict:
+        """``{"states": {...}, "inputs": {...}}`` with SI keys, in vector order."""
+        return {"states": self.states, "inputs": self.inputs}
+
+
+def _key(name: str, unit: str) -> str:
+    s = S.unit_suffix(unit)
+    return f"{name}_{s}" if s else name
+
+
+class TrimFailure(RuntimeError):
+    """A trim that did not converge, raised by ``trim(..., raise_on_failure=True)``.
+
+    Attributes
+    ----------
+    result : RotorcraftTrimResult
+        The whole result: its ``x`` is the best iterate, ``message`` says why it stopped.
+    """
+
+    def __init__(self, result: RotorcraftTrimResult):
+        self.result = result
+        super().__init__(f"trim did not converge ({result.reason}): {result.message}")
+
+
 @dataclass
 class RotorcraftTrimResult:
-    """A trim of the built-in model: the generic :class:`TrimResult` plus what an engineer reads off it."""
+    """A trim of the built-in model: reads like scipy's ``OptimizeResult`` plus named values.
+
+    scipy-like attributes: ``x`` (variables, in their units: rad for controls and attitudes), ``fun``
+    (residuals, SI), ``jac``, ``success``, ``status`` (int), ``message``, ``nit`` (Newton iterations),
+    ``nfev`` (simulations run). Named: :attr:`variables` (display units, ``collective_deg`` ...),
+    :attr:`residuals` (``udot_m_s2`` ...), :attr:`outputs`, :attr:`operating_point`, :attr:`history`;
+    :meth:`to_dict` (the JSON document) and :meth:`to_dataframe` (the convergence history).
+    The generic solver's result is :attr:`result`.
+    """
 
     result: TrimResult
     problem: RotorcraftTrim = field(repr=False)
 
+    # -- scipy-like -------------------------------------------------------------------------------------
+    @property
+    def x(self) -> np.ndarray:
+        """Trim variables (the best iterate when not converged), in their units (rad for angles)."""
+        return np.asarray(self.result.x, dtype=float)
+
+    @property
+    def fun(self) -> np.ndarray:
+        """Residuals at :attr:`x` (SI: m/s^2, rad/s^2)."""
+        return np.asarray(self.result.residuals, dtype=float)
+
+    @property
+    def jac(self) -> np.ndarray | None:
+        """The last Jacobian d(residuals)/d(variables), shape (n_residuals, n_variables)."""
+        return self.result.jac
+
     @property
     def success(self) -> bool:
+        """Whether the residual norm fell below epsilon."""
         return bool(self.result.success)
 
     @property
-    def variables_deg(self) -> dict[str, float]:
-        return {f"{k}_deg": math.degrees(v) for k, v in zip(VARIABLE_NAMES, self.result.x, strict=True)}
+    def status(self) -> int:
+        """Integer status (:class:`~rotortrim.trim.TrimStatus`); 0 is converged."""
+        return int(self.result.status)
 
     @property
-    def controls_rad(self) -> np.ndarray:
-        return np.asarray(self.result.x[0:4], dtype=float)
+    def reason(self) -> str:
+        """Reason code: ``converged``, ``max_iterations``, ``limiter_active``, ``singular_jacobian`` ..."""
+        return self.result.reason
+
+    @property
+    def message(self) -> str:
+        """Why the trim stopped, in words."""
+        return self.result.message
+
+    @property
+    def nit(self) -> int:
+        """Newton iterations taken."""
+        return int(self.result.nit)
+
+    @property
+    def nfev(self) -> int:
+        """Simulations (hold-mode runs) made."""
+        return int(self.result.nsim)
+
+    @property
+    def nrhs(self) -> int:
+        """Right-hand-side evaluations of the model, all runs together."""
+        return int(self.result.nrhs)
+
+    # -- named ------------------------------------------------------------------------------------------
+    @property
+    def variable_signals(self) -> tuple[S.Signal, ...]:
+        """The trim variables as signals, in the order of :attr:`x`."""
+        return tuple(a.signal for a in self.problem.axes)
+
+    @property
+    def variables(self) -> dict[str, float]:
+        """``{display key: value}`` of the trim variables (``collective_deg`` ...)."""
+        return _display(self.variable_signals, self.x)
+
+    @property
+    def residuals(self) -> dict[str, float]:
+        """``{SI key: value}`` of the residuals (``udot_m_s2`` ...)."""
+        return {s.key: float(v) for s, v in zip(self.problem.residual_signals, self.fun, strict=True)}
+
+    @property
+    def outputs(self) -> dict[str, float]:
+        """Averaged outputs of the returned point's base run, display keys (``main.thrust_N`` ...)."""
+        return dict(self.result.outputs or {})
+
+    @property
+    def residual_norm(self) -> float:
+        """Euclidean norm of the residuals at :attr:`x` (mixed m/s^2 and rad/s^2, as in the paper)."""
+        return float(self.result.residual_norm)
 
     @property
     def state(self) -> np.ndarray:
-        """Settled model state of the final base run (to start a simulation from)."""
+        """Settled model state of the final base run (to start a simulation from), SI."""
         st = self.result.state
-        return np.asarray(st.state if isinstance(st, SettledState) else st)
+        return np.asarray(st.state if isinstance(st, SettledState) else st, dtype=float)
+
+    @property
+    def controls_rad(self) -> np.ndarray:
+        """The control inputs [rad] of the trim (``layout.CONTROL_NAMES`` order)."""
+        return self.problem.controls(self.x[None, :])[0]
+
+    @property
+    def operating_point(self) -> OperatingPoint:
+        """The trimmed states (settled) and inputs, named, SI."""
+        sim = self.problem.simulator
+        return OperatingPoint(
+            state_names=tuple(s.name for s in sim.state_signals),
+            state_units=tuple(s.unit for s in sim.state_signals),
+            x=self.state.copy(),
+            input_names=tuple(s.name for s in S.CONTROLS),
+            input_units=tuple(s.unit for s in S.CONTROLS),
+            u=self.controls_rad,
+        )
+
+    @property
+    def history(self) -> list[dict]:
+        """One dict per iterate (starting point first): ``iteration``, ``variables`` (display keys),
+        ``residuals`` (SI keys), ``residual_norm``, ``step`` (display keys, ``None`` where no step was
+        taken), ``jacobian_condition``, ``limited`` (names of the variables the limiter reduced)."""
+        sigs = self.variable_signals
+        rsigs = self.problem.residual_signals
+        out = []
+        for h in self.result.history:
+            out.append({
+                "iteration": int(h.iteration),
+                "variables": _display(sigs, h.x),
+                "residuals": {s.key: float(v) for s, v in zip(rsigs, h.residuals, strict=True)},
+                "residual_norm": float(h.norm),
+                "step": None if h.step is None else _display(sigs, h.step),
+                "jacobian_condition": None if not math.isfinite(h.condition) else float(h.condition),
+                "limited": None if h.limited is None else [s.name for s, b in zip(sigs, h.limited, strict=True) if b],
+            })
+        return out
+
+    def to_dataframe(self):
+        """The convergence history as a pandas ``DataFrame``: one row per iterate, columns ``iteration``,
+        ``residual_norm``, the variables (display keys) and the residuals (SI keys). Needs pandas."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("to_dataframe needs pandas: pip install pandas") from None
+        rows = [{"iteration": h["iteration"], "residual_norm": h["residual_norm"], **h["variables"],
+                 **h["residuals"]} for h in self.history]
+        return pd.DataFrame(rows).set_index("iteration")
 
     def to_dict(self, include_history: bool = True) -> dict:
+        """The self-describing JSON document (strict JSON: non-finite numbers become ``null``).
+
+        Keys: ``rotortrim_version``, ``aircraft``, ``condition`` (as given, plus the density, temperature
+        and speed of sound actually used), ``converged``, ``status``, ``status_code``, ``message``,
+        ``iterations``, ``residual_norm``, ``epsilon``, ``variables``, ``residuals``, ``outputs``,
+        ``settled_state``, ``operating_point``, ``solver``, ``integrator``, ``simulations``,
+        ``rhs_evaluations``, ``elapsed_s``, ``units`` (the unit of every key that carries one) and
+        ``history``. See docs/cli.md.
+        """
         r = self.result
-        d = {
-            "converged": bool(r.success),
-            "status": r.reason,
-            "message": r.message,
-            "iterations": int(r.nit),
-            "residual_norm": float(r.residual_norm),
+        p = self.problem
+        sim = p.simulator
+        op = self.operating_point
+        d: dict[str, Any] = {
+            "rotortrim_version": __version__,
+            "aircraft": {"name": p.aircraft.name, "source": p.aircraft.source,
+                         "mass_kg": p.aircraft.mass.mass_kg, "cg_m": list(p.aircraft.mass.cg_m)},
+            "condition": p.condition.describe(),
+            "converged": self.success,
+            "status": self.reason,
+            "status_code": self.status,
+            "message": self.message,
+            "iterations": self.nit,
+            "residual_norm": self.residual_norm,
             "epsilon": r.options.get("epsilon"),
-            "variables": self.variables_deg,
-            "residuals": {k: float(v) for k, v in zip(RESIDUAL_NAMES, r.residuals, strict=True)},
-            "simulations": int(r.nsim),
-            "rhs_evaluations": int(r.nrhs),
+            "variables": self.variables,
+            "residuals": self.residuals,
+            "outputs": self.outputs,
+            "settled_state": op.states,
+            "operating_point": op.to_dict(),
+            "trim_axes": [{"variable": a.variable, "drives": a.drives, "target": a.target, "balances": a.balances}
+                          for a in p.axes],
+            "solver": {k: v for k, v in r.options.items() if k not in ("callback", "initial_state")},
+            "integrator": {**p.settings.to_dict(), "dt_s": sim.dt_s,
+                           "rotor_speed_rad_s": sim.omega_main_rad_s},
+            "simulations": self.nfev,
+            "rhs_evaluations": self.nrhs,
             "elapsed_s": float(r.elapsed_s),
-            "outputs": dict(r.outputs or {}),
-            "condition": self.problem.condition.to_dict(),
-            "aircraft": self.problem.aircraft.name,
         }
+        units = {s.display_key: s.display_unit for s in self.variable_signals}
+        units |= {s.key: s.unit for s in p.residual_signals}
+        units |= {s.display_key: s.display_unit for s in sim.output_signals if s.display_key in d["outputs"]}
+        units[S.TOTAL_POWER.key] = S.TOTAL_POWER.unit
+        units |= {s.key: s.unit for s in sim.state_signals}
+        units |= {_key(s.name, s.unit): s.unit for s in S.CONTROLS}
+        d["units"] = units
         if include_history:
-            d["history"] = [
-                {
-                    "iteration": int(h.iteration),
-                    "variables": {
-                        f"{k}_deg": math.degrees(v) for k, v in zip(VARIABLE_NAMES, h.x, strict=True)
-                    },
-                    "residuals": {k: float(v) for k, v in zip(RESIDUAL_NAMES, h.residuals, strict=True)},
-                    "residual_norm": float(h.norm),
-                    "step_deg": None if h.step is None else [math.degrees(s) for s in h.step],
-                    "jacobian_condition": None if not math.isfinite(h.condition) else float(h.condition),
-                    "limited": None if h.limited is None else [bool(b) for b in h.limited],
-                }
-                for h in r.history
-            ]
-        return d
+            d["history"] = self.history
+        return to_jsonable(d)
+
+    def __repr__(self) -> str:
+        head = (f"RotorcraftTrimResult(success={self.success}, reason={self.reason!r}, nit={self.nit}, "
+                f"residual_norm={self.residual_norm:.3e}, nfev={self.nfev})")
+        body = [f"  message: {self.message}"]
+        body += [f"  {k} = {v:.6g}" for k, v in self.variables.items()]
+        return "\n".join([head, *body])
+
+
+def _display(signals: Sequence[S.Signal], values) -> dict[str, float]:
+    return {s.display_key: float(v) * s.display_factor for s, v in zip(signals, values, strict=True)}
+
+
+# ------------------------------------------------------------------------------------------- front door
+
+
+def resolve_aircraft(aircraft: Aircraft | str | os.PathLike) -> Aircraft:
+    """An :class:`Aircraft` from itself, a built-in name or a definition file path."""
+    if isinstance(aircraft, Aircraft):
+        return aircraft
+    if isinstance(aircraft, str | os.PathLike):
+        return load_aircraft(aircraft)
+    raise TypeError(
+        f"aircraft = {aircraft!r}: expected an Aircraft, a built-in name or a path to a .toml definition, "
+        f"not {type(aircraft).__name__}"
+    )
+
+
+def resolve_condition(condition: FlightCondition | Mapping | None, fields: Mapping[str, Any]) -> FlightCondition:
+    """A :class:`FlightCondition` from a condition (or a dict of its fields) and field keywords."""
+    if condition is None:
+        base = FlightCondition()
+    elif isinstance(condition, FlightCondition):
+        base = condition
+    elif isinstance(condition, Mapping):
+        base = FlightCondition().replace(**condition)
+    else:
+        raise TypeError(
+            f"condition = {condition!r}: expected a FlightCondition, a dict of its fields or None, "
+            f"not {type(condition).__name__}"
+        )
+    return base.replace(**fields) if fields else base
+
+
+def initial_vector(axes: Sequence[TrimAxis], initial: Mapping[str, Any] | None) -> np.ndarray:
+    """The starting point of ``axes`` from ``{name: value}`` in display units (``collective`` or
+    ``collective_deg``: degrees for angles); zeros for the variables not given."""
+    sigs = [a.signal for a in axes]
+    x0 = np.zeros(len(sigs))
+    if initial is None:
+        return x0
+    if not isinstance(initial, Mapping):
+        raise TypeError(f"initial = {initial!r}: expected a dict {{variable: value}}, not {type(initial).__name__}")
+    for k, v in initial.items():
+        match = [j for j, s in enumerate(sigs) if k in (s.name, s.display_key)]
+        if not match:
+            allowed = ", ".join(s.display_key for s in sigs)
+            raise ValueError(f"initial value {k!r}: unknown variable; allowed: {allowed}")
+        j = match[0]
+        x0[j] = real_number(v, f"initial value {k}") / sigs[j].display_factor
+    return x0
 
 
 def trim(
-    aircraft: Aircraft,
-    condition: FlightCondition | None = None,
+    aircraft: Aircraft | str | os.PathLike = "bell206",
+    condition: FlightCondition | Mapping | None = None,
     *,
-    initial_deg: dict[str, float] | None = None,
+    initial: Mapping[str, float] | None = None,
+    initial_deg: Mapping[str, float] | None = None,
     epsilon: float = 1e-3,
     max_iterations: int = 20,
     settings: TrimSettings | None = None,
     mass_kg: float | None = None,
-    cg_m: tuple[float, float, float] | None = None,
+    cg_m: Sequence[float] | None = None,
     max_step_deg: float = 5.0,
-    **solver_options,
+    axes: Sequence[TrimAxis] = DEFAULT_AXES,
+    raise_on_failure: bool = False,
+    **options,
 ) -> RotorcraftTrimResult:
-    """Trim the built-in model of ``aircraft`` at ``condition`` from a zero guess (or ``initial_deg``).
+    """Trim the built-in model of ``aircraft`` at a flight condition, from a zero guess by default.
 
-    ``initial_deg`` maps variable names (without unit: ``collective``, ``pitch`` ...) to degrees.
-    ``solver_options`` go to :func:`rotortrim.trim.solve` (``jacobian``, ``jacobian_update``,
-    ``globalization`` ...). Warm starts are on by default.
+    Parameters
+    ----------
+    aircraft : Aircraft, str or path
+        An :class:`Aircraft`, a built-in name (``"bell206"``) or a path to a ``.toml`` definition.
+    condition : FlightCondition or dict, optional
+        The flight condition; its fields may also be given as keywords (``speed_m_s=30``,
+        ``climb_m_s=-2``, ``sideslip_deg``, ``lateral_speed_m_s``, ``altitude_m``, ``density_kg_m3``,
+        ``temperature_K``), any real number (numpy scalars included). Default hover at sea level.
+    initial : dict, optional
+        Initial guess ``{variable: value}`` in display units (degrees for angles): ``collective=8`` or
+        ``collective_deg=8``. ``initial_deg`` is the same (kept for older code).
+    epsilon : float, optional
+        Convergence: Euclidean norm of the residuals below it (mixed m/s^2 and rad/s^2). Default 1e-3.
+    max_iterations : int, optional
+        Most Newton iterations. Default 20.
+    settings : TrimSettings, optional
+        Run lengths and integrator.
+    mass_kg, cg_m : optional
+        Gross mass [kg] and centre of gravity [m] (body axes) overrides.
+    max_step_deg : float, optional
+        Limiter for angle variables per iteration [deg] (the paper's 5).
+    axes : sequence of TrimAxis, optional
+        The trim variables and what they drive (default the paper's six, :data:`DEFAULT_AXES`).
+    raise_on_failure : bool, optional
+        Raise :class:`TrimFailure` (carrying the result and its best iterate) when not converged.
+    **options
+        Solver options of :func:`rotortrim.trim.solve` (``jacobian``, ``jacobian_update``, ``limiter``,
+        ``globalization``, ``warm_start`` ...); the built-in model's defaults are :data:`SOLVER_DEFAULTS`.
+
+    Returns
+    -------
+    RotorcraftTrimResult
     """
-    condition = condition or FlightCondition()
+    fields = {k: options.pop(k) for k in list(options) if k in FlightCondition.fields()}
+    ac = resolve_aircraft(aircraft)
+    cond = resolve_condition(condition, fields)
+    if settings is not None and not isinstance(settings, TrimSettings):
+        raise TypeError(f"settings = {settings!r}: expected a TrimSettings, not {type(settings).__name__}")
+    max_step_deg = real_number(max_step_deg, "max_step_deg")
+    if not max_step_deg > 0:
+        raise ValueError(f"max_step_deg = {max_step_deg!r}: must be > 0 deg")
     if mass_kg is not None or cg_m is not None:
-        aircraft = with_overrides(aircraft, mass_kg=mass_kg, cg_m=cg_m)
-    problem = RotorcraftTrim(aircraft, condition, settings=settings, max_step_deg=max_step_deg)
-    x0 = np.zeros(len(VARIABLE_NAMES))
-    for k, v in (initial_deg or {}).items():
-        name = k.removesuffix("_deg")
-        if name not in VARIABLE_NAMES:
-            raise ValueError(f"initial value {k!r}: unknown variable; allowed: {', '.join(VARIABLE_NAMES)}")
-        if not math.isfinite(float(v)):
-            raise ValueError(f"initial value {k} = {v!r}: must be a finite number of degrees")
-        x0[VARIABLE_NAMES.index(name)] = math.radians(float(v))
+        ac = with_overrides(ac, mass_kg=mass_kg, cg_m=cg_m)
+    if initial is not None and initial_deg is not None:
+        raise TypeError("give initial or initial_deg, not both")
+    problem = RotorcraftTrim(ac, cond, settings=settings, max_step_deg=max_step_deg, axes=axes)
+    x0 = initial_vector(problem.axes, initial if initial is not None else initial_deg)
     for key, value in SOLVER_DEFAULTS.items():
-        solver_options.setdefault(key, value)
-    res = solve(problem, x0, epsilon=epsilon, max_iterations=max_iterations, **solver_options)
-    return RotorcraftTrimResult(result=res, problem=problem)
+        options.setdefault(key, value)
+    res = solve(problem, x0, epsilon=epsilon, max_iterations=max_iterations, **options)
+    out = RotorcraftTrimResult(result=res, problem=problem)
+    if raise_on_failure and not out.success:
+        raise TrimFailure(out)
+    return out
 
 
 __all__ = [
+    "DEFAULT_AXES",
+    "DEFAULT_RESIDUALS",
     "RESIDUAL_NAMES",
     "SOLVER_DEFAULTS",
     "VARIABLE_NAMES",
+    "OperatingPoint",
     "RotorcraftTrim",
     "RotorcraftTrimResult",
+    "SettledState",
+    "TrimAxis",
+    "TrimFailure",
     "TrimSettings",
     "glauert_inflow",
+    "resolve_aircraft",
+    "resolve_condition",
     "trim",
 ]

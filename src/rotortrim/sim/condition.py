@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,24 +11,51 @@ import numpy as np
 from rotortrim.aircraft import layout as L
 from rotortrim.model.atmosphere import G0_M_S2, isa, speed_of_sound
 
+#: The fields of :class:`FlightCondition` that are always numbers, and those that may be ``None``.
+_NUMBER_FIELDS = ("speed_m_s", "lateral_speed_m_s", "climb_m_s", "sideslip_deg", "altitude_m")
+_OPTIONAL_FIELDS = ("density_kg_m3", "temperature_K")
+
+
+def real_number(value, name: str) -> float:
+    """``value`` as a finite float: any real number (Python or numpy scalar) but a bool or a string.
+
+    Raises ``TypeError`` for a value that is not a real number and ``ValueError`` for a non-finite one,
+    each naming ``name``, the value and what is allowed.
+    """
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} = {value!r}: must be a real number, not {type(value).__name__}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name} = {value!r}: must be a finite number")
+    return v
+
 
 @dataclass(frozen=True)
 class FlightCondition:
     """A steady flight condition, heading north (psi = 0).
 
+    Any real number is accepted (``int``, ``float``, numpy scalars) and stored as ``float``; a bool, a
+    string or a non-finite value is an error that names the field.
+
     Parameters
     ----------
-    speed_m_s : horizontal airspeed along the flight path [m/s]
-    lateral_m_s : horizontal airspeed to the right of the flight path [m/s]
-    climb_m_s : rate of climb [m/s] (negative: descent)
-    sideslip_deg : angle of the horizontal air-relative velocity to the right of the body's heading [deg]
-        (wind from the right of the nose for positive values, as body v > 0)
-    altitude_m : ISA altitude [m]; ignored for density when ``density_kg_m3`` is given
-    density_kg_m3, temperature_K : optional overrides of the ISA values
+    speed_m_s : float
+        Horizontal airspeed along the flight path [m/s].
+    lateral_speed_m_s : float
+        Horizontal airspeed to the right of the flight path [m/s].
+    climb_m_s : float
+        Rate of climb [m/s] (negative: descent).
+    sideslip_deg : float
+        Angle of the horizontal air-relative velocity to the right of the body's heading [deg]
+        (wind from the right of the nose for positive values, as body v > 0), within -90..90.
+    altitude_m : float
+        ISA altitude [m], -500..20000; ignored for density when ``density_kg_m3`` is given.
+    density_kg_m3, temperature_K : float, optional
+        Overrides of the ISA density [kg/m^3] (in (0, 5)) and temperature [K] (in (100, 400)).
     """
 
     speed_m_s: float = 0.0
-    lateral_m_s: float = 0.0
+    lateral_speed_m_s: float = 0.0
     climb_m_s: float = 0.0
     sideslip_deg: float = 0.0
     altitude_m: float = 0.0
@@ -35,28 +63,52 @@ class FlightCondition:
     temperature_K: float | None = None
 
     def __post_init__(self):
-        for name in ("speed_m_s", "lateral_m_s", "climb_m_s", "sideslip_deg", "altitude_m"):
+        for name in _NUMBER_FIELDS:
+            object.__setattr__(self, name, real_number(getattr(self, name), f"FlightCondition.{name}"))
+        for name in _OPTIONAL_FIELDS:
             v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"FlightCondition.{name} = {v!r}: must be a finite number")
+            if v is not None:
+                object.__setattr__(self, name, real_number(v, f"FlightCondition.{name}"))
         if abs(self.sideslip_deg) > 90.0:
             raise ValueError(f"FlightCondition.sideslip_deg = {self.sideslip_deg}: must be within -90..90 deg")
         if self.density_kg_m3 is not None and not (0.0 < self.density_kg_m3 < 5.0):
             raise ValueError(f"FlightCondition.density_kg_m3 = {self.density_kg_m3}: must be in (0, 5) kg/m^3")
         if self.temperature_K is not None and not (100.0 < self.temperature_K < 400.0):
             raise ValueError(f"FlightCondition.temperature_K = {self.temperature_K}: must be in (100, 400) K")
-        isa(self.altitude_m)  # range check
+        try:
+            isa(self.altitude_m)  # range check
+        except ValueError as exc:
+            raise ValueError(f"FlightCondition.{exc}") from None
 
-    def environment(self) -> np.ndarray:
-        """``[density kg/m^3, speed of sound m/s, gravity m/s^2]`` (layout ``E_*``)."""
+    @classmethod
+    def fields(cls) -> tuple[str, ...]:
+        """The field names, in order (each carries its unit)."""
+        return tuple(cls.__dataclass_fields__)
+
+    def replace(self, **changes) -> FlightCondition:
+        """A copy with some fields changed (validated like a new condition)."""
+        unknown = sorted(set(changes) - set(self.fields()))
+        if unknown:
+            raise TypeError(f"FlightCondition: unknown field {unknown[0]!r}; allowed: {', '.join(self.fields())}")
+        return FlightCondition(**{**self.to_dict(), **changes})
+
+    def air(self) -> tuple[float, float, float]:
+        """Density [kg/m^3], temperature [K] and speed of sound [m/s] actually used (ISA unless overridden;
+        a temperature override alone keeps the ISA pressure)."""
         rho, _, t, a = isa(self.altitude_m)
         if self.temperature_K is not None:
+            t_isa = t
             t = self.temperature_K
             a = speed_of_sound(t)
             if self.density_kg_m3 is None:
-                rho = rho * isa(self.altitude_m)[2] / t  # same pressure, other temperature
+                rho = rho * t_isa / t  # same pressure, other temperature
         if self.density_kg_m3 is not None:
             rho = self.density_kg_m3
+        return rho, t, a
+
+    def environment(self) -> np.ndarray:
+        """``[density kg/m^3, speed of sound m/s, gravity m/s^2]`` (layout ``E_*``)."""
+        rho, _, a = self.air()
         en = np.zeros(L.N_EN)
         en[L.E_RHO], en[L.E_SOUND], en[L.E_G] = rho, a, G0_M_S2
         return en
@@ -64,11 +116,11 @@ class FlightCondition:
     def velocity_earth(self) -> np.ndarray:
         """Air-relative velocity [m/s] in north-east-down axes (the body heads north)."""
         b = math.radians(self.sideslip_deg)
-        v, vy = self.speed_m_s, self.lateral_m_s
+        v, vy = self.speed_m_s, self.lateral_speed_m_s
         return np.array([v * math.cos(b) - vy * math.sin(b), v * math.sin(b) + vy * math.cos(b), -self.climb_m_s])
 
     def velocity_body(self, pitch_rad: float, roll_rad: float) -> np.ndarray:
-        """Air-relative velocity [m/s] in body axes at the given attitude (heading zero)."""
+        """Air-relative velocity [m/s] in body axes at the given attitude [rad] (heading zero)."""
         ve = self.velocity_earth()
         cph, sph = math.cos(roll_rad), math.sin(roll_rad)
         cth, sth = math.cos(pitch_rad), math.sin(pitch_rad)
@@ -83,4 +135,12 @@ class FlightCondition:
         return c_be @ ve
 
     def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+        """The fields as given (``None`` where ISA applies), keys with units."""
+        return {k: getattr(self, k) for k in self.fields()}
+
+    def describe(self) -> dict:
+        """The fields plus the air actually used: ``density_used_kg_m3``, ``temperature_used_K``,
+        ``speed_of_sound_m_s``, ``gravity_m_s2``."""
+        rho, t, a = self.air()
+        return {**self.to_dict(), "density_used_kg_m3": rho, "temperature_used_K": t, "speed_of_sound_m_s": a,
+                "gravity_m_s2": G0_M_S2}

@@ -11,12 +11,13 @@ import math
 import numbers
 import os
 import sys
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from rotortrim import signals as S
+from rotortrim._io import atomic_write
 from rotortrim.aircraft import layout as L
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.pack import PackedModel, pack
@@ -24,6 +25,22 @@ from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.kernels import batch_kernel, run_kernel
 
 METHODS = {"euler": 0, "rk3": 1, "rk4": 2}
+
+
+def model_signals(packed: PackedModel) -> tuple[tuple[S.Signal, ...], tuple[S.Signal, ...]]:
+    """The state and output signals of a packed aircraft, in vector order (from :mod:`rotortrim.signals`)."""
+    states = [*S.BODY_STATES, *S.DRIVETRAIN_STATES]
+    outputs = [*S.ACCELERATIONS, *S.DRIVETRAIN_OUTPUTS]
+    for i, name in enumerate(packed.rotor_names):
+        states += S.rotor_states(name, int(packed.rp[i, L.R_NQ]), int(packed.rp[i, L.R_SOFF]))
+        outputs += S.rotor_outputs(name, int(packed.rp[i, L.R_OOFF]))
+    ac = packed.aircraft
+    components = (["fuselage"] if ac.fuselage is not None else []) + [s.name for s in ac.surfaces]
+    for name in components:
+        outputs += S.component_outputs(name, len(outputs))
+    if len(states) != packed.n_states or len(outputs) != packed.n_outputs:
+        raise AssertionError("signal table and packed layout disagree")  # a layout change missed here
+    return tuple(states), tuple(outputs)
 _announced: set = set()
 
 
@@ -71,16 +88,34 @@ class SimulationResult:
     averages: np.ndarray
     rhs_evaluations: int
     dt_s: float
-    state_names: tuple[str, ...]
-    output_names: tuple[str, ...]
+    state_signals: tuple[S.Signal, ...]
+    output_signals: tuple[S.Signal, ...]
     history: np.ndarray | None = None  # (n_steps + 1, n_x + n_y), at the start of every step
     hold: bool = True
     meta: dict = field(default_factory=dict)
 
     @property
+    def state_names(self) -> tuple[str, ...]:
+        """Names of the state vector's entries (:mod:`rotortrim.signals`)."""
+        return tuple(s.name for s in self.state_signals)
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        """Names of the output vector's entries (:mod:`rotortrim.signals`)."""
+        return tuple(s.name for s in self.output_signals)
+
+    @property
     def accelerations(self) -> np.ndarray:
-        """Averaged du, dv, dw [m/s^2], dp, dq, dr [rad/s^2]."""
+        """Averaged udot, vdot, wdot [m/s^2], pdot, qdot, rdot [rad/s^2]."""
         return self.averages[:6]
+
+    def state_named(self) -> dict[str, float]:
+        """The final state ``{SI key: value}`` (``u_m_s``, ``theta_rad``, ``main.inflow_m_s`` ...)."""
+        return {s.key: float(v) for s, v in zip(self.state_signals, self.state, strict=True)}
+
+    def averages_named(self) -> dict[str, float]:
+        """The averaged outputs ``{SI key: value}`` (``udot_m_s2``, ``main.thrust_N`` ...)."""
+        return {s.key: float(v) for s, v in zip(self.output_signals, self.averages, strict=True)}
 
     @property
     def time_s(self) -> np.ndarray:
@@ -89,24 +124,29 @@ class SimulationResult:
         return np.arange(self.history.shape[0]) * self.dt_s
 
     def average(self, name: str) -> float:
-        return float(self.averages[self.output_names.index(name)])
+        """The averaged output called ``name`` (its name or SI key, e.g. ``"main.thrust"``) in SI."""
+        return float(self.averages[S.find(self.output_signals, name).index])
+
+    def csv_columns(self) -> tuple[list[str], np.ndarray]:
+        """Unique column keys (each with its SI unit) and the columns of the time history: time, every
+        state, then every output that is not also a state (the rotors' induced velocity is both)."""
+        if self.history is None:
+            raise ValueError("this run was made with record=False: no time history")
+        n_x = len(self.state_signals)
+        state_names = set(self.state_names)
+        keep = [j for j, s in enumerate(self.output_signals) if s.name not in state_names]
+        keys = ["t_s", *(s.key for s in self.state_signals), *(self.output_signals[j].key for j in keep)]
+        data = np.column_stack([self.time_s, self.history[:, :n_x], self.history[:, n_x + np.array(keep, dtype=int)]])
+        return keys, data
 
     def to_csv(self, path: str | Path) -> None:
         """Write the time history (SI, rad) as CSV; written to a temporary file and renamed (never half-written)."""
         if self.history is None:
             raise ValueError("this run was made with record=False: no time history")
         path = Path(path)
-        header = ",".join(["t_s", *self.state_names, *self.output_names])
-        data = np.column_stack([self.time_s, self.history])
-        fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "w") as fh:
-                np.savetxt(fh, data, delimiter=",", header=header, comments="", fmt="%.10g")
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        keys, data = self.csv_columns()
+        header = ",".join(keys)
+        atomic_write(path, lambda fh: np.savetxt(fh, data, delimiter=",", header=header, comments="", fmt="%.10g"))
 
 
 @dataclass
@@ -141,6 +181,7 @@ class Simulator:
         gear0 = p.rp[0, L.R_GEAR] if p.rp.shape[0] else 1.0
         self.omega_main_rad_s = p.omega_ref_rad_s * gear0
         self.dt_s = 2.0 * math.pi / (self.omega_main_rad_s * steps_per_rev)
+        self.state_signals, self.output_signals = model_signals(p)
         self.model = (p.rp, p.bp, p.st, p.sp, p.fp, p.mp, p.dp, p.af_data, p.af_grid)
         max_nb = int(p.rp[:, L.R_NB].max()) if p.rp.shape[0] else 1
         self.n_work = L.W_BLADE * max_nb + 2 * max_nb + 8
@@ -148,6 +189,16 @@ class Simulator:
     @property
     def aircraft(self) -> Aircraft:
         return self.packed.aircraft
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """Names of the state vector's entries, in order (:mod:`rotortrim.signals`)."""
+        return tuple(s.name for s in self.state_signals)
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        """Names of the output vector's entries, in order (:mod:`rotortrim.signals`)."""
+        return tuple(s.name for s in self.output_signals)
 
     @property
     def n_states(self) -> int:
@@ -192,7 +243,7 @@ class Simulator:
         if x.shape[-1] != self.n_states:
             raise ValueError(
                 f"state vector of length {x.shape[-1]}: this aircraft has {self.n_states} states "
-                f"({', '.join(self.packed.state_names[:3])}, ...); use Simulator.initial_state"
+                f"({', '.join(s.name for s in self.state_signals[:3])}, ...); use Simulator.initial_state"
             )
         if not np.all(np.isfinite(x)):
             raise ValueError("state vector holds non-finite values")
@@ -231,7 +282,7 @@ class Simulator:
         )
         return SimulationResult(
             state=x, averages=y_avg, rhs_evaluations=abs(n), dt_s=self.dt_s,
-            state_names=self.packed.state_names, output_names=self.packed.output_names,
+            state_signals=self.state_signals, output_signals=self.output_signals,
             history=rec if record else None, hold=hold,
             meta={"finite": n >= 0, "controls_rad": u, "condition": condition.to_dict()},
         )

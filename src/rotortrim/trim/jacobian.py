@@ -283,6 +283,6 @@ def estimate_jacobian(problem, x, method: str | JacobianStrategy = "forward", wa
     h = np.array([v.perturbation for v in variables], dtype=float)
     x = np.clip(np.asarray(x, dtype=float).reshape(len(variables)), lower, upper)
     st = strategy.stencil(x, h, lower, upper)
-    ev = problem.evaluate(st.X, warm_start=warm_start)
+    ev = problem.evaluate(st.X, warm_start=warm_start, stencil=st)
     R = np.asarray(ev.residuals, dtype=float).reshape(st.n_runs, len(problem.residuals))
     return st.jacobian(R), R[0].copy(), ev

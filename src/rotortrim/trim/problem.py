@@ -137,10 +137,31 @@ class Evaluation:
 
 
 class TrimProblem(ABC):
-    """Base class of trim problems.
+    """Base class of trim problems: what a model must provide for :func:`rotortrim.trim.solve`.
 
-    Subclasses set :attr:`variables` and :attr:`residuals` (as class attributes or in
-    ``__init__``) and implement :meth:`evaluate`.
+    A subclass follows these rules (the solver relies on nothing else):
+
+    1. It sets :attr:`variables` (a tuple of :class:`Variable`) and :attr:`residuals` (a tuple of
+       :class:`Residual`), as class attributes or in ``__init__``. Their order is the column order of
+       ``X`` and of ``Evaluation.residuals``; names are unique, and each carries its unit.
+    2. It implements :meth:`evaluate`, which runs a **batch**: ``X`` has shape ``(n_runs, n_variables)``,
+       one independent run per row, in the variables' units. The rows must not influence one another
+       (a model may run them in parallel, in any order).
+    3. When the batch is a finite-difference stencil, the solver passes it as ``stencil`` (a
+       :class:`~rotortrim.trim.jacobian.Stencil`): then ``X`` is ``stencil.X``, row 0 is the base point
+       (the iterate) and the other rows are its perturbations (``stencil.steps[j]`` is the signed step of
+       variable ``j``; ``stencil.weights`` says how the rows combine). Otherwise (``stencil=None``) the rows are trial points with no structure: a single
+       iterate, a backtracking trial, or the perturbed runs of a stencil whose base is already known. A
+       problem must not guess the layout from the shape of ``X``.
+    4. ``warm_start`` is ``None`` (every run starts from the model's own initial state) or one object
+       the problem itself returned in ``Evaluation.states`` (the base run's settled state of an earlier
+       call); every run of the batch may start from it.
+    5. It returns an :class:`Evaluation` (or a bare residual array): residuals of shape
+       ``(n_runs, n_residuals)``, non-finite values allowed (the solver reports them); optionally one
+       settled state and one output dict per run, and cost counters.
+    6. Errors in its input it reports by raising ``ValueError``/``TypeError``; any other exception raised
+       by :meth:`evaluate` ends the solve with status ``error`` and the best iterate.
+    7. :meth:`initial_guess` may be overridden; the default is zeros moved inside the bounds.
 
     Attributes
     ----------
@@ -154,23 +175,24 @@ class TrimProblem(ABC):
     residuals: tuple[Residual, ...] = ()
 
     @abstractmethod
-    def evaluate(self, X: np.ndarray, warm_start: Any = None) -> Evaluation:
-        """Run a batch of variable vectors.
+    def evaluate(self, X: np.ndarray, warm_start: Any = None, stencil: Any = None) -> Evaluation:
+        """Run a batch of variable vectors (rules 2-6 of the class docstring).
 
         Parameters
         ----------
         X : ndarray, shape (n_runs, n_variables)
-            One row per run. The solver sends the base point and all its perturbations
-            in one call, base point first.
+            One row per run, in the variables' units.
         warm_start : object, optional
-            ``None`` or one opaque state taken from an earlier ``Evaluation.states``
-            row; every run of this batch may start from it.
+            ``None`` or one opaque state taken from an earlier ``Evaluation.states`` row; every run of
+            this batch may start from it.
+        stencil : Stencil, optional
+            The finite-difference stencil when ``X`` is ``stencil.X`` (base point in row 0), else ``None``.
 
         Returns
         -------
         Evaluation
-            Residuals of every run (shape ``(n_runs, n_residuals)``) and, optionally,
-            settled states, outputs and cost counters. A bare array is accepted as
+            Residuals of every run (shape ``(n_runs, n_residuals)``, in the residuals' units) and,
+            optionally, settled states, outputs and cost counters. A bare array is accepted as
             ``Evaluation(residuals=array)``.
         """
 
@@ -180,6 +202,7 @@ class TrimProblem(ABC):
         Returns
         -------
         ndarray, shape (n_variables,)
+            In the variables' units.
         """
         lower = np.array([v.lower for v in self.variables], dtype=float)
         upper = np.array([v.upper for v in self.variables], dtype=float)
@@ -238,7 +261,7 @@ class FunctionProblem(TrimProblem):
         if self.x0 is not None:
             self._x0 = np.asarray(self.x0, dtype=float).reshape(len(self.variables))
 
-    def evaluate(self, X: np.ndarray, warm_start: Any = None) -> Evaluation:
+    def evaluate(self, X: np.ndarray, warm_start: Any = None, stencil: Any = None) -> Evaluation:
         """Evaluate ``fun`` on every row of ``X``; see :meth:`TrimProblem.evaluate`."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         if self.vectorized:

@@ -298,12 +298,13 @@ class _Solver:
             return self.cur.state
         return self.o["initial_state"]
 
-    def evaluate(self, X: np.ndarray, warm: Any):
-        """Call the problem on a batch; validate; count. Returns (R, states, outputs)."""
+    def evaluate(self, X: np.ndarray, warm: Any, stencil: Any = None):
+        """Call the problem on a batch (``stencil``: the finite-difference stencil whose ``X`` this is);
+        validate; count. Returns (R, states, outputs)."""
         n_runs = X.shape[0]
         self.ncalls += 1
         try:
-            ev = self.problem.evaluate(X.copy(), warm_start=warm)
+            ev = self.problem.evaluate(X.copy(), warm_start=warm, stencil=stencil)
         except Exception as exc:  # the problem's own failure becomes a status
             raise _Stop(
                 TrimStatus.ERROR, f"problem.evaluate raised {type(exc).__name__}: {exc}", exc
@@ -332,7 +333,7 @@ class _Solver:
         warm = self.warm()
         if with_jacobian:
             st = self.strategy.stencil(x, self.h, self.lower, self.upper)
-            R, states, outputs = self.evaluate(st.X, warm)
+            R, states, outputs = self.evaluate(st.X, warm, st)
         else:
             st = None
             R, states, outputs = self.evaluate(x[None, :], warm)
@@ -370,7 +371,7 @@ class _Solver:
             # state the base run itself started from; differencing them against that
             # base residual would mix in whatever transient it had left. Re-run the base
             # in the same batch so that every run of the difference starts alike.
-            R, _, _ = self.evaluate(st.X, warm)
+            R, _, _ = self.evaluate(st.X, warm, st)
         else:
             Rp, _, _ = self.evaluate(st.X[1:], warm)
             R = np.vstack([cur.r[None, :], Rp])

@@ -1,0 +1,84 @@
+"""The one way rotortrim writes a file: atomically, readable under the user's umask, never half-written.
+
+Every writer of the package (JSON, CSV, PNG, text reports) goes through :func:`atomic_write`. This module
+imports nothing from the package: every layer may use it.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import tempfile
+import threading
+from collections.abc import Callable
+from pathlib import Path
+from typing import IO, Any
+
+__all__ = ["atomic_write", "atomic_write_text"]
+
+_umask_lock = threading.Lock()
+
+
+def _umask() -> int:
+    """The process's file-creation mask (read without changing it for longer than two calls)."""
+    with _umask_lock:
+        mask = os.umask(0o022)
+        os.umask(mask)
+    return mask
+
+
+def atomic_write(path: str | os.PathLike, write: Callable[[IO[Any]], Any], binary: bool = False) -> Path:
+    """Call ``write(file)`` on a temporary file beside ``path`` and rename it onto ``path``.
+
+    ``path`` then holds either its old content or the complete new one, never a part: on any exception
+    (KeyboardInterrupt included) the temporary file is removed and the exception propagates.
+
+    * A new file gets the permissions ``0o666 & ~umask`` (as ``open`` would give it); a file that is
+      replaced keeps its permissions.
+    * A symbolic link is followed: its target is written, the link stays.
+    * An existing file that is not a regular file (``/dev/null``, a FIFO, a terminal) is written to in
+      place, never replaced.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to write.
+    write : callable
+        ``write(file)`` writes the content into the open file object.
+    binary : bool, optional
+        Open the temporary file in binary mode (default text, UTF-8).
+
+    Returns
+    -------
+    Path
+        The path written (the symlink's target where ``path`` is a link).
+    """
+    path = Path(os.path.realpath(Path(path).expanduser()))
+    mode = "wb" if binary else "w"
+    kwargs = {} if binary else {"encoding": "utf-8", "newline": ""}
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        st = None
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        with open(path, mode, **kwargs) as fh:  # a device or a FIFO: write into it, never replace it
+            write(fh)
+        return path
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.fchmod(fd, stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask())
+        with os.fdopen(fd, mode, **kwargs) as fh:
+            write(fh)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return path
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` with :func:`atomic_write`."""
+    return atomic_write(path, lambda fh: fh.write(text))

@@ -1,0 +1,106 @@
+"""The front door: :func:`trim`, :func:`simulate` and :func:`load_aircraft` in one place.
+
+``import rotortrim; rotortrim.trim("bell206", speed_m_s=30)``. This module sits at the top of the layers
+(with ``analysis`` and ``cli``): it only gathers what the layers below provide.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from rotortrim.aircraft import Aircraft, load_aircraft
+from rotortrim.problems.rotorcraft import (
+    RotorcraftTrimResult,
+    TrimFailure,
+    resolve_aircraft,
+    resolve_condition,
+    trim,
+)
+from rotortrim.sim.condition import FlightCondition, real_number
+from rotortrim.sim.simulator import SimulationResult, Simulator
+
+__all__ = ["Aircraft", "FlightCondition", "TrimFailure", "load_aircraft", "simulate", "trim"]
+
+
+def simulate(
+    aircraft: Aircraft | str | os.PathLike = "bell206",
+    condition: FlightCondition | Mapping | None = None,
+    *,
+    controls_deg: Mapping[str, float] | None = None,
+    pitch_deg: float = 0.0,
+    roll_deg: float = 0.0,
+    from_trim: RotorcraftTrimResult | None = None,
+    revolutions: float = 12,
+    average_revolutions: float = 2,
+    hold: bool = True,
+    record: bool = True,
+    integrator: str = "rk3",
+    steps_per_rev: int = 36,
+    **condition_fields: Any,
+) -> SimulationResult:
+    """One run of the built-in model: hold mode (velocity and attitude held) or free flight.
+
+    Parameters
+    ----------
+    aircraft : Aircraft, str or path
+        An :class:`Aircraft`, a built-in name or a path to a ``.toml`` definition (ignored with
+        ``from_trim``, which brings its own).
+    condition : FlightCondition or dict, optional
+        The flight condition; its fields may be keywords (``speed_m_s=20`` ...). Default hover.
+    controls_deg : dict, optional
+        ``{collective, lateral_cyclic, longitudinal_cyclic, pedal: deg}``; missing ones are 0.
+    pitch_deg, roll_deg : float, optional
+        Fuselage attitude [deg].
+    from_trim : RotorcraftTrimResult, optional
+        Start from a trim: its aircraft, condition, controls, attitude and settled rotor state (the
+        control, attitude and condition arguments must then be left out).
+    revolutions, average_revolutions : float, optional
+        Run length and averaging window [main-rotor revolutions] (whole steps).
+    hold : bool, optional
+        Hold mode (default) or free flight (the 6-DOF equations integrated).
+    record : bool, optional
+        Keep the time history (``SimulationResult.history``, ``to_csv``). Default True.
+    integrator : str, optional
+        ``rk3`` (default), ``rk4`` or ``euler``.
+    steps_per_rev : int, optional
+        Integration steps per main-rotor revolution (default 36).
+
+    Returns
+    -------
+    SimulationResult
+        Final state, outputs averaged over the last ``average_revolutions``, named signals, history.
+    """
+    internal = None
+    if from_trim is not None:
+        if not isinstance(from_trim, RotorcraftTrimResult):
+            raise TypeError(f"from_trim = {from_trim!r}: expected the result of rotortrim.trim(), "
+                            f"not {type(from_trim).__name__}")
+        given = [n for n, v in (("controls_deg", controls_deg), ("condition", condition)) if v is not None]
+        given += [n for n, v in (("pitch_deg", pitch_deg), ("roll_deg", roll_deg)) if v != 0.0]
+        given += list(condition_fields)
+        if given:
+            raise TypeError(f"{', '.join(given)}: not allowed with from_trim (the trim sets them)")
+        problem = from_trim.problem
+        ac, cond = problem.aircraft, problem.condition
+        pitch, roll = problem.attitude(from_trim.x)
+        u = from_trim.controls_rad
+        internal = from_trim.state
+    else:
+        ac = resolve_aircraft(aircraft)
+        cond = resolve_condition(condition, condition_fields)
+        pitch = math.radians(real_number(pitch_deg, "pitch_deg"))
+        roll = math.radians(real_number(roll_deg, "roll_deg"))
+        if controls_deg is not None and not isinstance(controls_deg, Mapping):
+            raise TypeError(f"controls_deg = {controls_deg!r}: expected a dict {{control: deg}}")
+        u = dict(controls_deg or {})
+    if not isinstance(hold, bool | np.bool_):
+        raise TypeError(f"hold = {hold!r}: must be True (hold mode) or False (free flight)")
+    sim = Simulator(ac, method=integrator, steps_per_rev=steps_per_rev)
+    x0 = sim.initial_state(cond, pitch, roll, internal=internal)
+    return sim.run(x0, u, cond, revolutions=revolutions, average_revolutions=average_revolutions,
+                   hold=bool(hold), record=bool(record))
