@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from rotortrim.trim import Evaluation, Residual, TrimProblem, Variable, solve
+from rotortrim.solver import Evaluation, Residual, TrimProblem, Variable, solve
 
 G0 = 9.80665  # m/s^2
 RHO0 = 1.225  # kg/m^3, ISA sea level

@@ -1,4 +1,4 @@
-"""Tests of the generic trim solver (rotortrim.trim) on analytic problems."""
+"""Tests of the generic trim solver (rotortrim.solver) on analytic problems."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from rotortrim.trim import (
+from rotortrim.solver import (
     JACOBIAN_METHODS,
     Evaluation,
     ForwardDifference,
@@ -557,9 +557,9 @@ def test_to_dict_is_json():
 
 def test_trim_package_imports_nothing_else_from_rotortrim():
     code = (
-        "import sys, rotortrim.trim; "
-        "print([m for m in sys.modules if m.startswith('rotortrim') and not m.startswith('rotortrim.trim')])"
+        "import sys, rotortrim.solver; "
+        "print([m for m in sys.modules if m.startswith('rotortrim') and not m.startswith('rotortrim.solver')])"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    # the package root only configures numba's cache folder (rotortrim._numba_cache)
-    assert set(eval(out)) <= {"rotortrim", "rotortrim._numba_cache"}
+    # the package root imports nothing itself (its public names load on first use)
+    assert set(eval(out)) == {"rotortrim"}

@@ -42,7 +42,7 @@ from rotortrim.aircraft import Aircraft, load_aircraft
 from rotortrim.aircraft import layout as L
 from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, VARIABLE_NAMES, TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
-from rotortrim.trim.result import to_jsonable
+from rotortrim.solver.result import to_jsonable
 
 __all__ = [
     "CLAIM_EPSILON",
@@ -134,7 +134,7 @@ class PaperResult:
     notes : list of str
         Settings used, deviations from the paper and other remarks.
     data : dict
-        The numbers (JSON-serialisable after :func:`rotortrim.trim.result.to_jsonable`).
+        The numbers (JSON-serialisable after :func:`rotortrim.solver.result.to_jsonable`).
     elapsed_s : float
         Wall time of the experiment.
     """

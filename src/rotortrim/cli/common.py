@@ -22,7 +22,7 @@ from rotortrim import signals as S
 from rotortrim._io import atomic_write
 from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft, with_overrides
 from rotortrim.sim.condition import FlightCondition
-from rotortrim.trim.result import to_jsonable
+from rotortrim.solver.result import to_jsonable
 
 EXIT_OK = 0
 EXIT_FAILED = 1  # trim not converged, simulation went non-finite

@@ -14,7 +14,7 @@ from rotortrim.cli import common as C
 from rotortrim.problems.rotorcraft import DEFAULT_AXES, SOLVER_DEFAULTS, TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS
-from rotortrim.trim import GLOBALIZATIONS, JACOBIAN_METHODS, JACOBIAN_UPDATES, LIMITERS
+from rotortrim.solver import GLOBALIZATIONS, JACOBIAN_METHODS, JACOBIAN_UPDATES, LIMITERS
 
 _TRIM_DEFAULTS = {k: v.default for k, v in inspect.signature(trim).parameters.items()
                   if v.default is not inspect.Parameter.empty}

@@ -33,9 +33,9 @@ from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import load_aircraft, with_overrides
 from rotortrim.sim.condition import FlightCondition, real_number
 from rotortrim.sim.simulator import METHODS, Simulator
-from rotortrim.trim import Evaluation, Residual, TrimProblem, Variable, solve
-from rotortrim.trim.jacobian import Stencil
-from rotortrim.trim.result import TrimResult, to_jsonable
+from rotortrim.solver import Evaluation, Residual, TrimProblem, Variable, solve
+from rotortrim.solver.jacobian import Stencil
+from rotortrim.solver.result import TrimResult, to_jsonable
 
 DEG = math.pi / 180.0
 
@@ -118,7 +118,7 @@ _VARIABLE_SETTINGS = {
 }
 
 
-# Solver options of the built-in model's trim where they differ from the paper's (rotortrim.trim.solve's
+# Solver options of the built-in model's trim where they differ from the paper's (rotortrim.solver.solve's
 # defaults), each measured on bell206 over 20 zero-guess cases (0..50 m/s, climb/descent 5 m/s, sideslip):
 # * limiter "box": 80 iterations in all where the paper's componentwise clipping took 164, failed at
 #   40-50 m/s and twice converged to spurious high-flapping equilibria;
@@ -229,6 +229,8 @@ class RotorcraftTrim(TrimProblem):
         The trim variables and what they drive (default :data:`DEFAULT_AXES`).
     residuals : sequence of str, optional
         The residuals, names of averaged outputs (default :data:`DEFAULT_RESIDUALS`).
+    controls_rad : dict, optional
+        Values [rad] of the controls that no axis drives (default 0), e.g. a collective held fixed.
     """
 
     def __init__(
@@ -239,6 +241,7 @@ class RotorcraftTrim(TrimProblem):
         max_step_deg: float = 5.0,
         axes: Sequence[TrimAxis] = DEFAULT_AXES,
         residuals: Sequence[str] = DEFAULT_RESIDUALS,
+        controls_rad: Mapping[str, float] | None = None,
     ):
         self.aircraft = aircraft
         self.condition = condition
@@ -255,6 +258,14 @@ class RotorcraftTrim(TrimProblem):
         self._residual_index = np.array([s.index for s in self.residual_signals], dtype=int)
         control_index = {s.name: s.index for s in S.CONTROLS}
         self._controls = [(j, control_index[a.target]) for j, a in enumerate(self.axes) if a.drives == "control"]
+        self._base_controls = np.zeros(L.N_U)
+        driven = {a.target for a in self.axes if a.drives == "control"}
+        for name, value in (controls_rad or {}).items():
+            if name not in control_index:
+                raise ValueError(f"controls_deg: {name!r} is not a control; allowed: {', '.join(control_index)}")
+            if name in driven:
+                raise ValueError(f"controls_deg: {name} is a trim variable (an axis drives it); give it as initial")
+            self._base_controls[control_index[name]] = real_number(value, f"controls_deg {name}")
         att = {a.target: j for j, a in enumerate(self.axes) if a.drives == "attitude"}
         self._pitch, self._roll = att.get("theta"), att.get("phi")
         self._conditions = [(j, a.target) for j, a in enumerate(self.axes) if a.drives == "condition"]
@@ -262,8 +273,9 @@ class RotorcraftTrim(TrimProblem):
 
     # -- the variable map ----------------------------------------------------------------------------
     def controls(self, X: np.ndarray) -> np.ndarray:
-        """Control inputs (n_runs, ``layout.N_U``) [rad] of a batch: the control axes' values, 0 elsewhere."""
-        U = np.zeros((X.shape[0], L.N_U))
+        """Control inputs (n_runs, ``layout.N_U``) [rad] of a batch: the control axes' values, the fixed
+        controls (``controls_rad``, default 0) elsewhere."""
+        U = np.tile(self._base_controls, (X.shape[0], 1))
         for j, k in self._controls:
             U[:, k] = X[:, j]
         return U
@@ -316,7 +328,7 @@ class RotorcraftTrim(TrimProblem):
 
     # -- TrimProblem ---------------------------------------------------------------------------------
     def evaluate(self, X: np.ndarray, warm_start: Any = None, stencil: Stencil | None = None) -> Evaluation:
-        """Hold-mode runs of every row of ``X`` (see :class:`~rotortrim.trim.TrimProblem`, rules 2-5).
+        """Hold-mode runs of every row of ``X`` (see :class:`~rotortrim.solver.TrimProblem`, rules 2-5).
 
         Variables in their units (rad for controls and attitudes); residuals in SI. With a ``stencil``,
         the base run's settled state carries the sensitivity of the end state to the variables, measured
@@ -426,8 +438,9 @@ class OperatingPoint:
         return {s.key: float(self.x[s.index]) for s in S.BODY_STATES}
 
     def to_dict(self) -> dict:
-        """``{"states": {...}, "inputs": {...}}`` with SI keys, in vector order."""
-        return {"states": self.states, "inputs": self.inputs}
+        """``{"rigid_body": {...}, "inputs": {...}}`` with SI keys, in vector order (the whole settled state
+        is the trim JSON's ``settled_state``)."""
+        return {"rigid_body": self.rigid_body, "inputs": self.inputs}
 
 
 def _key(name: str, unit: str) -> str:
@@ -487,7 +500,7 @@ class RotorcraftTrimResult:
 
     @property
     def status(self) -> int:
-        """Integer status (:class:`~rotortrim.trim.TrimStatus`); 0 is converged."""
+        """Integer status (:class:`~rotortrim.solver.TrimStatus`); 0 is converged."""
         return int(self.result.status)
 
     @property
@@ -722,6 +735,7 @@ def trim(
     cg_m: Sequence[float] | None = None,
     max_step_deg: float = 5.0,
     axes: Sequence[TrimAxis] = DEFAULT_AXES,
+    controls_deg: Mapping[str, float] | None = None,
     raise_on_failure: bool = False,
     **options,
 ) -> RotorcraftTrimResult:
@@ -750,10 +764,12 @@ def trim(
         Limiter for angle variables per iteration [deg] (the paper's 5).
     axes : sequence of TrimAxis, optional
         The trim variables and what they drive (default the paper's six, :data:`DEFAULT_AXES`).
+    controls_deg : dict, optional
+        Fixed values [deg] of the controls that no axis drives (default 0).
     raise_on_failure : bool, optional
         Raise :class:`TrimFailure` (carrying the result and its best iterate) when not converged.
     **options
-        Solver options of :func:`rotortrim.trim.solve` (``jacobian``, ``jacobian_update``, ``limiter``,
+        Solver options of :func:`rotortrim.solver.solve` (``jacobian``, ``jacobian_update``, ``limiter``,
         ``globalization``, ``warm_start`` ...); the built-in model's defaults are :data:`SOLVER_DEFAULTS`.
 
     Returns
@@ -772,7 +788,10 @@ def trim(
         ac = with_overrides(ac, mass_kg=mass_kg, cg_m=cg_m)
     if initial is not None and initial_deg is not None:
         raise TypeError("give initial or initial_deg, not both")
-    problem = RotorcraftTrim(ac, cond, settings=settings, max_step_deg=max_step_deg, axes=axes)
+    if controls_deg is not None and not isinstance(controls_deg, Mapping):
+        raise TypeError(f"controls_deg = {controls_deg!r}: expected a dict {{control: deg}}")
+    fixed = {k: math.radians(real_number(v, f"controls_deg {k}")) for k, v in (controls_deg or {}).items()}
+    problem = RotorcraftTrim(ac, cond, settings=settings, max_step_deg=max_step_deg, axes=axes, controls_rad=fixed)
     x0 = initial_vector(problem.axes, initial if initial is not None else initial_deg)
     for key, value in SOLVER_DEFAULTS.items():
         options.setdefault(key, value)

@@ -137,7 +137,7 @@ class Evaluation:
 
 
 class TrimProblem(ABC):
-    """Base class of trim problems: what a model must provide for :func:`rotortrim.trim.solve`.
+    """Base class of trim problems: what a model must provide for :func:`rotortrim.solver.solve`.
 
     A subclass follows these rules (the solver relies on nothing else):
 
@@ -148,7 +148,7 @@ class TrimProblem(ABC):
        one independent run per row, in the variables' units. The rows must not influence one another
        (a model may run them in parallel, in any order).
     3. When the batch is a finite-difference stencil, the solver passes it as ``stencil`` (a
-       :class:`~rotortrim.trim.jacobian.Stencil`): then ``X`` is ``stencil.X``, row 0 is the base point
+       :class:`~rotortrim.solver.jacobian.Stencil`): then ``X`` is ``stencil.X``, row 0 is the base point
        (the iterate) and the other rows are its perturbations (``stencil.steps[j]`` is the signed step of
        variable ``j``; ``stencil.weights`` says how the rows combine). Otherwise (``stencil=None``) the rows are trial points with no structure: a single
        iterate, a backtracking trial, or the perturbed runs of a stencil whose base is already known. A

@@ -5,7 +5,7 @@ batch, builds the Jacobian, solves ``J dx = -r`` in scaled form by SVD, limits e
 variable's change (the paper's limiter, about 5 deg) and moves. It stops when the
 Euclidean norm of the residuals is below ``epsilon`` (the paper's
 ``sqrt(u'^2 + v'^2 + w'^2 + p'^2 + q'^2 + r'^2) < eps``) and otherwise says why
-(:class:`~rotortrim.trim.result.TrimStatus`), returning the best iterate.
+(:class:`~rotortrim.solver.result.TrimStatus`), returning the best iterate.
 
 Options beyond the paper (all off by default): Jacobian reuse or Broyden updates
 between finite-difference Jacobians, warm starts of the model from the previous

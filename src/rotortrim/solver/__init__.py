@@ -10,7 +10,7 @@ of the residuals.
 Examples
 --------
 >>> import numpy as np
->>> from rotortrim.trim import FunctionProblem, Variable, solve
+>>> from rotortrim.solver import FunctionProblem, Variable, solve
 >>> p = FunctionProblem(lambda x: [x[0] ** 2 - 2.0], [Variable("a", max_step=0.5)], x0=[1.0])
 >>> res = solve(p, epsilon=1e-10)
 >>> res.success, round(res.x_named["a"], 9)
@@ -28,9 +28,7 @@ from .jacobian import (
     get_jacobian_strategy,
     register_jacobian,
 )
-from .problem import Evaluation, FunctionProblem, Residual, TrimProblem, Variable
-from .result import TrimIteration, TrimResult, TrimStatus
-from .solver import (
+from .newton import (
     GLOBALIZATIONS,
     JACOBIAN_UPDATES,
     LIMITERS,
@@ -40,6 +38,8 @@ from .solver import (
     newton_step,
     solve,
 )
+from .problem import Evaluation, FunctionProblem, Residual, TrimProblem, Variable
+from .result import TrimIteration, TrimResult, TrimStatus
 
 __all__ = [
     "GLOBALIZATIONS",

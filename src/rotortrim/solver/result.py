@@ -144,7 +144,7 @@ class TrimIteration:
 
 @dataclass
 class TrimResult:
-    """Outcome of :func:`rotortrim.trim.solve`.
+    """Outcome of :func:`rotortrim.solver.solve`.
 
     Attributes
     ----------
