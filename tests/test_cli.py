@@ -11,8 +11,11 @@ import math
 
 import pytest
 
+from rotortrim.aircraft import load_aircraft
 from rotortrim.cli import common, trim_cmd
 from rotortrim.cli.main import main
+from rotortrim.sim.condition import FlightCondition
+from rotortrim.sim.simulator import Simulator
 
 REQUIRED_KEYS = {
     "converged", "status", "message", "iterations", "residual_norm", "epsilon", "variables", "residuals",
@@ -197,7 +200,14 @@ def test_simulate_json_stdout(capsys):
     d = json.loads(out)
     assert d["mode"] == "free" and d["finite"] is True
     assert set(d["accelerations"]) == {"du", "dv", "dw", "dp", "dq", "dr"}
-    assert d["outputs"]["main.thrust_N"] > 0 and "total_power_W" in d["outputs"]
+    # the command is the library run with the same arguments, number for number (was: "thrust > 0")
+    sim = Simulator(load_aircraft("bell206"))
+    lib = sim.run(sim.initial_state(FlightCondition()), {"collective": 8.0}, FlightCondition(),
+                  revolutions=2, average_revolutions=1, hold=False)
+    assert d["averages"] == {n: pytest.approx(v, rel=1e-12) for n, v in zip(lib.output_names, lib.averages, strict=True)}
+    assert d["outputs"]["main.thrust_N"] == d["averages"]["main.thrust"] == pytest.approx(lib.average("main.thrust"))
+    assert d["outputs"]["total_power_W"] == pytest.approx(lib.average("main.power") + lib.average("tail.power"),
+                                                          rel=1e-12)
 
 
 def test_trim_hover_json_stdout(capsys):
@@ -211,7 +221,13 @@ def test_trim_hover_json_stdout(capsys):
     assert set(d["residuals"]) == {"du", "dv", "dw", "dp", "dq", "dr"}
     assert len(d["history"]) == d["iterations"] + 1
     assert d["simulations"] > 0 and d["rhs_evaluations"] > 0 and d["elapsed_s"] > 0
-    assert d["outputs"]["main.thrust_N"] > 5000 and d["outputs"]["main.power_W"] > 1e4
+    o = d["outputs"]
+    # hover: the uniform inflow settles at momentum theory's v_h = sqrt(T / (2 rho A)) (measured 3e-6 apart:
+    # the average of v_i against the average of T over a revolution); power = torque x Omega from the definition
+    area = math.pi * 5.08**2
+    assert o["main.inflow_m_s"] == pytest.approx(math.sqrt(o["main.thrust_N"] / (2 * 1.225 * area)), rel=1e-4)
+    assert o["main.power_W"] == pytest.approx(o["main.torque_Nm"] * 394.0 * 2 * math.pi / 60, rel=1e-12)
+    assert o["tail.power_W"] == pytest.approx(o["tail.torque_Nm"] * 394.0 * 6.5 * 2 * math.pi / 60, rel=1e-12)
     assert "NaN" not in out and "Infinity" not in out
 
 

@@ -74,9 +74,21 @@ def test_main_rotor_torque_reaction_yaws_nose_right(bell206_sim):
     fc = FlightCondition()
     r = sim.run(sim.initial_state(fc), {"collective": 8.0, "pedal": 0.0}, fc, revolutions=20)
     assert r.average("tail.thrust") == pytest.approx(0.0, abs=1e-9)  # untwisted, zero pitch
-    assert r.average("main.torque") > 0 and r.average("main.power") > 0
-    assert r.average("main.mz") > 0
-    assert r.accelerations[5] > 0
+    torque = r.average("main.torque")
+    assert torque > 0 and r.average("main.power") > 0
+    # the hub moment is the torque reaction about +z_shaft (ccw) plus hub arm x rotor force; the shaft is tilted
+    # 5 deg forward, so z_shaft = (-sin 5, 0, cos 5). The teetering hub passes no flap moment: x and z agree to
+    # 1e-6 of Q (2/rev in-plane loads averaged over whole revolutions), y (the blades' in-plane inertia) to 5e-4
+    main = bell206_sim.aircraft.rotor("main")
+    tilt = math.radians(main.tilt_fwd_deg)
+    force = np.array([r.average(f"main.f{k}") for k in "xyz"])
+    moment = np.array([r.average(f"main.m{k}") for k in "xyz"])
+    expected = torque * np.array([-math.sin(tilt), 0.0, math.cos(tilt)]) + np.cross(
+        np.subtract(main.position_m, bell206_sim.aircraft.mass.cg_m), force
+    )
+    np.testing.assert_allclose(moment[[0, 2]], expected[[0, 2]], rtol=0, atol=1e-5 * torque)
+    np.testing.assert_allclose(moment[1], expected[1], rtol=0, atol=1e-3 * torque)
+    assert r.accelerations[5] > 0  # nose right
 
 
 @pytest.mark.parametrize("rotation, sign", [("ccw", 1.0), ("cw", -1.0)])
@@ -303,7 +315,16 @@ def test_python_api_argument_order():
     assert list(inspect.signature(Simulator).parameters) == ["aircraft", "method", "steps_per_rev"]
 
 
-def test_time_step_is_a_whole_fraction_of_a_revolution(bell206_sim):
-    sim = bell206_sim
-    assert sim.steps_per_rev == 36 and sim.method == "rk3"
-    assert sim.dt_s * sim.steps_per_rev * sim.omega_main_rad_s == pytest.approx(2 * math.pi)
+@pytest.mark.parametrize("steps_per_rev", [36, 72])
+def test_time_step_is_a_whole_fraction_of_a_revolution(bell206, steps_per_rev):
+    """One revolution of ``steps_per_rev`` steps lasts the rotor period 60 / rpm of the definition (394 rpm,
+    gear 1: 0.15228 s) and the integrated drivetrain azimuth advances by exactly 2 pi (round-off: 1e-12)."""
+    sim = Simulator(bell206, steps_per_rev=steps_per_rev)
+    assert sim.method == "rk3"  # the documented default
+    fc = FlightCondition()
+    r = sim.run(sim.initial_state(fc), None, fc, revolutions=1, average_revolutions=1, record=True)
+    assert r.history.shape[0] == steps_per_rev + 1
+    assert r.time_s[-1] == pytest.approx(60.0 / 394.0, rel=1e-12)
+    az = r.history[:, r.state_names.index("azimuth")]
+    assert az[-1] - az[0] == pytest.approx(2 * math.pi, rel=1e-12)
+    np.testing.assert_allclose(np.diff(az), 2 * math.pi / steps_per_rev, rtol=1e-12)

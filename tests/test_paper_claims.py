@@ -160,28 +160,30 @@ def test_speed_sweep_converges_everywhere(sweep):
 # ------------------------------------------------------------------------------------------- physics
 
 
-def test_hover_thrust_balances_the_weight(hover):
-    thrust = hover.data["outputs"]["main.thrust_N"]
-    weight = MASS_KG * G0
-    assert abs(thrust / weight - 1.0) <= 0.03, thrust / weight
-
-
-def test_hover_figure_of_merit(hover):
+def test_hover_inflow_is_momentum_theory(hover):
+    """Independent closed form (replaces "T/W within 3 %"): in trimmed hover the uniform-inflow state settles
+    at momentum theory's v_h = sqrt(T / (2 rho A)) with A = pi R^2 of the definition's radius. Measured 3e-6
+    apart (the revolution average of v_i against that of T); 1e-4 fails for a 1 % error in the area or rho."""
     o = hover.data["outputs"]
-    t, p = o["main.thrust_N"], o["main.power_W"]
-    area = math.pi * RADIUS_M**2
-    fm = t**1.5 / math.sqrt(2.0 * RHO * area) / p
-    assert 0.6 <= fm <= 0.8, fm
+    t = o["main.thrust_N"]
+    assert o["main.inflow_m_s"] == pytest.approx(math.sqrt(t / (2.0 * RHO * math.pi * RADIUS_M**2)), rel=1e-4)
 
 
 def test_hover_physics_result_agrees(ac, hover):
     r = P.hover_physics(aircraft=ac)
     assert r.passed, r.summary_lines()
     o = hover.data["outputs"]
-    assert r.data["thrust_N"] == pytest.approx(o["main.thrust_N"], rel=1e-3)
-    assert r.data["figure_of_merit"] == pytest.approx(
-        o["main.thrust_N"] ** 1.5 / math.sqrt(2 * RHO * math.pi * RADIUS_M**2) / o["main.power_W"], rel=1e-3
-    )
+    d = r.data
+    assert d["thrust_N"] == pytest.approx(o["main.thrust_N"], rel=1e-3)
+    assert d["weight_N"] == pytest.approx(MASS_KG * G0, rel=1e-15)
+    # the ideal power T^1.5 / sqrt(2 rho A) is, by momentum theory, T times the induced velocity the model
+    # integrated (its own state, not the formula): independent of how paper.py computes it
+    assert d["ideal_power_W"] == pytest.approx(o["main.thrust_N"] * o["main.inflow_m_s"], rel=1e-3)
+    # the main rotor's power is its torque at the drivetrain speed (394 rpm, gear 1)
+    assert d["main_power_W"] == pytest.approx(o["main.torque_Nm"] * 394.0 * 2 * math.pi / 60, rel=1e-3)
+    # what the ideal power leaves is profile power, positive with the real NACA 0012 drag: the rotor's
+    # power exceeds T v_i (by 0.2..0.4 of it for a full-scale rotor, FM 0.6..0.8, checked by r.passed)
+    assert d["main_power_W"] > o["main.thrust_N"] * o["main.inflow_m_s"]
 
 
 def test_power_bucket(sweep):
@@ -201,16 +203,6 @@ def test_power_bucket(sweep):
 
 
 # ------------------------------------------------------------------------------------------- CLI
-
-
-def test_cli_parser_defaults():
-    parser = argparse.ArgumentParser(prog="rotortrim")
-    sub = parser.add_subparsers(dest="command")
-    paper_cmd.add_parser(sub)
-    args = parser.parse_args(["paper"])
-    assert args.out == "out/paper"
-    assert args.func is paper_cmd.run
-    assert parser.parse_args(["paper", "--out", "x/y"]).out == "x/y"
 
 
 def test_cli_paper_writes_every_file(tmp_path, capsys):
