@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from rotortrim.aircraft import load_aircraft, load_aircraft_toml
 from rotortrim.sim.simulator import Simulator
@@ -163,3 +165,13 @@ def bell206_sim(bell206):
 def bare_aircraft(bell206):
     """The Bell 206 mass properties with every rotor, the fuselage and every surface removed."""
     return dataclasses.replace(bell206, rotors=(), fuselage=None, surfaces=())
+
+
+# ------------------------------------------------------------------------------------------- hypothesis
+# Property tests run the same examples on every machine ("ci": derandomized, no example database, no
+# deadline: the numba kernels and the 2-core CI box make timings meaningless). HYPOTHESIS_PROFILE=explore
+# searches with fresh random examples, more of them.
+settings.register_profile("ci", derandomize=True, database=None, deadline=None, max_examples=100,
+                          print_blob=True)
+settings.register_profile("explore", deadline=None, max_examples=1000)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
