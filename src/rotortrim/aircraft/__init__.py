@@ -1,4 +1,4 @@
-"""Aircraft definitions: frozen dataclasses, the validating TOML loader, built-in aircraft."""
+"""Aircraft definitions: frozen dataclasses, the validating TOML loader and writer, built-in aircraft."""
 
 from .definition import (
     COLLECTIVE_CONTROLS,
@@ -25,6 +25,12 @@ from .loader import (
     load_aircraft_toml,
     with_overrides,
 )
+from .toml_writer import (
+    builtin_aircraft_toml,
+    dump_aircraft_toml,
+    generated_aircraft_toml,
+    write_aircraft_toml,
+)
 
 __all__ = [
     "COLLECTIVE_CONTROLS",
@@ -44,8 +50,12 @@ __all__ = [
     "aircraft_to_dict",
     "aircraft_to_toml",
     "builtin_aircraft",
+    "builtin_aircraft_toml",
+    "dump_aircraft_toml",
+    "generated_aircraft_toml",
     "inertia_tensor",
     "load_aircraft",
     "load_aircraft_toml",
     "with_overrides",
+    "write_aircraft_toml",
 ]

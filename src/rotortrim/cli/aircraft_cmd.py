@@ -1,4 +1,4 @@
-"""``rotortrim aircraft list`` and ``rotortrim aircraft show NAME|PATH [--json]``."""
+"""``rotortrim aircraft list`` and ``rotortrim aircraft show NAME|PATH [--json | --toml [PATH|-]]``."""
 
 from __future__ import annotations
 
@@ -13,8 +13,10 @@ from rotortrim.aircraft import (
     Rotor,
     aircraft_to_dict,
     builtin_aircraft,
+    dump_aircraft_toml,
     load_aircraft,
 )
+from rotortrim.cli.common import atomic_write, output_path
 
 
 def add_parser(subparsers) -> None:
@@ -29,7 +31,14 @@ def add_parser(subparsers) -> None:
     sub.add_parser("list", help="the built-in aircraft with their descriptions")
     show = sub.add_parser("show", help="validate a definition and print a summary")
     show.add_argument("aircraft", metavar="NAME|PATH", help="built-in aircraft name or path to a .toml file")
-    show.add_argument("--json", action="store_true", help="print the validated definition as JSON")
+    fmt = show.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true", help="print the validated definition as JSON")
+    fmt.add_argument(
+        "--toml", nargs="?", const="-", default=None, type=output_path(allow_stdout=True), metavar="PATH|-",
+        help="write the definition as TOML that loads back (to PATH, or stdout without PATH or with -): a "
+        "built-in's own file with its comments and sources, else every key written out; start your own "
+        "aircraft with 'rotortrim aircraft show bell206 --toml my.toml'",
+    )
     p.set_defaults(func=run)
 
 
@@ -40,7 +49,15 @@ def run(args: argparse.Namespace) -> int:
             return _list()
         if args.aircraft_command == "show":
             ac = load_aircraft(args.aircraft)
-            if args.json:
+            if getattr(args, "toml", None) is not None:
+                text = dump_aircraft_toml(ac)
+                if args.toml == "-":
+                    sys.stdout.write(text)
+                    sys.stdout.flush()
+                else:
+                    atomic_write(args.toml, lambda fh: fh.write(text))
+                    print(f"wrote {args.toml}", file=sys.stderr)
+            elif args.json:
                 print(json.dumps(aircraft_to_dict(ac), indent=2))
             else:
                 print(summary(ac))
