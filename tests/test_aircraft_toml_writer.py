@@ -136,8 +136,9 @@ def rotors(draw, base, name):
 @st.composite
 def aircraft(draw):
     main_name, tail_name = draw(st.lists(NAME, min_size=2, max_size=2, unique=True))
-    ixx, iyy, izz = draw(POSITIVE), draw(POSITIVE), draw(POSITIVE)
-    # products of inertia well inside positive definiteness (|Ixz| < sqrt(Ixx Izz)/2 and the like)
+    ixx, iyy, izz = (draw(st.floats(1.0, 1e5)) for _ in range(3))
+    # I = D^1/2 (1 + K) D^1/2 with |K_ij| = |k| <= 0.3: eigenvalues of (1 + K) >= 1 - 2|k| = 0.4, so the
+    # smallest of I is >= 0.4 kg m^2, far above the loader's 1e-12 x max|I| floor
     k = draw(st.floats(-0.3, 0.3))
     mass = dataclasses.replace(
         BELL.mass,

@@ -164,9 +164,14 @@ def test_flap_positive_toward_the_thrust(rotor_aircraft, cant, axis):
     fc = FlightCondition(density_kg_m3=RHO)
     r = sim.run(sim.initial_state(fc), {"collective": 8.0}, fc)
     f = np.array([r.average(f"main.{k}") for k in ("fx", "fy", "fz")])
-    assert r.average("main.thrust") > 0 and r.average("main.beta0") > 0
+    thrust = r.average("main.thrust")
+    assert thrust > 0 and r.average("main.beta0") > 0
+    # the force on the body along the thrust direction is the thrust: in steady coning the blades' inertial
+    # loads have no shaft-axis part. Measured 1e-11 (shaft up) and 5e-10 (canted: gravity in the disc
+    # plane makes a small 1/rev flap); the off-axis components are 1e-15 and 1.04e-4 of the thrust
     expected_sign = -1.0 if axis == 2 else 1.0
-    assert expected_sign * f[axis] > 0.99 * r.average("main.thrust")
+    assert expected_sign * f[axis] == pytest.approx(thrust, rel=1e-8)
+    assert np.linalg.norm(np.delete(f, axis)) < 3e-4 * thrust
 
 
 def test_nose_up_pitch_attitude_in_forward_flight(bare_aircraft):

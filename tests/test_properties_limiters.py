@@ -17,7 +17,8 @@ from hypothesis import strategies as st
 
 from rotortrim.trim.solver import LIMITERS, limit_step
 
-VALUE = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
+# no subnormals: scaling 5e-324 by 1/2 underflows to 0, a sign lost to the arithmetic, not to the limiter
+VALUE = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False, allow_subnormal=False)
 LIMIT = st.floats(1e-3, 1e2, allow_nan=False)
 
 
@@ -27,7 +28,7 @@ def problems(draw, inside: bool | None = None):
     n = draw(st.integers(1, 6))
     max_step = np.array(draw(st.lists(LIMIT, min_size=n, max_size=n)))
     if inside:
-        fractions = np.array(draw(st.lists(st.floats(-1.0, 1.0), min_size=n, max_size=n)))
+        fractions = np.array(draw(st.lists(st.floats(-1.0, 1.0, allow_subnormal=False), min_size=n, max_size=n)))
         dx = fractions * max_step
     else:
         dx = np.array(draw(st.lists(VALUE, min_size=n, max_size=n)))
