@@ -162,8 +162,8 @@ DRIVETRAIN_STATES = _table([
 
 
 def rotor_states(rotor: str, n_flap: int, start: int) -> tuple[Signal, ...]:
-    """States of one rotor from index ``start``: induced velocity, then ``n_flap`` flap degrees of freedom
-    and their rates (``R_SOFF`` block of aircraft/layout.py)."""
+    """States of ``rotor`` from index ``start``: induced velocity [m/s], then ``n_flap`` flap degrees of
+    freedom [rad] and their rates [rad/s] (``R_SOFF`` block of aircraft/layout.py)."""
     rows = [("inflow", "m/s", "uniform induced velocity along the shaft, through the disc")]
     rows += [(f"flap{j}", "rad", f"flap degree of freedom {j} (up, toward the thrust)") for j in range(n_flap)]
     rows += [(f"flap{j}_rate", "rad/s", f"rate of flap degree of freedom {j}") for j in range(n_flap)]
@@ -218,12 +218,12 @@ _COMPONENT_OUTPUT_ROWS = [
 
 
 def rotor_outputs(rotor: str, start: int) -> tuple[Signal, ...]:
-    """Outputs of one rotor from index ``start`` (the ``RO_*`` block of aircraft/layout.py)."""
+    """Outputs (N, N m, W, m/s, rad) of ``rotor`` from index ``start`` (the ``RO_*`` block of aircraft/layout.py)."""
     return tuple(Signal(f"{rotor}.{n}", u, d, start + i) for i, (n, u, d) in enumerate(_ROTOR_OUTPUT_ROWS))
 
 
 def component_outputs(component: str, start: int) -> tuple[Signal, ...]:
-    """Outputs of the fuselage or a surface from index ``start`` (the ``CO_*`` block)."""
+    """Outputs (N, N m) of ``component`` (the fuselage or a surface) from index ``start`` (the ``CO_*`` block)."""
     return tuple(
         Signal(f"{component}.{n}", u, d, start + i) for i, (n, u, d) in enumerate(_COMPONENT_OUTPUT_ROWS)
     )
@@ -249,7 +249,7 @@ CONDITION = _table([
 
 
 def find(signals: Sequence[Signal], name: str) -> Signal:
-    """The signal called ``name`` (or whose key or display key is ``name``) in ``signals``."""
+    """The signal called ``name`` (or whose key, with its unit, or display key is ``name``) in ``signals``."""
     for s in signals:
         if name in (s.name, s.key, s.display_key):
             return s

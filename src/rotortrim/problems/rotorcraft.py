@@ -273,27 +273,31 @@ class RotorcraftTrim(TrimProblem):
 
     # -- the variable map ----------------------------------------------------------------------------
     def controls(self, X: np.ndarray) -> np.ndarray:
-        """Control inputs (n_runs, ``layout.N_U``) [rad] of a batch: the control axes' values, the fixed
-        controls (``controls_rad``, default 0) elsewhere."""
+        """Control inputs (n_runs, ``layout.N_U``) [rad] of a batch ``X`` (n_runs, n_variables; the
+        variables' units): the control axes' values, the fixed controls (``controls_rad``, default 0)
+        elsewhere."""
         U = np.tile(self._base_controls, (X.shape[0], 1))
         for j, k in self._controls:
             U[:, k] = X[:, j]
         return U
 
     def attitude(self, row: np.ndarray) -> tuple[float, float]:
-        """(pitch, roll) [rad] of one row (0 for an attitude that is not a trim variable)."""
+        """(pitch, roll) [rad] of one ``row`` of variables (0 for an attitude that is not a trim variable)."""
         return (0.0 if self._pitch is None else float(row[self._pitch]),
                 0.0 if self._roll is None else float(row[self._roll]))
 
     def condition_of(self, row: np.ndarray) -> FlightCondition:
-        """The flight condition of one row (the base condition with its condition axes applied)."""
+        """The flight condition of one ``row`` of variables (in their units: m/s, deg, m): the base condition
+        with its condition axes applied."""
         if not self._conditions:
             return self.condition
         return self.condition.replace(**{f: float(row[j]) for j, f in self._conditions})
 
     # -- state construction --------------------------------------------------------------------------
     def cold_state(self, pitch_rad: float, roll_rad: float, condition: FlightCondition | None = None) -> np.ndarray:
-        """Rotor at rest in flap; each lifting rotor's inflow at Glauert's value for its share of the weight."""
+        """Cold start state (SI) at attitude ``pitch_rad``, ``roll_rad`` in ``condition`` (default the
+        problem's): rotor at rest in flap; each lifting rotor's inflow [m/s] at Glauert's value for its
+        share of the weight."""
         condition = condition or self.condition
         sim = self.simulator
         x = sim.initial_state(condition, pitch_rad, roll_rad)
@@ -309,7 +313,8 @@ class RotorcraftTrim(TrimProblem):
         return x
 
     def states_for(self, X: np.ndarray, warm_start: SettledState | np.ndarray | None) -> np.ndarray:
-        """Start states of a batch: cold, or from a settled state (with its first-order prediction)."""
+        """Start states (n_runs, n_states; SI) of a batch ``X`` (variables' units): cold when ``warm_start``
+        is None, else from that settled state (with its first-order prediction)."""
         sim = self.simulator
         x0 = np.empty((X.shape[0], sim.n_states))
         if isinstance(warm_start, np.ndarray):
@@ -328,7 +333,8 @@ class RotorcraftTrim(TrimProblem):
 
     # -- TrimProblem ---------------------------------------------------------------------------------
     def evaluate(self, X: np.ndarray, warm_start: Any = None, stencil: Stencil | None = None) -> Evaluation:
-        """Hold-mode runs of every row of ``X`` (see :class:`~rotortrim.solver.TrimProblem`, rules 2-5).
+        """Hold-mode runs of every row of ``X`` (see :class:`~rotortrim.solver.TrimProblem`, rules 2-5):
+        ``warm_start`` a :class:`SettledState` or None, ``stencil`` the finite-difference stencil or None.
 
         Variables in their units (rad for controls and attitudes); residuals in SI. With a ``stencil``,
         the base run's settled state carries the sensitivity of the end state to the variables, measured
@@ -364,8 +370,8 @@ class RotorcraftTrim(TrimProblem):
         )
 
     def outputs(self, y: np.ndarray) -> dict[str, float]:
-        """Named averaged outputs of one run in display units (:attr:`Signal.display_key`): every output
-        that is not a residual (per rotor thrust, torque, power, inflow, flapping, hub loads; component
+        """Named averaged outputs of one run's output vector ``y`` (SI) in display units
+        (:attr:`Signal.display_key`: N, N m, W, m/s, deg): every output that is not a residual (per rotor thrust, torque, power, inflow, flapping, hub loads; component
         loads; the drivetrain acceleration) and the total rotor power."""
         residual = {s.name for s in self.residual_signals}
         d = {s.display_key: float(y[s.index]) * s.display_factor
@@ -375,7 +381,8 @@ class RotorcraftTrim(TrimProblem):
 
 
 def glauert_inflow(thrust_N: float, rho: float, area_m2: float, v_shaft: np.ndarray) -> float:
-    """Uniform induced velocity [m/s] solving v_i = T / (2 rho A sqrt(V_xy^2 + (V_c + v_i)^2)) (Glauert).
+    """Uniform induced velocity [m/s] solving v_i = T / (2 rho A sqrt(V_xy^2 + (V_c + v_i)^2)) (Glauert),
+    for thrust ``thrust_N`` [N], density ``rho`` [kg/m^3] and disc area ``area_m2`` [m^2].
 
     ``v_shaft`` is the hub's air-relative velocity in the shaft frame (z along the shaft, away from the
     thrust), so the climb velocity through the disc is V_c = -v_shaft[2]. Newton iteration on the
@@ -610,7 +617,8 @@ class RotorcraftTrimResult:
         return pd.DataFrame(rows).set_index("iteration")
 
     def to_dict(self, include_history: bool = True) -> dict:
-        """The self-describing JSON document (strict JSON: non-finite numbers become ``null``).
+        """The self-describing JSON document (strict JSON: non-finite numbers become ``null``); the
+        per-iteration ``history`` only with ``include_history``. Every value's unit is in its key.
 
         Keys: ``rotortrim_version``, ``aircraft``, ``condition`` (as given, plus the density, temperature
         and speed of sound actually used), ``converged``, ``status``, ``status_code``, ``message``,
@@ -676,7 +684,7 @@ def _display(signals: Sequence[S.Signal], values) -> dict[str, float]:
 
 
 def resolve_aircraft(aircraft: Aircraft | str | os.PathLike) -> Aircraft:
-    """An :class:`Aircraft` from itself, a built-in name or a definition file path."""
+    """An :class:`Aircraft` from ``aircraft``: itself, a built-in name or a definition file path."""
     if isinstance(aircraft, Aircraft):
         return aircraft
     if isinstance(aircraft, str | os.PathLike):
@@ -688,7 +696,8 @@ def resolve_aircraft(aircraft: Aircraft | str | os.PathLike) -> Aircraft:
 
 
 def resolve_condition(condition: FlightCondition | Mapping | None, fields: Mapping[str, Any]) -> FlightCondition:
-    """A :class:`FlightCondition` from a condition (or a dict of its fields) and field keywords."""
+    """A :class:`FlightCondition` from ``condition`` (a condition, a dict of its fields or None) and the
+    field keywords ``fields`` (``speed_m_s`` [m/s] ...)."""
     if condition is None:
         base = FlightCondition()
     elif isinstance(condition, FlightCondition):
@@ -704,7 +713,7 @@ def resolve_condition(condition: FlightCondition | Mapping | None, fields: Mappi
 
 
 def initial_vector(axes: Sequence[TrimAxis], initial: Mapping[str, Any] | None) -> np.ndarray:
-    """The starting point of ``axes`` from ``{name: value}`` in display units (``collective`` or
+    """The starting point (variables' units) of ``axes`` from ``initial`` = ``{name: value}`` in display units (``collective`` or
     ``collective_deg``: degrees for angles); zeros for the variables not given."""
     sigs = [a.signal for a in axes]
     x0 = np.zeros(len(sigs))

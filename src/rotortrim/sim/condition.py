@@ -17,7 +17,8 @@ _OPTIONAL_FIELDS = ("density_kg_m3", "temperature_K")
 
 
 def real_number(value, name: str) -> float:
-    """``value`` as a finite float: any real number (Python or numpy scalar) but a bool or a string.
+    """``value`` as a finite float (in whatever unit ``name`` carries): any real number (Python or numpy
+    scalar) but a bool or a string.
 
     Raises ``TypeError`` for a value that is not a real number and ``ValueError`` for a non-finite one,
     each naming ``name``, the value and what is allowed.
@@ -120,7 +121,7 @@ class FlightCondition:
         return np.array([v * math.cos(b) - vy * math.sin(b), v * math.sin(b) + vy * math.cos(b), -self.climb_m_s])
 
     def velocity_body(self, pitch_rad: float, roll_rad: float) -> np.ndarray:
-        """Air-relative velocity [m/s] in body axes at the given attitude [rad] (heading zero)."""
+        """Air-relative velocity [m/s] in body axes at the attitude ``pitch_rad``, ``roll_rad`` (heading zero)."""
         ve = self.velocity_earth()
         cph, sph = math.cos(roll_rad), math.sin(roll_rad)
         cth, sth = math.cos(pitch_rad), math.sin(pitch_rad)
