@@ -6,6 +6,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -563,3 +564,119 @@ def test_trim_package_imports_nothing_else_from_rotortrim():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     # the package root only configures numba's cache folder (rotortrim._numba_cache)
     assert set(eval(out)) <= {"rotortrim", "rotortrim._numba_cache"}
+
+
+# --------------------------------------------------------------------------- (8) pinned iteration histories
+#
+# The iteration history of a small deterministic problem under every limiter x globalization x Jacobian
+# update x probe_convergence combination (and warm starts with a state-carrying variant), pinned to the
+# values the solver gave before its step logic was split into registered strategies. Regenerate (only
+# after a deliberate change of behaviour) with:  PYTHONPATH=src python tests/test_trim_solver.py --write-pins
+
+PINS = Path(__file__).resolve().parent / "data" / "trim_solver_pins.json"
+PIN_LIMITERS = ("componentwise", "uniform", "box", "none")
+PIN_GLOBALIZATIONS = ("none", "backtracking")
+PIN_UPDATES = ("none", "reuse", "broyden")
+
+
+def _pin_fun(x):
+    """Root at (1, 0.5, -0.25); the arctan makes plain Newton overshoot from x0 = 4."""
+    c1 = 0.5 + 0.05 * 0.5**3 - 0.3 + 0.2 * -0.25
+    c2 = 2.0 * -0.25 + 0.3 * math.tanh(1.0) + 0.1 * (-0.25) ** 3
+    return np.array(
+        [
+            math.atan(2.0 * (x[0] - 1.0)) + 0.1 * (x[1] - 0.5),
+            x[1] + 0.05 * x[1] ** 3 - 0.3 * x[0] + 0.2 * x[2] - c1,
+            2.0 * x[2] + 0.3 * math.tanh(x[0]) + 0.1 * x[2] ** 3 - c2,
+        ]
+    )
+
+
+def _pin_variables():
+    return [
+        Variable("a", max_step=1.5, perturbation=1e-6),
+        Variable("b", max_step=0.4, perturbation=1e-6, upper=2.0),
+        Variable("c", max_step=0.4, perturbation=1e-6, lower=-1.0),
+    ]
+
+
+class _StatefulPin(TrimProblem):
+    """The pin problem with a model state: each run's residual carries a small transient that depends on
+    the distance from its warm-start state, and the settled state is the run's own point."""
+
+    def __init__(self):
+        self.variables = tuple(_pin_variables())
+        self.residuals = tuple(Residual(f"r{i}") for i in range(3))
+
+    def evaluate(self, X, warm_start=None):
+        w = np.zeros(3) if warm_start is None else np.asarray(warm_start, dtype=float)
+        R = np.array([_pin_fun(x) + 1e-3 * np.tanh(x - w) for x in X])
+        return Evaluation(R, states=[np.array(x) for x in X], rhs_evaluations=7 * len(X))
+
+
+def _pin_cases():
+    for lim in PIN_LIMITERS:
+        for glob in PIN_GLOBALIZATIONS:
+            for upd in PIN_UPDATES:
+                for probe in (False, True):
+                    yield f"{lim}/{glob}/{upd}/probe={probe}", dict(
+                        limiter=lim, globalization=glob, jacobian_update=upd, probe_convergence=probe
+                    )
+    for lim in ("componentwise", "box"):
+        for glob in PIN_GLOBALIZATIONS:
+            for upd in PIN_UPDATES:
+                yield f"{lim}/{glob}/{upd}/warm", dict(
+                    limiter=lim, globalization=glob, jacobian_update=upd, warm_start=True, probe_convergence=True
+                )
+
+
+def _pin_run(options):
+    if options.get("warm_start"):
+        problem = _StatefulPin()
+    else:
+        problem = FunctionProblem(_pin_fun, _pin_variables())
+    res = solve(problem, [4.0, 0.0, 0.0], epsilon=1e-9, max_iterations=25, **options)
+    return {
+        "status": res.reason,
+        "message": res.message,
+        "nit": res.nit,
+        "nsim": res.nsim,
+        "nrhs": res.nrhs,
+        "ncalls": res.ncalls,
+        "best_iteration": res.best_iteration,
+        "x": [h.x.tolist() for h in res.history],
+        "norm": [h.norm for h in res.history],
+        "alpha": [h.alpha for h in res.history],
+        "source": [h.jacobian_source for h in res.history],
+        "limited": [None if h.limited is None else h.limited.tolist() for h in res.history],
+        "trials": [[(t["alpha"], t["norm"], t["rejected"]) for t in h.trials] for h in res.history],
+    }
+
+
+def _write_pins():  # pragma: no cover - maintenance helper
+    PINS.parent.mkdir(exist_ok=True)
+    data = {name: _pin_run(opts) for name, opts in _pin_cases()}
+    PINS.write_text(json.dumps(data, indent=0) + "\n")
+    print(f"wrote {len(data)} pinned histories to {PINS}")
+
+
+@pytest.mark.parametrize(("name", "options"), list(_pin_cases()), ids=[n for n, _ in _pin_cases()])
+def test_iteration_history_is_pinned(name, options):
+    expected = json.loads(PINS.read_text())[name]
+    got = json.loads(json.dumps(_pin_run(options)))  # same JSON round trip as the pins
+    for key in ("status", "message", "nit", "nsim", "nrhs", "ncalls", "best_iteration", "source", "limited"):
+        assert got[key] == expected[key], key
+    assert len(got["x"]) == len(expected["x"])
+    np.testing.assert_allclose(got["x"], expected["x"], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(got["norm"], expected["norm"], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(got["alpha"], expected["alpha"], rtol=1e-12, atol=0)
+    assert [[(a, r) for a, _, r in t] for t in got["trials"]] == [
+        [(a, r) for a, _, r in t] for t in expected["trials"]
+    ]
+    for g, e in zip(got["trials"], expected["trials"], strict=True):
+        np.testing.assert_allclose([n for _, n, _ in g], [n for _, n, _ in e], rtol=1e-12, atol=1e-12)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    if "--write-pins" in sys.argv:
+        _write_pins()
