@@ -5,7 +5,11 @@ This package knows nothing about rotorcraft. A model plugs in as a
 ``evaluate``); :func:`solve` trims it with the procedure of Friedman & Rand
 (AIAA 2008-6361): finite-difference Jacobian from one batch of runs per iteration,
 scaled SVD Newton step, per-variable step limiter, convergence on the Euclidean norm
-of the residuals.
+of the residuals. The step logic is pluggable: limiters (:data:`LIMITERS`),
+globalizations (:data:`GLOBALIZATIONS`), Jacobian updates (:data:`JACOBIAN_UPDATES`) and
+finite-difference Jacobians (:data:`JACOBIAN_METHODS`) are registries by name, extended
+with :func:`register_limiter`, :func:`register_globalization`,
+:func:`register_jacobian_update` and :func:`register_jacobian`.
 
 Examples
 --------
@@ -19,9 +23,13 @@ Examples
 
 from .jacobian import (
     JACOBIAN_METHODS,
+    BroydenUpdate,
     CentralDifference,
     ForwardDifference,
     JacobianStrategy,
+    JacobianUpdate,
+    NoUpdate,
+    ReuseUpdate,
     SecondOrderForwardDifference,
     Stencil,
     estimate_jacobian,
@@ -35,9 +43,17 @@ from .solver import (
     JACOBIAN_UPDATES,
     LIMITERS,
     NORMS,
+    Backtracking,
+    Globalization,
     NewtonStep,
+    NoGlobalization,
+    Point,
+    TrimStop,
     limit_step,
     newton_step,
+    register_globalization,
+    register_jacobian_update,
+    register_limiter,
     solve,
 )
 
@@ -47,24 +63,36 @@ __all__ = [
     "JACOBIAN_UPDATES",
     "LIMITERS",
     "NORMS",
+    "Backtracking",
+    "BroydenUpdate",
     "CentralDifference",
     "Evaluation",
     "ForwardDifference",
     "FunctionProblem",
+    "Globalization",
     "JacobianStrategy",
+    "JacobianUpdate",
     "NewtonStep",
+    "NoGlobalization",
+    "NoUpdate",
+    "Point",
     "Residual",
+    "ReuseUpdate",
     "SecondOrderForwardDifference",
     "Stencil",
     "TrimIteration",
     "TrimProblem",
     "TrimResult",
     "TrimStatus",
+    "TrimStop",
     "Variable",
     "estimate_jacobian",
     "get_jacobian_strategy",
     "limit_step",
     "newton_step",
+    "register_globalization",
     "register_jacobian",
+    "register_jacobian_update",
+    "register_limiter",
     "solve",
 ]

@@ -1,4 +1,11 @@
-"""Finite-difference Jacobian strategies and their registry.
+"""Finite-difference Jacobian strategies, Jacobian updates between them, and their registries.
+
+All quantities are in the trim problem's own units: variables in the units of their
+:class:`~rotortrim.trim.problem.Variable`, residuals in those of their
+:class:`~rotortrim.trim.problem.Residual`, Jacobians in residual units per variable unit.
+
+Finite-difference strategies (:data:`JACOBIAN_METHODS`)
+-------------------------------------------------------
 
 A strategy turns the current point ``x`` into a **stencil**: the batch of runs to
 evaluate (base point first, then the perturbed points) and a weight matrix that
@@ -19,6 +26,20 @@ variable whose positive side would leave its bounds; the central stencil falls b
 to the second-order one-sided formula (same number of runs) for such a variable.
 
 New strategies are added with :func:`register_jacobian`.
+
+Jacobian updates (:data:`JACOBIAN_UPDATES`)
+-------------------------------------------
+
+What the solver does with the Jacobian between finite-difference ones, a
+:class:`JacobianUpdate` subclass chosen by ``solve(jacobian_update=...)``:
+
+=============  ======================================================================
+``"none"``     a finite-difference Jacobian at every iterate (the paper)
+``"reuse"``    keep the Jacobian while the norm falls fast enough and it is young
+``"broyden"``  the same, with a good-Broyden rank-one update after each step
+=============  ======================================================================
+
+New updates are added with :func:`register_jacobian_update`.
 """
 
 from __future__ import annotations
@@ -30,20 +51,29 @@ import numpy as np
 
 __all__ = [
     "JACOBIAN_METHODS",
+    "JACOBIAN_UPDATES",
+    "BroydenUpdate",
     "CentralDifference",
     "ForwardDifference",
     "JacobianStrategy",
+    "JacobianUpdate",
+    "NoUpdate",
+    "ReuseUpdate",
     "SecondOrderForwardDifference",
     "Stencil",
     "estimate_jacobian",
     "get_jacobian_strategy",
     "register_jacobian",
+    "register_jacobian_update",
 ]
 
 
 @dataclass
 class Stencil:
     """The runs of one finite-difference Jacobian and how to combine them.
+
+    Values are in the problem's own units (variables, residuals, residual units per
+    variable unit).
 
     Attributes
     ----------
@@ -75,6 +105,7 @@ class Stencil:
         Returns
         -------
         ndarray, shape (n_residuals, n_variables)
+            Residual units per variable unit.
         """
         return (self.weights @ np.asarray(R, dtype=float)).T
 
@@ -83,7 +114,8 @@ class JacobianStrategy:
     """Base class of finite-difference Jacobian strategies.
 
     Subclasses set :attr:`name`, :attr:`runs_per_variable` and :attr:`order` and
-    implement :meth:`stencil`.
+    implement :meth:`stencil` (all values in the problem's own units). The base run
+    must be row 0 of the stencil, and every run must stay inside the bounds.
     """
 
     #: Registry name.
@@ -103,11 +135,11 @@ class JacobianStrategy:
         Parameters
         ----------
         x : ndarray, shape (n,)
-            Base point (inside the bounds).
+            Base point (inside the bounds), in the variables' units.
         h : ndarray, shape (n,)
-            Positive perturbation per variable.
+            Positive perturbation per variable (:attr:`Variable.perturbation`, same units).
         lower, upper : ndarray, shape (n,)
-            Bounds of the variables.
+            Bounds of the variables (same units).
 
         Returns
         -------
@@ -237,8 +269,15 @@ for _cls in (ForwardDifference, CentralDifference, SecondOrderForwardDifference)
 def get_jacobian_strategy(method: str | JacobianStrategy | type[JacobianStrategy]) -> JacobianStrategy:
     """Return a strategy instance from a registry name, an instance or a class.
 
+    Parameters
+    ----------
+    method : str, JacobianStrategy or JacobianStrategy subclass
+        A name in :data:`JACOBIAN_METHODS`, or the strategy itself (unitless choice).
+
     Raises
     ------
+    TypeError
+        For anything but a string, a strategy or a strategy class.
     ValueError
         For an unknown name; the message lists the registered ones.
     """
@@ -246,7 +285,12 @@ def get_jacobian_strategy(method: str | JacobianStrategy | type[JacobianStrategy
         return method
     if isinstance(method, type) and issubclass(method, JacobianStrategy):
         return method()
-    if isinstance(method, str) and method in JACOBIAN_METHODS:
+    if not isinstance(method, str):
+        raise TypeError(
+            f"jacobian must be a registered name ({', '.join(sorted(JACOBIAN_METHODS))}), a JacobianStrategy "
+            f"or a JacobianStrategy subclass; got {method!r} ({type(method).__name__})"
+        )
+    if method in JACOBIAN_METHODS:
         return JACOBIAN_METHODS[method]()
     raise ValueError(f"unknown Jacobian method {method!r}; known: {', '.join(sorted(JACOBIAN_METHODS))}")
 
@@ -261,7 +305,7 @@ def estimate_jacobian(problem, x, method: str | JacobianStrategy = "forward", wa
     problem : TrimProblem
         The problem.
     x : array_like, shape (n_variables,)
-        Point (moved inside the bounds if outside).
+        Point, in the variables' units (moved inside the bounds if outside).
     method : str or JacobianStrategy, optional
         ``"forward"`` (default), ``"central"``, ``"forward2"`` or any registered name.
     warm_start : object, optional
@@ -270,9 +314,9 @@ def estimate_jacobian(problem, x, method: str | JacobianStrategy = "forward", wa
     Returns
     -------
     jac : ndarray, shape (n_residuals, n_variables)
-        The Jacobian.
+        The Jacobian, in residual units per variable unit.
     residuals : ndarray, shape (n_residuals,)
-        Residuals at ``x`` (the base run).
+        Residuals at ``x`` (the base run), in the residuals' units.
     evaluation : Evaluation
         The whole batch, base run first.
     """
@@ -286,3 +330,190 @@ def estimate_jacobian(problem, x, method: str | JacobianStrategy = "forward", wa
     ev = problem.evaluate(st.X, warm_start=warm_start)
     R = np.asarray(ev.residuals, dtype=float).reshape(st.n_runs, len(problem.residuals))
     return st.jacobian(R), R[0].copy(), ev
+
+
+# --------------------------------------------------------------------------- Jacobian updates
+
+
+class JacobianUpdate:
+    """Base class of what the solver does with the Jacobian between finite-difference ones.
+
+    The solver holds one Jacobian (residual units per variable unit) and its *age*: the
+    number of steps since it was differenced (0 for a fresh one). A subclass decides when
+    the next iterate is evaluated together with its finite-difference stencil, and how an
+    old Jacobian is carried to the next iterate otherwise. The subclass contract:
+
+    1. Set :attr:`name` (the registry name) and :attr:`source` (the label of carried
+       Jacobians in :attr:`TrimIteration.jacobian_source`, e.g. ``"reused"``).
+    2. ``__init__`` takes the solver's options as keyword arguments (those of
+       ``TrimResult.options``: ``max_jacobian_age``, ``refresh_ratio``, ``epsilon``, ...)
+       and ignores the ones it does not use (``**options``). One instance serves one solve.
+    3. :meth:`difference_next` says whether the next iterate is evaluated with its stencil in
+       the same batch, which gives it a fresh Jacobian. It is asked before every step except
+       the last one allowed (which never needs a Jacobian).
+    4. :meth:`update` carries the Jacobian used for a step to the iterate the step reached
+       when that iterate came without a fresh one; returning ``None`` discards it, and the
+       next step then differences a fresh Jacobian in a batch of its own (``n`` runs, or
+       ``n + 1`` with warm starts). It must not modify ``J`` in place.
+    5. :meth:`keep` is asked after every carried (not discarded) Jacobian: ``False`` discards
+       it too. The carried Jacobian's age is one more than the old one's.
+    6. :meth:`retry` says whether a step that failed from a Jacobian of a given age is
+       retried from a fresh Jacobian at the same iterate. A step fails when the linear model
+       promises no decrease, when it no longer moves ``x``, or when it increases the
+       residual norm. The default retries any old (age > 0) Jacobian; a fresh one is never
+       retried (the failure is then reported, or handed to the globalization).
+    7. Strategies know nothing about the model: only arrays in the problem's own units.
+    """
+
+    #: Registry name.
+    name: str = ""
+    #: :attr:`TrimIteration.jacobian_source` of a carried Jacobian.
+    source: str = "reused"
+
+    def __init__(self, **options: Any):
+        pass
+
+    def difference_next(self, age: int) -> bool:
+        """Whether the next iterate is evaluated with its finite-difference stencil.
+
+        Parameters
+        ----------
+        age : int
+            Age the carried Jacobian would have at the next iterate (steps, >= 1).
+
+        Returns
+        -------
+        bool
+            Default True: a fresh Jacobian at every iterate (the paper).
+        """
+        return True
+
+    def update(self, J: np.ndarray, dx: np.ndarray, dr: np.ndarray, x_scale: np.ndarray) -> np.ndarray | None:
+        """Carry the Jacobian over a step.
+
+        Parameters
+        ----------
+        J : ndarray, shape (m, n)
+            Jacobian used for the step (residual units per variable unit). Do not modify.
+        dx : ndarray, shape (n,)
+            The step taken, in the variables' units.
+        dr : ndarray, shape (m,)
+            The change of the residuals over the step, in the residuals' units.
+        x_scale : ndarray, shape (n,)
+            Typical variable magnitudes (:attr:`Variable.scale`, variables' units).
+
+        Returns
+        -------
+        ndarray, shape (m, n), or None
+            The Jacobian for the new iterate; ``None`` (the default) to discard it.
+        """
+        return None
+
+    def keep(self, norm_old: float, norm_new: float) -> bool:
+        """Whether a carried Jacobian is kept, from the residual norms before and after the step.
+
+        Norms are the solver's convergence norm (residual units, or scaled with
+        ``norm="scaled"``). Default True.
+        """
+        return True
+
+    def retry(self, age: int) -> bool:
+        """Whether a failed step from a Jacobian of this ``age`` (steps) is retried with a fresh one.
+
+        Default: ``age > 0``.
+        """
+        return age > 0
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}()"
+
+
+class NoUpdate(JacobianUpdate):
+    """``"none"``: a finite-difference Jacobian at every iterate, in the iterate's own batch (the paper)."""
+
+    name = "none"
+
+
+class ReuseUpdate(JacobianUpdate):
+    """``"reuse"``: keep the Jacobian while it works.
+
+    The Jacobian is kept while each step reduces the norm at least by the factor
+    ``refresh_ratio`` (new norm <= ``refresh_ratio`` times the old) and is differenced anew
+    with the iterate at which it would reach the age ``max_jacobian_age`` (steps).
+    """
+
+    name = "reuse"
+    source = "reused"
+
+    def __init__(self, *, max_jacobian_age: int = 5, refresh_ratio: float = 0.5, **options: Any):
+        self.max_jacobian_age = max_jacobian_age
+        self.refresh_ratio = refresh_ratio
+
+    def difference_next(self, age: int) -> bool:
+        return age >= self.max_jacobian_age
+
+    def update(self, J, dx, dr, x_scale):
+        return J
+
+    def keep(self, norm_old: float, norm_new: float) -> bool:
+        return not norm_new > self.refresh_ratio * norm_old
+
+    def __repr__(self) -> str:
+        return (
+            f"{type(self).__name__}(max_jacobian_age={self.max_jacobian_age!r}, "
+            f"refresh_ratio={self.refresh_ratio!r})"
+        )
+
+
+class BroydenUpdate(ReuseUpdate):
+    """``"broyden"``: as ``"reuse"``, with a good-Broyden rank-one update after each step.
+
+    In scaled variables ``z = x / x_scale``: ``J += (dr - J dx) (dx / x_scale**2)^T / |dz|^2``,
+    so that the updated Jacobian reproduces the last step exactly (``J dx = dr``) and changes
+    least in the scaled norm. A zero step leaves the Jacobian as it is.
+    """
+
+    name = "broyden"
+    source = "broyden"
+
+    def update(self, J, dx, dr, x_scale):
+        dz2 = float(np.sum((dx / x_scale) ** 2))
+        if dz2 > 0:
+            return J + np.outer(dr - J @ dx, dx / x_scale**2) / dz2
+        return J
+
+
+#: Registry of Jacobian updates by name (``solve(jacobian_update=...)``); iterating gives the names.
+JACOBIAN_UPDATES: dict[str, type[JacobianUpdate]] = {}
+
+
+def register_jacobian_update(cls: type[JacobianUpdate], name: str | None = None) -> type[JacobianUpdate]:
+    """Register a Jacobian update class under ``name`` (default ``cls.name``).
+
+    Parameters
+    ----------
+    cls : type
+        Subclass of :class:`JacobianUpdate` (see its contract).
+    name : str, optional
+        Registry name; default ``cls.name``. An existing name is replaced.
+
+    Returns
+    -------
+    type
+        ``cls``, so the function can be used as a class decorator.
+    """
+    return _register(JACOBIAN_UPDATES, JacobianUpdate, "register_jacobian_update", cls, name)
+
+
+def _register(registry: dict, base: type, what: str, cls: Any, name: str | None) -> Any:
+    if not (isinstance(cls, type) and issubclass(cls, base)):
+        raise TypeError(f"{what} expects a {base.__name__} subclass, got {cls!r}")
+    key = cls.name if name is None else name
+    if not isinstance(key, str) or not key:
+        raise ValueError(f"{what}: the name must be a non-empty string, got {key!r}")
+    registry[key] = cls
+    return cls
+
+
+for _upd in (NoUpdate, ReuseUpdate, BroydenUpdate):
+    register_jacobian_update(_upd)

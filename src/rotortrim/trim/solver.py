@@ -1,15 +1,45 @@
 """Limited Newton trim solver (Friedman & Rand, AIAA 2008-6361, section III).
 
-Each iteration runs the base point and its finite-difference perturbations in one
-batch, builds the Jacobian, solves ``J dx = -r`` in scaled form by SVD, limits each
-variable's change (the paper's limiter, about 5 deg) and moves. It stops when the
-Euclidean norm of the residuals is below ``epsilon`` (the paper's
-``sqrt(u'^2 + v'^2 + w'^2 + p'^2 + q'^2 + r'^2) < eps``) and otherwise says why
-(:class:`~rotortrim.trim.result.TrimStatus`), returning the best iterate.
+Each iteration follows the paper's procedure, one call per stage of
+:meth:`_Solver.step`:
 
-Options beyond the paper (all off by default): Jacobian reuse or Broyden updates
-between finite-difference Jacobians, warm starts of the model from the previous
-base run's settled state, and backtracking on the step length.
+1. **evaluate** the base point together with its finite-difference perturbations, in
+   one batch (the stencil of a :class:`~rotortrim.trim.jacobian.JacobianStrategy`);
+2. **Jacobian** from that batch (or carried over or refreshed, see below);
+3. **Newton step**: solve ``J dx = -r`` in scaled form by SVD (:func:`newton_step`);
+4. **limit** each variable's change (the paper's limiter, about 5 deg), then the bounds;
+5. **globalise**: evaluate the new point and decide how much of the step to take;
+6. **accept** the new iterate and carry the Jacobian to it;
+7. **test convergence**: stop when the Euclidean norm of the residuals is below
+   ``epsilon`` (the paper's ``sqrt(u'^2 + v'^2 + w'^2 + p'^2 + q'^2 + r'^2) < eps``), and
+   otherwise say why (:class:`~rotortrim.trim.result.TrimStatus`), returning the best
+   iterate.
+
+The step logic is a set of registered strategies, in the style of
+``scipy.integrate.solve_ivp``'s methods; each registry is a dict from name to strategy
+(iterating over it gives the names, so it serves as ``choices`` of a command line):
+
+=========================  ========================================  ===========================
+registry                   strategy                                   register a new one with
+=========================  ========================================  ===========================
+:data:`LIMITERS`           function ``f(dx, max_step, J, r,           :func:`register_limiter`
+                           x_scale, r_scale) -> (dx, limited)``
+:data:`GLOBALIZATIONS`     :class:`Globalization` subclass            :func:`register_globalization`
+:data:`JACOBIAN_UPDATES`   :class:`~rotortrim.trim.jacobian.          :func:`register_jacobian_update`
+                           JacobianUpdate` subclass
+``JACOBIAN_METHODS``       :class:`~rotortrim.trim.jacobian.          :func:`register_jacobian`
+                           JacobianStrategy` subclass
+=========================  ========================================  ===========================
+
+Built in beyond the paper (all off by default): the ``"uniform"`` and ``"box"``
+limiters, Jacobian reuse or Broyden updates between finite-difference Jacobians, warm
+starts of the model from the previous base run's settled state, backtracking on the
+step length, and a convergence probe that saves the last iteration's perturbed runs.
+
+The solver is generic: it sees only the :class:`~rotortrim.trim.problem.TrimProblem`
+protocol, and every value is in the problem's own units (variables in those of their
+:class:`~rotortrim.trim.problem.Variable`, residuals in those of their
+:class:`~rotortrim.trim.problem.Residual`).
 """
 
 from __future__ import annotations
@@ -22,7 +52,14 @@ from typing import Any, NamedTuple
 import numpy as np
 from scipy.optimize import lsq_linear
 
-from .jacobian import JacobianStrategy, get_jacobian_strategy
+from .jacobian import (
+    JACOBIAN_UPDATES,
+    JacobianStrategy,
+    JacobianUpdate,
+    _register,
+    get_jacobian_strategy,
+    register_jacobian_update,
+)
 from .problem import Evaluation, TrimProblem
 from .result import TrimIteration, TrimResult, TrimStatus
 
@@ -31,18 +68,20 @@ __all__ = [
     "JACOBIAN_UPDATES",
     "LIMITERS",
     "NORMS",
+    "Backtracking",
+    "Globalization",
     "NewtonStep",
+    "NoGlobalization",
+    "Point",
+    "TrimStop",
     "limit_step",
     "newton_step",
+    "register_globalization",
+    "register_jacobian_update",
+    "register_limiter",
     "solve",
 ]
 
-#: Accepted values of ``solve(jacobian_update=...)``.
-JACOBIAN_UPDATES = ("none", "reuse", "broyden")
-#: Accepted values of ``solve(limiter=...)``.
-LIMITERS = ("componentwise", "uniform", "box", "none")
-#: Accepted values of ``solve(globalization=...)``.
-GLOBALIZATIONS = ("none", "backtracking")
 #: Accepted values of ``solve(norm=...)``.
 NORMS = ("raw", "scaled")
 
@@ -137,6 +176,101 @@ def newton_step(
     return NewtonStep(dx, condition, rank, s, predicted, singular, null_res, null_var)
 
 
+# --------------------------------------------------------------------------- limiters
+
+#: A step limiter: ``limiter(dx, max_step, J, r, x_scale, r_scale) -> (dx_limited, limited)``.
+Limiter = Callable[..., tuple[np.ndarray, np.ndarray]]
+
+#: Registry of step limiters by name (``solve(limiter=...)``); iterating gives the names.
+LIMITERS: dict[str, Limiter] = {}
+
+
+def register_limiter(name: str, func: Limiter | None = None):
+    """Register a step limiter under ``name``; usable as a decorator, ``@register_limiter("mine")``.
+
+    The limiter contract:
+
+    1. It is called as ``func(dx, max_step, J, r, x_scale, r_scale)``, all in the problem's
+       own units: ``dx`` (shape ``(n,)``, variables' units) the Newton step (re-solved for the
+       free variables when bounds hold some); ``max_step`` (shape ``(n,)``, same units, > 0,
+       ``inf`` for no limit); ``J`` (shape ``(m, n)``, residual units per variable unit) and
+       ``r`` (shape ``(m,)``, residuals' units) the Jacobian and residuals of the iterate;
+       ``x_scale`` and ``r_scale`` (shapes ``(n,)``, ``(m,)``) the typical magnitudes of the
+       variables and residuals. The solver passes all six as float arrays; through
+       :func:`limit_step` a user may leave ``J``, ``r`` and the scales ``None``.
+    2. It returns ``(dx_limited, limited)``: the step to take (a new float array of shape
+       ``(n,)``) and a bool array of shape ``(n,)`` telling which variables it reduced
+       (reported in :attr:`TrimIteration.limited`, and as ``limiter_active`` when the
+       iteration limit is reached with any set).
+    3. It must not modify its arguments in place.
+    4. The solver applies the variables' bounds after the limiter, and stops with
+       ``stalled`` (or retries from a fresh Jacobian) if the limited step does not move ``x``.
+
+    Parameters
+    ----------
+    name : str
+        Registry name; an existing name is replaced.
+    func : callable, optional
+        The limiter. Without it, a decorator is returned.
+
+    Returns
+    -------
+    callable
+        ``func``, or the decorator.
+    """
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"register_limiter: the name must be a non-empty string, got {name!r}")
+
+    def add(f: Limiter) -> Limiter:
+        if not callable(f):
+            raise TypeError(f"register_limiter expects a callable limiter, got {f!r}")
+        LIMITERS[name] = f
+        return f
+
+    return add if func is None else add(func)
+
+
+@register_limiter("componentwise")
+def _limit_componentwise(dx, max_step, J=None, r=None, x_scale=None, r_scale=None):
+    """The paper's limiter: clip each change independently to ``+-max_step``."""
+    return np.clip(dx, -max_step, max_step), np.abs(dx) > max_step
+
+
+@register_limiter("uniform")
+def _limit_uniform(dx, max_step, J=None, r=None, x_scale=None, r_scale=None):
+    """Scale the whole step so that the largest ``|dx_j| / max_step_j`` is 1 (keeps the direction)."""
+    ratio = float(np.max(np.abs(dx) / max_step)) if dx.size else 0.0
+    if ratio > 1.0:
+        return dx / ratio, dx != 0.0
+    return dx.copy(), np.zeros(dx.shape, dtype=bool)
+
+
+@register_limiter("box")
+def _limit_box(dx, max_step, J=None, r=None, x_scale=None, r_scale=None):
+    """Best step inside the box ``|dx_j| <= max_step_j`` for the linearised residual (bounded least squares)."""
+    over = np.abs(dx) > max_step
+    if not np.any(over):
+        return dx.copy(), over
+    if J is None or r is None:
+        raise ValueError("limiter 'box' needs the Jacobian J and the residuals r")
+    n = dx.size
+    xs = np.ones(n) if x_scale is None else np.asarray(x_scale, dtype=float)
+    rs = np.ones(len(r)) if r_scale is None else np.asarray(r_scale, dtype=float)
+    Js = np.asarray(J, dtype=float) * xs[None, :] / rs[:, None]
+    b = -np.asarray(r, dtype=float) / rs
+    lim = max_step / xs
+    res = lsq_linear(Js, b, bounds=(-lim, lim), method="bvls", tol=1e-12)
+    dz = np.clip(res.x, -lim, lim)
+    out = dz * xs
+    return out, np.abs(out) >= max_step * (1.0 - 1e-9)
+
+
+@register_limiter("none")
+def _limit_none(dx, max_step, J=None, r=None, x_scale=None, r_scale=None):
+    """No limit."""
+    return dx.copy(), np.zeros(dx.shape, dtype=bool)
+
+
 def limit_step(
     dx: np.ndarray,
     max_step: np.ndarray,
@@ -146,15 +280,19 @@ def limit_step(
     x_scale: np.ndarray | None = None,
     r_scale: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Apply the step limiter.
+    """Apply a registered step limiter (see :func:`register_limiter` for the contract).
+
+    All values are in the problem's own units.
 
     Parameters
     ----------
     dx : ndarray, shape (n,)
-        Newton step.
+        Newton step, in the variables' units.
     max_step : ndarray, shape (n,)
-        Largest allowed change per variable (``inf`` for none).
-    mode : {"componentwise", "uniform", "box", "none"}, optional
+        Largest allowed change per variable (same units; ``inf`` for none).
+    mode : str, optional
+        A name in :data:`LIMITERS`; built in:
+
         ``"componentwise"`` (default, the paper): clip each change independently.
         ``"uniform"``: scale the whole step so that the largest ``|dx_j| / max_step_j``
         is 1 (keeps the direction). ``"box"``: when the Newton step leaves the box
@@ -163,48 +301,52 @@ def limit_step(
         needs ``J`` and ``r``). Every change is limited as with clipping, but the variables
         that are not limited re-balance the ones that are, instead of keeping the values
         the unlimited step gave them. ``"none"``: no limit.
-    J, r, x_scale, r_scale : ndarray, optional
-        Jacobian, residuals and scales (``"box"`` only).
+    J : ndarray, shape (m, n), optional
+        Jacobian, residual units per variable unit (``"box"`` needs it).
+    r : ndarray, shape (m,), optional
+        Residuals, in their own units (``"box"`` needs them).
+    x_scale, r_scale : ndarray, optional
+        Typical variable and residual magnitudes (same units); default ones.
 
     Returns
     -------
     dx : ndarray
-        Limited step.
+        Limited step (variables' units).
     limited : ndarray of bool
         Per variable: whether the limiter reduced its change.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``mode``, or ``"box"`` without ``J`` and ``r`` when it has to limit.
     """
-    dx = np.asarray(dx, dtype=float)
-    max_step = np.asarray(max_step, dtype=float)
-    if mode == "none":
-        return dx.copy(), np.zeros(dx.shape, dtype=bool)
-    over = np.abs(dx) > max_step
-    if mode == "componentwise":
-        return np.clip(dx, -max_step, max_step), over
-    if mode == "uniform":
-        ratio = float(np.max(np.abs(dx) / max_step)) if dx.size else 0.0
-        if ratio > 1.0:
-            return dx / ratio, dx != 0.0
-        return dx.copy(), np.zeros(dx.shape, dtype=bool)
-    if mode == "box":
-        if not np.any(over):
-            return dx.copy(), over
-        if J is None or r is None:
-            raise ValueError("limiter 'box' needs the Jacobian J and the residuals r")
-        n = dx.size
-        xs = np.ones(n) if x_scale is None else np.asarray(x_scale, dtype=float)
-        rs = np.ones(len(r)) if r_scale is None else np.asarray(r_scale, dtype=float)
-        Js = np.asarray(J, dtype=float) * xs[None, :] / rs[:, None]
-        b = -np.asarray(r, dtype=float) / rs
-        lim = max_step / xs
-        res = lsq_linear(Js, b, bounds=(-lim, lim), method="bvls", tol=1e-12)
-        dz = np.clip(res.x, -lim, lim)
-        out = dz * xs
-        return out, np.abs(out) >= max_step * (1.0 - 1e-9)
-    raise ValueError(f"unknown limiter {mode!r}; known: {', '.join(LIMITERS)}")
+    limiter = _lookup("limiter", mode, LIMITERS)
+    return limiter(np.asarray(dx, dtype=float), np.asarray(max_step, dtype=float), J, r, x_scale, r_scale)
 
 
-class _Stop(Exception):
-    """Internal: unwinds the iteration with a status."""
+# --------------------------------------------------------------------------- points, stops
+
+
+class Point(NamedTuple):
+    """An evaluated point (the base run of a batch), in the problem's own units."""
+
+    #: Variables, shape ``(n,)``, in the variables' units.
+    x: np.ndarray
+    #: Residuals, shape ``(m,)``, in the residuals' units.
+    r: np.ndarray
+    #: Convergence norm of ``r`` (residual units, or scaled with ``norm="scaled"``); ``nan`` if not finite.
+    norm: float
+    #: Settled model state of the run (``Evaluation.states[0]``) or None.
+    state: Any
+    #: Derived outputs of the run (``Evaluation.outputs[0]``) or None.
+    outputs: dict | None
+
+
+class TrimStop(Exception):
+    """Raised (by the solver or a strategy) to end the solve with ``status`` and ``message``.
+
+    The solve returns a :class:`TrimResult` with that status, the message, and the best iterate.
+    """
 
     def __init__(self, status: TrimStatus, message: str, exception: BaseException | None = None):
         super().__init__(message)
@@ -213,28 +355,191 @@ class _Stop(Exception):
         self.exception = exception
 
 
-class _Point(NamedTuple):
-    x: np.ndarray
-    r: np.ndarray
-    norm: float
-    state: Any
-    outputs: dict | None
+class _Retry(Exception):
+    """Internal: the step from an old Jacobian failed; retry it from a fresh one."""
 
 
-def _choose(name: str, value: str, allowed: tuple[str, ...]) -> str:
-    if value not in allowed:
-        raise ValueError(f"unknown {name} {value!r}; known: {', '.join(allowed)}")
-    return value
+# --------------------------------------------------------------------------- globalizations
+
+
+class Globalization:
+    """Base class of step-length control: how much of the limited step the solver takes.
+
+    The subclass contract:
+
+    1. Set :attr:`name`, the registry name.
+    2. ``__init__`` takes the solver's options as keyword arguments (those of
+       ``TrimResult.options``: ``max_backtracks``, ``epsilon``, ...) and ignores the ones it
+       does not use (``**options``). One instance serves one solve.
+    3. :meth:`globalize` receives the current iterate, the step (limited, inside the bounds)
+       and the trial point ``current.x + dx`` already evaluated, and returns
+       ``(alpha, point)``: the accepted point at ``current.x + alpha * dx`` and ``alpha``.
+    4. It evaluates further points only through ``evaluate(x)`` (one ``evaluate`` call of the
+       base run alone, counted by the solver), and never outside the bounds (``alpha`` in
+       ``[0, 1]`` keeps a point inside).
+    5. It appends a dict ``{"alpha": float, "norm": float, "rejected": str}`` to
+       ``record.trials`` for every trial it rejects (``norm`` as :attr:`Point.norm`).
+    6. Returning ``trial`` itself keeps the finite-difference Jacobian evaluated in its batch;
+       any other point gets its Jacobian from the Jacobian update (:class:`JacobianUpdate`).
+    7. A returned point with non-finite residuals stops the solve with status ``nan``; raise
+       :class:`TrimStop` to stop with another status.
+    8. It must not modify its arguments (apart from ``record.trials``), and it knows nothing
+       about the model: values are in the problem's own units.
+    """
+
+    #: Registry name.
+    name: str = ""
+
+    def __init__(self, **options: Any):
+        pass
+
+    def globalize(
+        self,
+        current: Point,
+        dx: np.ndarray,
+        trial: Point,
+        evaluate: Callable[[np.ndarray], Point],
+        record: TrimIteration,
+    ) -> tuple[float, Point]:
+        """Choose the next iterate along ``dx``.
+
+        Parameters
+        ----------
+        current : Point
+            The current iterate (finite residuals).
+        dx : ndarray, shape (n,)
+            The limited step inside the bounds, in the variables' units.
+        trial : Point
+            ``current.x + dx``, evaluated (its norm may be ``nan``).
+        evaluate : callable
+            ``evaluate(x) -> Point`` runs ``x`` (variables' units) alone.
+        record : TrimIteration
+            The record of the current iterate (append rejected trials to ``record.trials``).
+
+        Returns
+        -------
+        alpha : float
+            Fraction of ``dx`` taken.
+        point : Point
+            The accepted point.
+        """
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}()"
+
+
+#: Registry of globalizations by name (``solve(globalization=...)``); iterating gives the names.
+GLOBALIZATIONS: dict[str, type[Globalization]] = {}
+
+
+def register_globalization(cls: type[Globalization], name: str | None = None) -> type[Globalization]:
+    """Register a globalization class under ``name`` (default ``cls.name``).
+
+    Parameters
+    ----------
+    cls : type
+        Subclass of :class:`Globalization` (see its contract).
+    name : str, optional
+        Registry name; default ``cls.name``. An existing name is replaced.
+
+    Returns
+    -------
+    type
+        ``cls``, so the function can be used as a class decorator.
+    """
+    return _register(GLOBALIZATIONS, Globalization, "register_globalization", cls, name)
+
+
+@register_globalization
+class NoGlobalization(Globalization):
+    """``"none"`` (the paper): always take the whole limited step."""
+
+    name = "none"
+
+    def globalize(self, current, dx, trial, evaluate, record):
+        return 1.0, trial
+
+
+@register_globalization
+class Backtracking(Globalization):
+    """``"backtracking"``: halve a step that does not reduce the residual norm.
+
+    If the trial's norm is larger than the current one (or not finite), the step is halved
+    up to ``max_backtracks`` times (one extra run each) until the norm does not increase; if
+    no trial qualifies, the one with the smallest finite norm is taken (all non-finite: stop
+    with ``nan``).
+    """
+
+    name = "backtracking"
+
+    def __init__(self, *, max_backtracks: int = 4, **options: Any):
+        self.max_backtracks = max_backtracks
+
+    def globalize(self, current, dx, trial, evaluate, record):
+        if np.isfinite(trial.norm) and not trial.norm > current.norm:
+            return 1.0, trial
+        trials = [(1.0, trial)]
+        record.trials.append({"alpha": 1.0, "norm": trial.norm, "rejected": "backtracking"})
+        a = 1.0
+        for _ in range(self.max_backtracks):
+            a *= 0.5
+            pb = evaluate(current.x + a * dx)
+            trials.append((a, pb))
+            if np.isfinite(pb.norm) and pb.norm <= current.norm:
+                return a, pb
+            record.trials.append({"alpha": a, "norm": pb.norm, "rejected": "backtracking"})
+        finite = [t for t in trials if np.isfinite(t[1].norm)]
+        if not finite:
+            raise TrimStop(
+                TrimStatus.NAN,
+                f"non-finite residuals at every backtracking trial from iterate {record.iteration}",
+            )
+        return min(finite, key=lambda t: t[1].norm)
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(max_backtracks={self.max_backtracks!r})"
+
+
+# --------------------------------------------------------------------------- the solver
+
+
+def _lookup(what: str, value: Any, registry: dict) -> Any:
+    if not isinstance(value, str):
+        raise TypeError(
+            f"{what} must be a name, one of {', '.join(registry)}; got {value!r} ({type(value).__name__})"
+        )
+    if value not in registry:
+        raise ValueError(f"unknown {what} {value!r}; known: {', '.join(registry)}")
+    return registry[value]
 
 
 def _names(idx, names) -> str:
     return ", ".join(repr(names[i]) for i in idx)
 
 
-class _Solver:
-    """One solve: holds the problem, options, counters and the iteration state."""
+class _Jacobian:
+    """The solver's current Jacobian and its provenance."""
 
-    def __init__(self, problem: TrimProblem, x0, opts: dict):
+    __slots__ = ("J", "age", "nan", "source")
+
+    def __init__(self):
+        self.J: np.ndarray | None = None
+        self.age = 0
+        self.source: str | None = None
+        self.nan: str | None = None  # why the last stencil gave no Jacobian
+
+    def fresh(self, J: np.ndarray | None, nan: str | None = None):
+        self.J, self.age, self.source, self.nan = J, 0, "finite_difference", nan
+
+    def discard(self):
+        self.J = None
+
+
+class _Solver:
+    """One solve: holds the problem, options, strategies, counters and the iteration state."""
+
+    def __init__(self, problem: TrimProblem, x0, opts: dict, strategy: JacobianStrategy, initial_state: Any):
         self.problem = problem
         self.o = opts
         variables = tuple(problem.variables)
@@ -261,9 +566,7 @@ class _Solver:
         if ms is None:
             self.max_step = np.array([v.max_step for v in variables], dtype=float)
         else:
-            self.max_step = np.broadcast_to(np.asarray(ms, dtype=float), (self.n,)).copy()
-            if np.any(~(self.max_step > 0)):
-                raise ValueError("max_step must be > 0 (inf for no limit)")
+            self.max_step = _check_max_step(ms, self.n)
         if x0 is None:
             x0 = problem.initial_guess()
         x0 = np.asarray(x0, dtype=float).reshape(-1)
@@ -272,20 +575,200 @@ class _Solver:
         if not np.all(np.isfinite(x0)):
             raise ValueError("x0 must be finite")
         self.x0 = np.clip(x0, self.lower, self.upper)
-        self.strategy: JacobianStrategy = opts["strategy"]
+        # the strategies of this solve
+        self.strategy = strategy
+        self.initial_state = initial_state
+        self.limiter: Limiter = LIMITERS[opts["limiter"]]
+        self.globalization: Globalization = GLOBALIZATIONS[opts["globalization"]](**opts)
+        self.update: JacobianUpdate = JACOBIAN_UPDATES[opts["jacobian_update"]](**opts)
+        # counters and state
         self.nsim = self.nrhs = self.ncalls = 0
         self.t0 = time.perf_counter()
         self.history: list[TrimIteration] = []
         self.last_jac: np.ndarray | None = None
-        # current Jacobian and its provenance
-        self.J: np.ndarray | None = None
-        self.J_age = 0
-        self.J_source: str | None = None
-        self.jac_nan: str | None = None
-        self.cur: _Point | None = None
-        self.best: tuple[int, _Point] | None = None
+        self.jac = _Jacobian()
+        self.cur: Point | None = None
+        self.best: tuple[int, Point] | None = None
 
-    # ------------------------------------------------------------------ helpers
+    # ------------------------------------------------------------------ the procedure
+    def run(self, callback) -> TrimResult:
+        """Iterate until a stop; the paper's procedure, one call per stage."""
+        k = 0
+        try:
+            # evaluate the starting point with its stencil: the first Jacobian comes in the same batch
+            self.cur, J, nan_msg = self.evaluate(self.x0, stencil=self.o["max_iterations"] > 0)
+            if J is not None or nan_msg is not None:
+                self.jac.fresh(J, nan_msg)
+            while True:
+                rec = self.record(k, self.cur)
+                self.test_convergence(k, rec, callback)
+                self.cur = self.step(k, rec)
+                k += 1
+        except TrimStop as stop:
+            return self.result(stop.status, stop.message, stop.exception, k)
+
+    def step(self, k: int, rec: TrimIteration) -> Point:
+        """From the current iterate to the next; raises TrimStop when no step is possible."""
+        cur = self.cur
+        while True:
+            try:
+                J = self.jacobian()
+                dx, held = self.newton(k, cur, J, rec)
+                x_new, dx = self.limit(k, cur, dx, held, J, rec)
+                trial = self.evaluate_step(k, cur, x_new, dx, J)
+                new, J_new, nan_new = self.globalize(k, cur, dx, trial, rec)
+            except _Retry:  # the step from an old Jacobian failed: the same step from a fresh one
+                self.jac.discard()
+                continue
+            self.accept(cur, new, J_new, nan_new, rec)
+            return new
+
+    # ------------------------------------------------------------------ the stages
+    def jacobian(self) -> np.ndarray:
+        """The Jacobian at the current iterate: the one in hand, or a fresh one differenced now."""
+        if self.jac.J is None:
+            if self.jac.nan is not None:
+                raise TrimStop(TrimStatus.NAN, self.jac.nan)
+            self.fresh_jacobian_at_current()
+        return self.jac.J
+
+    def newton(self, k: int, cur: Point, J: np.ndarray, rec: TrimIteration):
+        """Scaled SVD Newton step; variables on a bound that it pushes outward are held there."""
+        ns = newton_step(J, cur.r, self.xs, self.rs, self.o["rcond"])
+        self._describe_jacobian(rec, ns)
+        rec.newton_step = ns.dx.copy()
+        scaled_now = float(np.linalg.norm(cur.r / self.rs))
+        if ns.predicted_norm > (1.0 - _SINGULAR_PROGRESS) * scaled_now:
+            # the linear model promises no decrease: rank-deficient (or least-squares
+            # minimum of an overdetermined problem) with the rest already solved
+            self._retry_or_stop(TrimStatus.SINGULAR_JACOBIAN, self._singular_message, ns)
+        if not np.all(np.isfinite(ns.dx)):
+            raise TrimStop(TrimStatus.SINGULAR_JACOBIAN, f"non-finite Newton step from iterate {k}")
+        dx = ns.dx
+        # active set: a variable sitting on a bound that the step pushes outward is held
+        # there, and the step is re-solved for the others (least squares)
+        held = ((cur.x >= self.upper) & (dx > 0)) | ((cur.x <= self.lower) & (dx < 0))
+        if np.any(held):
+            dx = np.zeros(self.n)
+            if not np.all(held):
+                free = ~held
+                dx[free] = newton_step(J[:, free], cur.r, self.xs[free], self.rs, self.o["rcond"]).dx
+            rec.newton_step = dx.copy()
+        return dx, held
+
+    def limit(self, k: int, cur: Point, dx: np.ndarray, held: np.ndarray, J: np.ndarray, rec: TrimIteration):
+        """The limiter, then the bounds. Returns the new point and the step to it."""
+        dx, limited = self.limiter(dx, self.max_step, J, cur.r, self.xs, self.rs)
+        dx = np.asarray(dx, dtype=float)
+        limited = np.asarray(limited, dtype=bool)
+        if dx.shape != (self.n,) or limited.shape != (self.n,):
+            raise ValueError(
+                f"limiter {self.o['limiter']!r} returned shapes {dx.shape} and {limited.shape}, expected ({self.n},)"
+            )
+        target = cur.x + dx
+        x_new = np.clip(target, self.lower, self.upper)
+        at_bound = held | (target != x_new)
+        dx = x_new - cur.x
+        rec.limited, rec.at_bound = limited, at_bound
+        # blocked: bounds hold some variables and the move left is at round-off level
+        tiny = bool(np.all(np.abs(dx) <= 1e-12 * np.maximum(np.abs(cur.x), self.xs)))
+        blocked = tiny and bool(np.any(at_bound))
+        if blocked:
+            self._retry_or_stop(
+                TrimStatus.BOUNDS,
+                lambda: (
+                    f"the Newton step is blocked by the bounds of {_names(np.flatnonzero(at_bound), self.vnames)}"
+                ),
+            )
+        elif not np.any(x_new != cur.x):
+            self._retry_or_stop(
+                TrimStatus.STALLED,
+                lambda: (
+                    f"the Newton step from iterate {k} no longer changes x (round-off); "
+                    f"epsilon={self.o['epsilon']:g} is below what this problem can reach"
+                ),
+            )
+        return x_new, dx
+
+    def evaluate_step(self, k: int, cur: Point, x_new: np.ndarray, dx: np.ndarray, J: np.ndarray):
+        """Evaluate the new point, with its stencil when the Jacobian update asks for a fresh Jacobian there."""
+        last = k + 1 >= self.o["max_iterations"]
+        stencil = not last and self.update.difference_next(self.jac.age + 1)
+        if stencil and self.o["probe_convergence"]:
+            # when the linear model says the step lands inside epsilon, run the base point alone
+            # first: if it has converged, the perturbation runs of this iterate are not needed
+            predicted = self.norm(cur.r + J @ dx)
+            if np.isfinite(predicted) and predicted < self.o["epsilon"]:
+                probe, _, _ = self.evaluate(x_new, stencil=False)
+                if np.isfinite(probe.norm) and probe.norm < self.o["epsilon"]:
+                    return probe, None, None
+        return self.evaluate(x_new, stencil=stencil)
+
+    def globalize(self, k: int, cur: Point, dx: np.ndarray, trial, rec: TrimIteration):
+        """Take the whole step or part of it (:class:`Globalization`); returns (point, J, nan message)."""
+        pt, J_t, nan_t = trial
+        if (not np.isfinite(pt.norm) or pt.norm > cur.norm) and self.update.retry(self.jac.age):
+            # a step from an old Jacobian made things worse: refresh at the current point, retry
+            rec.trials.append({"alpha": 1.0, "norm": pt.norm, "rejected": "stale_jacobian"})
+            raise _Retry
+        alpha, new = self.globalization.globalize(cur, dx, pt, self._evaluate_alone, rec)
+        if not np.isfinite(new.norm):
+            bad = np.flatnonzero(~np.isfinite(new.r))
+            rec.trials.append({"alpha": alpha, "norm": new.norm, "rejected": "nan"})
+            raise TrimStop(
+                TrimStatus.NAN,
+                f"non-finite residuals ({_names(bad, self.rnames)}) at the step from iterate {k}",
+            )
+        rec.alpha = alpha
+        if new is pt:
+            return new, J_t, nan_t
+        return new, None, None
+
+    def accept(self, cur: Point, new: Point, J_new, nan_new, rec: TrimIteration):
+        """Move to ``new`` and carry the Jacobian to it (:class:`JacobianUpdate`)."""
+        rec.step = new.x - cur.x
+        jac = self.jac
+        if J_new is not None or nan_new is not None:  # differenced in the new point's batch
+            jac.fresh(J_new, nan_new)
+            return
+        if jac.J is None:
+            return
+        J = self.update.update(jac.J, new.x - cur.x, new.r - cur.r, self.xs)
+        if J is None:
+            jac.discard()
+            return
+        if J is not jac.J:
+            self.last_jac = J
+        jac.J, jac.source = J, self.update.source
+        jac.age += 1
+        if not self.update.keep(cur.norm, new.norm):
+            jac.discard()
+
+    def test_convergence(self, k: int, rec: TrimIteration, callback):
+        """Stop when converged, asked to by the callback, or at the iteration limit."""
+        stop_cb = False
+        if callback is not None:
+            try:
+                stop_cb = bool(callback(rec))
+            except StopIteration:
+                stop_cb = True
+        cur = self.cur
+        if not np.isfinite(cur.norm):
+            bad = np.flatnonzero(~np.isfinite(cur.r))
+            raise TrimStop(
+                TrimStatus.NAN, f"non-finite residuals ({_names(bad, self.rnames)}) at iterate {k}"
+            )
+        if cur.norm < self.o["epsilon"]:
+            raise TrimStop(
+                TrimStatus.CONVERGED,
+                f"converged in {k} iterations: norm {cur.norm:.3e} < {self.o['epsilon']:g}",
+            )
+        if stop_cb:
+            raise TrimStop(TrimStatus.CALLBACK, f"stopped by the callback at iterate {k}")
+        if k >= self.o["max_iterations"]:
+            raise TrimStop(*self._limit_reason(k))
+
+    # ------------------------------------------------------------------ evaluation
     def norm(self, r: np.ndarray) -> float:
         if not np.all(np.isfinite(r)):
             return math.nan
@@ -296,16 +779,16 @@ class _Solver:
     def warm(self) -> Any:
         if self.o["warm_start"] and self.cur is not None and self.cur.state is not None:
             return self.cur.state
-        return self.o["initial_state"]
+        return self.initial_state
 
-    def evaluate(self, X: np.ndarray, warm: Any):
+    def run_batch(self, X: np.ndarray, warm: Any):
         """Call the problem on a batch; validate; count. Returns (R, states, outputs)."""
         n_runs = X.shape[0]
         self.ncalls += 1
         try:
             ev = self.problem.evaluate(X.copy(), warm_start=warm)
         except Exception as exc:  # the problem's own failure becomes a status
-            raise _Stop(
+            raise TrimStop(
                 TrimStatus.ERROR, f"problem.evaluate raised {type(exc).__name__}: {exc}", exc
             ) from exc
         if not isinstance(ev, Evaluation):
@@ -316,10 +799,10 @@ class _Solver:
                 raise ValueError(f"expected residuals of shape ({n_runs}, {self.m}), got {R.shape}")
             R = R.reshape(n_runs, self.m)
         except (TypeError, ValueError) as exc:
-            raise _Stop(TrimStatus.ERROR, f"problem.evaluate returned bad residuals: {exc}", exc) from exc
+            raise TrimStop(TrimStatus.ERROR, f"problem.evaluate returned bad residuals: {exc}", exc) from exc
         for what, seq in (("states", ev.states), ("outputs", ev.outputs)):
             if seq is not None and len(seq) != n_runs:
-                raise _Stop(
+                raise TrimStop(
                     TrimStatus.ERROR,
                     f"problem.evaluate returned {len(seq)} {what} for {n_runs} runs",
                 )
@@ -327,17 +810,17 @@ class _Solver:
         self.nrhs += int(ev.rhs_evaluations or 0)
         return R, ev.states, ev.outputs
 
-    def eval_point(self, x: np.ndarray, with_jacobian: bool):
-        """Evaluate ``x`` alone, or with its stencil. Returns (_Point, J or None, nan message)."""
+    def evaluate(self, x: np.ndarray, stencil: bool):
+        """Evaluate ``x`` alone, or with its stencil. Returns (Point, J or None, nan message or None)."""
         warm = self.warm()
-        if with_jacobian:
+        if stencil:
             st = self.strategy.stencil(x, self.h, self.lower, self.upper)
-            R, states, outputs = self.evaluate(st.X, warm)
+            R, states, outputs = self.run_batch(st.X, warm)
         else:
             st = None
-            R, states, outputs = self.evaluate(x[None, :], warm)
+            R, states, outputs = self.run_batch(x[None, :], warm)
         r = R[0].copy()
-        pt = _Point(
+        pt = Point(
             x.copy(),
             r,
             self.norm(r),
@@ -348,6 +831,15 @@ class _Solver:
         if st is not None:
             J, nan_msg = self._jac_from(st, R)
         return pt, J, nan_msg
+
+    def _evaluate_alone(self, x: np.ndarray) -> Point:
+        """``evaluate(x)`` as handed to a globalization: the base run alone, inside the bounds."""
+        x = np.asarray(x, dtype=float)
+        if x.shape != (self.n,) or np.any(x < self.lower) or np.any(x > self.upper):
+            raise ValueError(
+                f"globalization {self.o['globalization']!r} evaluated a point outside the bounds: {x}"
+            )
+        return self.evaluate(x, stencil=False)[0]
 
     def _jac_from(self, st, R):
         bad_rows = ~np.all(np.isfinite(R[1:]), axis=1)
@@ -370,16 +862,17 @@ class _Solver:
             # state the base run itself started from; differencing them against that
             # base residual would mix in whatever transient it had left. Re-run the base
             # in the same batch so that every run of the difference starts alike.
-            R, _, _ = self.evaluate(st.X, warm)
+            R, _, _ = self.run_batch(st.X, warm)
         else:
-            Rp, _, _ = self.evaluate(st.X[1:], warm)
+            Rp, _, _ = self.run_batch(st.X[1:], warm)
             R = np.vstack([cur.r[None, :], Rp])
         J, nan_msg = self._jac_from(st, R)
         if J is None:
-            raise _Stop(TrimStatus.NAN, nan_msg)
-        self.J, self.J_age, self.J_source = J, 0, "finite_difference"
+            raise TrimStop(TrimStatus.NAN, nan_msg)
+        self.jac.fresh(J)
 
-    def record(self, k: int, pt: _Point) -> TrimIteration:
+    # ------------------------------------------------------------------ records, messages
+    def record(self, k: int, pt: Point) -> TrimIteration:
         rec = TrimIteration(
             iteration=k,
             x=pt.x.copy(),
@@ -389,152 +882,24 @@ class _Solver:
             nrhs=self.nrhs,
             elapsed_s=time.perf_counter() - self.t0,
         )
-        if self.J is not None:
-            self._describe_jacobian(rec, newton_step(self.J, pt.r, self.xs, self.rs, self.o["rcond"]))
+        if self.jac.J is not None:
+            self._describe_jacobian(rec, newton_step(self.jac.J, pt.r, self.xs, self.rs, self.o["rcond"]))
         self.history.append(rec)
         if self.best is None or (np.isfinite(pt.norm) and not pt.norm >= self.best[1].norm):
             self.best = (k, pt)
         return rec
 
     def _describe_jacobian(self, rec: TrimIteration, ns: NewtonStep):
-        rec.jacobian = self.J.copy()
-        rec.jacobian_source = self.J_source
+        rec.jacobian = self.jac.J.copy()
+        rec.jacobian_source = self.jac.source
         rec.condition = ns.condition
         rec.rank = ns.rank
 
-    # ------------------------------------------------------------------ the step
-    def take_step(self, k: int, rec: TrimIteration) -> _Point:
-        """From the current iterate to the next; raises _Stop when no step is possible."""
-        o = self.o
-        cur = self.cur
-        last = k + 1 >= o["max_iterations"]
-        while True:
-            if self.J is None:
-                if self.jac_nan is not None:
-                    raise _Stop(TrimStatus.NAN, self.jac_nan)
-                self.fresh_jacobian_at_current()
-            stale = self.J_age > 0
-            ns = newton_step(self.J, cur.r, self.xs, self.rs, o["rcond"])
-            self._describe_jacobian(rec, ns)
-            rec.newton_step = ns.dx.copy()
-            scaled_now = float(np.linalg.norm(cur.r / self.rs))
-            if ns.predicted_norm > (1.0 - _SINGULAR_PROGRESS) * scaled_now:
-                # the linear model promises no decrease: rank-deficient (or least-squares
-                # minimum of an overdetermined problem) with the rest already solved
-                if stale:
-                    self.J = None
-                    continue
-                raise _Stop(TrimStatus.SINGULAR_JACOBIAN, self._singular_message(ns))
-            if not np.all(np.isfinite(ns.dx)):
-                raise _Stop(TrimStatus.SINGULAR_JACOBIAN, f"non-finite Newton step from iterate {k}")
-            dx0 = ns.dx
-            # active set: a variable sitting on a bound that the step pushes outward is held
-            # there, and the step is re-solved for the others (least squares)
-            held = ((cur.x >= self.upper) & (dx0 > 0)) | ((cur.x <= self.lower) & (dx0 < 0))
-            if np.any(held):
-                dx0 = np.zeros(self.n)
-                if not np.all(held):
-                    free = ~held
-                    dx0[free] = newton_step(self.J[:, free], cur.r, self.xs[free], self.rs, o["rcond"]).dx
-                rec.newton_step = dx0.copy()
-            dx, limited = limit_step(dx0, self.max_step, o["limiter"], self.J, cur.r, self.xs, self.rs)
-            target = cur.x + dx
-            x_new = np.clip(target, self.lower, self.upper)
-            at_bound = held | (target != x_new)
-            dx = x_new - cur.x
-            rec.limited, rec.at_bound = limited, at_bound
-            # blocked: bounds hold some variables and the move left is at round-off level
-            tiny = bool(np.all(np.abs(dx) <= 1e-12 * np.maximum(np.abs(cur.x), self.xs)))
-            blocked = tiny and bool(np.any(at_bound))
-            stalled = not blocked and not np.any(x_new != cur.x)
-            if blocked or stalled:
-                if stale:
-                    self.J = None
-                    continue
-                if blocked:
-                    raise _Stop(
-                        TrimStatus.BOUNDS,
-                        f"the Newton step is blocked by the bounds of {_names(np.flatnonzero(at_bound), self.vnames)}",
-                    )
-                raise _Stop(
-                    TrimStatus.STALLED,
-                    f"the Newton step from iterate {k} no longer changes x (round-off); "
-                    f"epsilon={o['epsilon']:g} is below what this problem can reach",
-                )
-            want_jac = not last and (
-                o["jacobian_update"] == "none" or self.J_age + 1 >= o["max_jacobian_age"]
-            )
-            pt = None
-            if want_jac and o["probe_convergence"]:
-                # when the linear model says the step lands inside epsilon, run the base point alone
-                # first: if it has converged, the perturbation runs of this iterate are not needed
-                predicted = self.norm(cur.r + self.J @ dx)
-                if np.isfinite(predicted) and predicted < o["epsilon"]:
-                    probe, _, _ = self.eval_point(x_new, False)
-                    if np.isfinite(probe.norm) and probe.norm < o["epsilon"]:
-                        pt, J_t, nan_t = probe, None, None
-            if pt is None:
-                pt, J_t, nan_t = self.eval_point(x_new, want_jac)
-            worse = not np.isfinite(pt.norm) or pt.norm > cur.norm
-            if worse and stale:
-                # a step from an old Jacobian made things worse: refresh at the current point, retry
-                rec.trials.append({"alpha": 1.0, "norm": pt.norm, "rejected": "stale_jacobian"})
-                self.J = None
-                continue
-            if worse and o["globalization"] == "backtracking":
-                trials = [(1.0, pt, J_t, nan_t)]
-                rec.trials.append({"alpha": 1.0, "norm": pt.norm, "rejected": "backtracking"})
-                accepted = None
-                a = 1.0
-                for _ in range(o["max_backtracks"]):
-                    a *= 0.5
-                    pb, _, _ = self.eval_point(cur.x + a * dx, False)
-                    trials.append((a, pb, None, None))
-                    if np.isfinite(pb.norm) and pb.norm <= cur.norm:
-                        accepted = trials[-1]
-                        break
-                    rec.trials.append({"alpha": a, "norm": pb.norm, "rejected": "backtracking"})
-                if accepted is None:
-                    finite = [t for t in trials if np.isfinite(t[1].norm)]
-                    if not finite:
-                        raise _Stop(
-                            TrimStatus.NAN,
-                            f"non-finite residuals at every backtracking trial from iterate {k}",
-                        )
-                    accepted = min(finite, key=lambda t: t[1].norm)
-                rec.alpha, pt, J_t, nan_t = accepted
-            elif not np.isfinite(pt.norm):
-                bad = np.flatnonzero(~np.isfinite(pt.r))
-                rec.trials.append({"alpha": 1.0, "norm": pt.norm, "rejected": "nan"})
-                raise _Stop(
-                    TrimStatus.NAN,
-                    f"non-finite residuals ({_names(bad, self.rnames)}) at the step from iterate {k}",
-                )
-            rec.step = pt.x - cur.x
-            self._update_jacobian(cur, pt, J_t, nan_t)
-            return pt
-
-    def _update_jacobian(self, cur: _Point, new: _Point, J_t, nan_t):
-        mode = self.o["jacobian_update"]
-        if J_t is not None or nan_t is not None:
-            self.J, self.J_age, self.J_source, self.jac_nan = J_t, 0, "finite_difference", nan_t
-            return
-        if mode == "none" or self.J is None:
-            self.J = None
-            return
-        if mode == "broyden":
-            dx = new.x - cur.x
-            dz2 = float(np.sum((dx / self.xs) ** 2))
-            if dz2 > 0:
-                dr = new.r - cur.r
-                self.J = self.J + np.outer(dr - self.J @ dx, dx / self.xs**2) / dz2
-                self.last_jac = self.J
-            self.J_source = "broyden"
-        else:
-            self.J_source = "reused"
-        self.J_age += 1
-        if new.norm > self.o["refresh_ratio"] * cur.norm:
-            self.J = None
+    def _retry_or_stop(self, status: TrimStatus, message: Callable[..., str], *args):
+        """A failed step: retry from a fresh Jacobian if the update says so, else stop."""
+        if self.update.retry(self.jac.age):
+            raise _Retry
+        raise TrimStop(status, message(*args))
 
     def _singular_message(self, ns: NewtonStep) -> str:
         if ns.singular:
@@ -550,44 +915,6 @@ class _Solver:
             parts.append(f"variable(s) {_names(ns.null_variables, self.vnames)} have no effect or act alike")
         parts.append("no further progress is possible")
         return "; ".join(parts)
-
-    # ------------------------------------------------------------------ main loop
-    def run(self, callback) -> TrimResult:
-        o = self.o
-        status, message, exception = None, "", None
-        k = 0
-        try:
-            pt, J, nan_msg = self.eval_point(self.x0, o["max_iterations"] > 0)
-            self.cur = pt
-            if J is not None or nan_msg is not None:
-                self.J, self.J_age, self.J_source, self.jac_nan = J, 0, "finite_difference", nan_msg
-            while True:
-                rec = self.record(k, self.cur)
-                stop_cb = False
-                if callback is not None:
-                    try:
-                        stop_cb = bool(callback(rec))
-                    except StopIteration:
-                        stop_cb = True
-                if not np.isfinite(self.cur.norm):
-                    bad = np.flatnonzero(~np.isfinite(self.cur.r))
-                    raise _Stop(
-                        TrimStatus.NAN, f"non-finite residuals ({_names(bad, self.rnames)}) at iterate {k}"
-                    )
-                if self.cur.norm < o["epsilon"]:
-                    raise _Stop(
-                        TrimStatus.CONVERGED,
-                        f"converged in {k} iterations: norm {self.cur.norm:.3e} < {o['epsilon']:g}",
-                    )
-                if stop_cb:
-                    raise _Stop(TrimStatus.CALLBACK, f"stopped by the callback at iterate {k}")
-                if k >= o["max_iterations"]:
-                    raise _Stop(*self._limit_reason(k))
-                self.cur = self.take_step(k, rec)
-                k += 1
-        except _Stop as stop:
-            status, message, exception = stop.status, stop.message, stop.exception
-        return self.result(status, message, exception, k)
 
     def _limit_reason(self, k: int) -> tuple[TrimStatus, str]:
         prev = self.history[-2] if len(self.history) >= 2 else None
@@ -607,7 +934,7 @@ class _Solver:
             status, message = TrimStatus.ERROR, "internal error: no status"
         if self.best is None:
             # failed before the first iterate was recorded (the problem raised at x0)
-            pt = _Point(self.x0.copy(), np.full(self.m, np.nan), math.nan, None, None)
+            pt = Point(self.x0.copy(), np.full(self.m, np.nan), math.nan, None, None)
             best_k = 0
         elif status == TrimStatus.CONVERGED:
             pt, best_k = self.cur, k
@@ -618,7 +945,7 @@ class _Solver:
             sing = [h.iteration for h in self.history if h.rank is not None and h.rank < min(self.m, self.n)]
             if sing:
                 message += "; note: the Jacobian was rank-deficient"
-        opts = {key: val for key, val in self.o.items() if key not in ("strategy", "initial_state")}
+        opts = dict(self.o)
         opts["jacobian"] = self.strategy.name or type(self.strategy).__name__
         if opts["max_step"] is not None:
             opts["max_step"] = np.broadcast_to(np.asarray(opts["max_step"], float), (self.n,)).tolist()
@@ -648,6 +975,64 @@ class _Solver:
         )
 
 
+# --------------------------------------------------------------------------- argument checks
+
+_REAL = (int, float, np.integer, np.floating)
+_INTEGER = (int, np.integer)
+
+
+def _type_name(value: Any) -> str:
+    return type(value).__name__
+
+
+def _check_real(name: str, value: Any, allowed: str, ok: Callable[[float], bool]) -> float:
+    """A real number (Python or numpy scalar, not bool) with ``ok(value)``; ``allowed`` says what is allowed."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, _REAL):
+        raise TypeError(f"{name} must be {allowed}; got {value!r} ({_type_name(value)})")
+    v = float(value)
+    if not (math.isfinite(v) and ok(v)):
+        raise ValueError(f"{name} must be {allowed}; got {value!r}")
+    return v
+
+
+def _check_int(name: str, value: Any, minimum: int) -> int:
+    """An integer (Python or numpy, not bool) >= ``minimum``."""
+    allowed = f"an integer >= {minimum}"
+    if isinstance(value, bool | np.bool_) or not isinstance(value, _INTEGER):
+        raise TypeError(f"{name} must be {allowed}; got {value!r} ({_type_name(value)})")
+    if value < minimum:
+        raise ValueError(f"{name} must be {allowed}; got {value!r}")
+    return int(value)
+
+
+def _check_bool(name: str, value: Any) -> bool:
+    if not isinstance(value, bool | np.bool_):
+        raise TypeError(f"{name} must be True or False; got {value!r} ({_type_name(value)})")
+    return bool(value)
+
+
+def _check_max_step(value: Any, n: int) -> np.ndarray:
+    """``max_step``: a number or ``n`` numbers, each > 0 (``inf`` for no limit)."""
+    allowed = f"a number or {n} numbers, each > 0 (inf for no limit)"
+    arr = None
+    if not isinstance(value, str | bytes | bool | np.bool_):
+        try:
+            arr = np.asarray(value)
+        except (TypeError, ValueError):  # pragma: no cover - ragged input
+            arr = None
+    if arr is None or arr.dtype.kind not in "iuf":
+        raise TypeError(f"max_step must be {allowed}; got {value!r} ({_type_name(value)})")
+    arr = arr.astype(float)
+    if arr.ndim > 1 or (arr.ndim == 1 and arr.size not in (1, n)):
+        raise ValueError(f"max_step must be {allowed}; got shape {arr.shape}")
+    if np.any(~(arr > 0)):
+        raise ValueError(f"max_step must be > 0 (inf for no limit); got {value!r}")
+    return np.broadcast_to(arr, (n,)).copy()
+
+
+# --------------------------------------------------------------------------- solve
+
+
 def solve(
     problem: TrimProblem,
     x0=None,
@@ -671,24 +1056,30 @@ def solve(
 ) -> TrimResult:
     """Trim a problem with the limited Newton method of Friedman & Rand.
 
+    All values are in the problem's own units: variables in those of their
+    :class:`Variable`, residuals in those of their :class:`Residual`. Numbers may be
+    Python or numpy scalars (not bools); integers must be integers.
+
     Parameters
     ----------
     problem : TrimProblem
         The problem (variables, residuals, batch ``evaluate``).
     x0 : array_like, shape (n_variables,), optional
-        Starting point; default ``problem.initial_guess()``. Moved inside the bounds.
-        Bounds (:attr:`Variable.lower`, :attr:`Variable.upper`) clip every step; a
-        variable on a bound that the step pushes outward is held there and the step is
-        re-solved for the others (``reason="bounds"`` once nothing can move).
+        Starting point (variables' units); default ``problem.initial_guess()``. Moved
+        inside the bounds. Bounds (:attr:`Variable.lower`, :attr:`Variable.upper`) clip
+        every step; a variable on a bound that the step pushes outward is held there and
+        the step is re-solved for the others (``reason="bounds"`` once nothing can move).
     epsilon : float, optional
-        Convergence threshold on the residual norm (strict ``<``). Default 1e-3, as
-        in the paper.
+        Convergence threshold on the residual norm (strict ``<``; residual units, or
+        scaled with ``norm="scaled"``), finite and >= 0. Default 1e-3, as in the paper.
     max_iterations : int, optional
-        Most Newton steps. Default 20 (the paper needs at most about 10).
-    jacobian : str or JacobianStrategy, optional
-        ``"forward"`` (default, the paper: base + n runs), ``"central"`` or
-        ``"forward2"`` (base + 2n runs each), or any registered strategy.
-    jacobian_update : {"none", "reuse", "broyden"}, optional
+        Most Newton steps, >= 0. Default 20 (the paper needs at most about 10).
+    jacobian : str, JacobianStrategy or JacobianStrategy subclass, optional
+        Finite-difference Jacobian: ``"forward"`` (default, the paper: base + n runs),
+        ``"central"`` or ``"forward2"`` (base + 2n runs each), or any name in
+        ``JACOBIAN_METHODS`` (:func:`register_jacobian`).
+    jacobian_update : str, optional
+        A name in :data:`JACOBIAN_UPDATES` (:func:`register_jacobian_update`).
         ``"none"`` (default, the paper): a finite-difference Jacobian every iteration,
         evaluated in the same batch as the iterate. ``"reuse"``: keep the Jacobian
         while the norm falls by at least ``refresh_ratio`` per step and its age is
@@ -701,31 +1092,35 @@ def solve(
         next iterate and its perturbed runs, backtracking trials, Jacobian refreshes).
         A Jacobian computed in a batch of its own then re-runs the base point in that
         batch, so that all differenced runs start from the same state. Default False.
-    globalization : {"none", "backtracking"}, optional
+    globalization : str, optional
+        A name in :data:`GLOBALIZATIONS` (:func:`register_globalization`).
         ``"backtracking"``: if the new norm is larger than the current one (or not
         finite), halve the step up to ``max_backtracks`` times (one extra run each);
         if none is better, take the best trial. Default ``"none"`` (the paper).
     callback : callable, optional
         ``callback(record)`` with a :class:`TrimIteration` for each iterate; return
         True (or raise ``StopIteration``) to stop (``reason="callback"``).
-    limiter : {"componentwise", "uniform", "none"}, optional
-        How ``max_step`` limits a step; see :func:`limit_step`. Default
-        ``"componentwise"`` (the paper).
+    limiter : str, optional
+        How ``max_step`` limits a step: a name in :data:`LIMITERS`
+        (:func:`register_limiter`); built in ``"componentwise"`` (default, the paper),
+        ``"uniform"``, ``"box"`` and ``"none"``, see :func:`limit_step`.
     max_step : float or array_like, optional
-        Override of every variable's :attr:`Variable.max_step`.
+        Override of every variable's :attr:`Variable.max_step` (variables' units, > 0,
+        ``inf`` for no limit): one number for all, or one per variable.
     norm : {"raw", "scaled"}, optional
         Convergence norm: Euclidean norm of the raw residuals (default, the paper) or
         of the residuals divided by :attr:`Residual.scale`.
     rcond : float, optional
-        Relative singular-value cutoff of the scaled Newton system. Default 1e-10.
+        Relative singular-value cutoff of the scaled Newton system (dimensionless,
+        finite, >= 0). Default 1e-10.
     max_jacobian_age : int, optional
         With reuse/broyden: iterations after which the Jacobian is recomputed
-        regardless. Default 5.
+        regardless (>= 1). Default 5.
     refresh_ratio : float, optional
         With reuse/broyden: recompute the Jacobian after a step that reduced the norm by
-        less than this factor. Default 0.5.
+        less than this factor (dimensionless, in (0, 1]). Default 0.5.
     max_backtracks : int, optional
-        Most step halvings with ``globalization="backtracking"``. Default 4.
+        Most step halvings with ``globalization="backtracking"`` (>= 0). Default 4.
     initial_state : object, optional
         State passed as ``warm_start`` to the first ``evaluate`` call (and to all calls
         when ``warm_start`` is False).
@@ -742,40 +1137,45 @@ def solve(
 
     Raises
     ------
+    TypeError
+        For an option of the wrong type (e.g. ``max_iterations=2.5``, ``epsilon="1e-3"``,
+        ``warm_start=1``); the message names the option, the value and what is allowed.
     ValueError
-        For invalid options, an invalid problem definition or a bad ``x0``. Failures of
-        the problem itself (exceptions, bad data, non-finite residuals) are reported in
-        the result instead.
+        For an option out of range (``epsilon=nan``, ``max_iterations=-1``), an unknown
+        strategy name, an invalid problem definition or a bad ``x0``. Failures of the
+        problem itself (exceptions, bad data, non-finite residuals) are reported in the
+        result instead.
     """
-    if not (epsilon >= 0):
-        raise ValueError(f"epsilon must be >= 0, got {epsilon!r}")
-    if int(max_iterations) != max_iterations or max_iterations < 0:
-        raise ValueError(f"max_iterations must be a non-negative integer, got {max_iterations!r}")
-    if int(max_jacobian_age) != max_jacobian_age or max_jacobian_age < 1:
-        raise ValueError(f"max_jacobian_age must be an integer >= 1, got {max_jacobian_age!r}")
-    if not (0 < refresh_ratio <= 1):
-        raise ValueError(f"refresh_ratio must be in (0, 1], got {refresh_ratio!r}")
-    if int(max_backtracks) != max_backtracks or max_backtracks < 0:
-        raise ValueError(f"max_backtracks must be a non-negative integer, got {max_backtracks!r}")
-    if not (rcond >= 0):
-        raise ValueError(f"rcond must be >= 0, got {rcond!r}")
+    epsilon = _check_real("epsilon", epsilon, "a finite number >= 0", lambda v: v >= 0)
+    max_iterations = _check_int("max_iterations", max_iterations, 0)
+    max_jacobian_age = _check_int("max_jacobian_age", max_jacobian_age, 1)
+    refresh_ratio = _check_real("refresh_ratio", refresh_ratio, "a number in (0, 1]", lambda v: 0 < v <= 1)
+    max_backtracks = _check_int("max_backtracks", max_backtracks, 0)
+    rcond = _check_real("rcond", rcond, "a finite number >= 0", lambda v: v >= 0)
     if callback is not None and not callable(callback):
-        raise TypeError("callback must be callable")
+        raise TypeError(f"callback must be callable or None; got {callback!r} ({_type_name(callback)})")
+    strategy = get_jacobian_strategy(jacobian)
+    _lookup("jacobian_update", jacobian_update, JACOBIAN_UPDATES)
+    _lookup("globalization", globalization, GLOBALIZATIONS)
+    _lookup("limiter", limiter, LIMITERS)
+    _lookup("norm", norm, dict.fromkeys(NORMS))
+    if max_step is not None and isinstance(max_step, str | bytes | bool | np.bool_):
+        _check_max_step(max_step, 1)  # raises TypeError; the shape is checked against the problem
+    # the options as recorded in TrimResult.options (and handed to the strategies)
     opts = {
-        "epsilon": float(epsilon),
-        "max_iterations": int(max_iterations),
-        "strategy": get_jacobian_strategy(jacobian),
-        "jacobian_update": _choose("jacobian_update", jacobian_update, JACOBIAN_UPDATES),
-        "warm_start": bool(warm_start),
-        "globalization": _choose("globalization", globalization, GLOBALIZATIONS),
-        "limiter": _choose("limiter", limiter, LIMITERS),
+        "epsilon": epsilon,
+        "max_iterations": max_iterations,
+        "jacobian_update": jacobian_update,
+        "warm_start": _check_bool("warm_start", warm_start),
+        "globalization": globalization,
+        "limiter": limiter,
         "max_step": max_step,
-        "norm": _choose("norm", norm, NORMS),
-        "rcond": float(rcond),
-        "max_jacobian_age": int(max_jacobian_age),
-        "refresh_ratio": float(refresh_ratio),
-        "max_backtracks": int(max_backtracks),
-        "initial_state": initial_state,
-        "probe_convergence": bool(probe_convergence),
+        "norm": norm,
+        "rcond": rcond,
+        "max_jacobian_age": max_jacobian_age,
+        "refresh_ratio": refresh_ratio,
+        "max_backtracks": max_backtracks,
+        "probe_convergence": _check_bool("probe_convergence", probe_convergence),
+        "jacobian": strategy.name or type(strategy).__name__,
     }
-    return _Solver(problem, x0, opts).run(callback)
+    return _Solver(problem, x0, opts, strategy, initial_state).run(callback)
