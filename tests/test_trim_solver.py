@@ -12,18 +12,27 @@ import numpy as np
 import pytest
 
 from rotortrim.trim import (
+    GLOBALIZATIONS,
     JACOBIAN_METHODS,
+    JACOBIAN_UPDATES,
+    LIMITERS,
     Evaluation,
     ForwardDifference,
     FunctionProblem,
+    Globalization,
+    JacobianUpdate,
     Residual,
     TrimProblem,
     TrimStatus,
+    TrimStop,
     Variable,
     estimate_jacobian,
     limit_step,
     newton_step,
+    register_globalization,
     register_jacobian,
+    register_jacobian_update,
+    register_limiter,
     solve,
 )
 
@@ -566,7 +575,226 @@ def test_trim_package_imports_nothing_else_from_rotortrim():
     assert set(eval(out)) <= {"rotortrim", "rotortrim._numba_cache"}
 
 
-# --------------------------------------------------------------------------- (8) pinned iteration histories
+# --------------------------------------------------------------------------- (8) strategy registries
+
+
+def test_registries_hold_the_builtin_strategies_and_serve_as_choices():
+    import argparse
+
+    assert list(LIMITERS) == ["componentwise", "uniform", "box", "none"]
+    assert list(GLOBALIZATIONS) == ["none", "backtracking"]
+    assert list(JACOBIAN_UPDATES) == ["none", "reuse", "broyden"]
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--limiter", choices=LIMITERS)
+    parser.add_argument("--globalization", choices=GLOBALIZATIONS)
+    parser.add_argument("--jacobian-update", choices=JACOBIAN_UPDATES)
+    args = parser.parse_args(
+        ["--limiter", "box", "--globalization", "backtracking", "--jacobian-update", "broyden"]
+    )
+    assert (args.limiter, args.globalization, args.jacobian_update) == ("box", "backtracking", "broyden")
+    assert "{componentwise,uniform,box,none}" in parser.format_help()
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--limiter", "nope"])
+    with pytest.raises(ValueError, match="unknown limiter 'nope'; known: componentwise, uniform, box, none"):
+        limit_step(np.ones(2), np.ones(2), "nope")
+    with pytest.raises(ValueError, match="needs the Jacobian"):
+        limit_step(np.array([2.0]), np.array([1.0]), "box")
+
+
+def test_user_registered_limiter_is_used():
+    seen = []
+
+    @register_limiter("half")
+    def half(dx, max_step, J, r, x_scale, r_scale):
+        seen.append(tuple(None if a is None else a.shape for a in (J, r, x_scale, r_scale)))
+        return 0.5 * dx, np.ones(dx.shape, dtype=bool)
+
+    try:
+        assert LIMITERS["half"] is half and "half" in LIMITERS
+        res = solve(
+            nonlinear_problem(max_step=math.inf), np.zeros(3), epsilon=1e-8, limiter="half", max_iterations=60
+        )
+        assert res.success and res.options["limiter"] == "half"
+        assert len(seen) == res.nit and seen[0] == ((3, 3), (3,), (3,), (3,))
+        for h in res.history[:-1]:
+            np.testing.assert_allclose(h.step, 0.5 * h.newton_step, rtol=1e-12, atol=1e-15)
+            assert h.limited.all()
+        # through limit_step the Jacobian, residuals and scales may be left out
+        np.testing.assert_allclose(limit_step(np.array([1.0, -4.0]), np.ones(2), "half")[0], [0.5, -2.0])
+        assert seen[-1] == (None, None, None, None)
+        # linear convergence: the residual halves per iteration
+        assert 20 < res.nit < 40
+    finally:
+        LIMITERS.pop("half", None)
+    with pytest.raises(ValueError, match="unknown limiter 'half'"):
+        solve(nonlinear_problem(), limiter="half")
+
+
+def test_user_registered_globalization_and_jacobian_update_are_used():
+    class ThirdOfTheWay(Globalization):
+        """Always take a third of the step, evaluated separately."""
+
+        name = "third"
+
+        def __init__(self, *, max_backtracks=4, **options):
+            self.options = options
+
+        def globalize(self, current, dx, trial, evaluate, record):
+            record.trials.append({"alpha": 1.0, "norm": trial.norm, "rejected": "third"})
+            return 1.0 / 3.0, evaluate(current.x + dx / 3.0)
+
+    class Frozen(JacobianUpdate):
+        """Keep the first Jacobian for good."""
+
+        name = "frozen"
+        source = "frozen"
+
+        def difference_next(self, age):
+            return False
+
+        def update(self, J, dx, dr, x_scale):
+            return J
+
+    register_globalization(ThirdOfTheWay)
+    register_jacobian_update(Frozen)
+    try:
+        p, x_true = linear_problem()
+        res = solve(p, epsilon=1e-6, globalization="third", jacobian_update="frozen", max_iterations=60)
+        assert res.success and res.options["globalization"] == "third"
+        np.testing.assert_allclose(res.x, x_true, atol=1e-5)
+        # one stencil at x0, then two calls per step (the full trial and the third), no Jacobian after x0
+        assert res.ncalls == 1 + 2 * res.nit and res.nsim == 4 + 2 * res.nit
+        assert all(h.alpha == pytest.approx(1.0 / 3.0) and h.trials for h in res.history[:-1])
+        assert {h.jacobian_source for h in res.history[1:]} == {"frozen"}
+        # the strategies got the solver's options
+        g = GLOBALIZATIONS["third"](**res.options)
+        assert g.options["epsilon"] == 1e-6 and g.options["limiter"] == "componentwise"
+    finally:
+        GLOBALIZATIONS.pop("third", None)
+        JACOBIAN_UPDATES.pop("frozen", None)
+
+
+def test_a_strategy_can_stop_the_solve():
+    class Refuse(Globalization):
+        name = "refuse"
+
+        def globalize(self, current, dx, trial, evaluate, record):
+            raise TrimStop(TrimStatus.STALLED, "refused")
+
+    register_globalization(Refuse)
+    try:
+        res = solve(linear_problem()[0], epsilon=1e-10, globalization="refuse")
+        assert (
+            res.reason == "stalled"
+            and res.message.startswith("refused")
+            and res.x.tolist() == [0.0, 0.0, 0.0]
+        )
+    finally:
+        GLOBALIZATIONS.pop("refuse", None)
+
+
+def test_register_checks_its_arguments():
+    with pytest.raises(TypeError, match="Globalization subclass"):
+        register_globalization(JacobianUpdate)
+    with pytest.raises(TypeError, match="JacobianUpdate subclass"):
+        register_jacobian_update(lambda: None)
+    with pytest.raises(ValueError, match="non-empty string"):
+        register_globalization(Globalization)  # no name
+    with pytest.raises(ValueError, match="non-empty string"):
+        register_limiter("", lambda *a: a)
+    with pytest.raises(TypeError, match="callable"):
+        register_limiter("x", 3)
+    assert "x" not in LIMITERS and "" not in GLOBALIZATIONS
+
+
+# --------------------------------------------------------------------------- (9) argument checks
+
+
+@pytest.mark.parametrize(
+    ("option", "value", "error", "message"),
+    [
+        ("max_iterations", math.inf, TypeError, r"max_iterations must be an integer >= 0; got inf \(float\)"),
+        ("max_iterations", 2.5, TypeError, r"max_iterations must be an integer >= 0; got 2.5 \(float\)"),
+        ("max_iterations", 3.0, TypeError, r"max_iterations must be an integer >= 0; got 3.0"),
+        ("max_iterations", True, TypeError, r"max_iterations must be an integer >= 0; got True \(bool\)"),
+        ("max_iterations", "20", TypeError, r"max_iterations must be an integer >= 0; got '20' \(str\)"),
+        ("max_iterations", -1, ValueError, r"max_iterations must be an integer >= 0; got -1$"),
+        ("epsilon", "1e-3", TypeError, r"epsilon must be a finite number >= 0; got '1e-3' \(str\)"),
+        ("epsilon", math.nan, ValueError, r"epsilon must be a finite number >= 0; got nan"),
+        ("epsilon", math.inf, ValueError, r"epsilon must be a finite number >= 0; got inf"),
+        ("epsilon", -1, ValueError, r"epsilon must be a finite number >= 0; got -1"),
+        ("epsilon", None, TypeError, r"epsilon must be a finite number >= 0; got None \(NoneType\)"),
+        ("epsilon", False, TypeError, r"epsilon must be a finite number >= 0; got False \(bool\)"),
+        ("max_jacobian_age", 0, ValueError, r"max_jacobian_age must be an integer >= 1; got 0"),
+        ("max_backtracks", 1.5, TypeError, r"max_backtracks must be an integer >= 0; got 1.5"),
+        ("refresh_ratio", 0.0, ValueError, r"refresh_ratio must be a number in \(0, 1\]; got 0.0"),
+        ("refresh_ratio", "0.5", TypeError, r"refresh_ratio must be a number in \(0, 1\]; got '0.5'"),
+        ("rcond", -1e-3, ValueError, r"rcond must be a finite number >= 0; got -0.001"),
+        ("warm_start", 1, TypeError, r"warm_start must be True or False; got 1 \(int\)"),
+        ("probe_convergence", "yes", TypeError, r"probe_convergence must be True or False; got 'yes'"),
+        ("limiter", "nope", ValueError, r"unknown limiter 'nope'; known: componentwise, uniform, box, none"),
+        (
+            "limiter",
+            None,
+            TypeError,
+            r"limiter must be a name, one of componentwise, uniform, box, none; got None",
+        ),
+        ("globalization", "armijo", ValueError, r"unknown globalization 'armijo'; known: none, backtracking"),
+        (
+            "jacobian_update",
+            ["reuse"],
+            TypeError,
+            r"jacobian_update must be a name, one of none, reuse, broyden",
+        ),
+        ("norm", "max", ValueError, r"unknown norm 'max'; known: raw, scaled"),
+        ("jacobian", 5, TypeError, r"jacobian must be a registered name .*; got 5 \(int\)"),
+        ("jacobian", "nope", ValueError, r"unknown Jacobian method 'nope'"),
+        ("callback", "print", TypeError, r"callback must be callable or None; got 'print' \(str\)"),
+        (
+            "max_step",
+            "0.5",
+            TypeError,
+            r"max_step must be a number or .* numbers, each > 0 .*; got '0.5' \(str\)",
+        ),
+        ("max_step", True, TypeError, r"max_step must be a number or .*; got True"),
+        ("max_step", -1.0, ValueError, r"max_step must be > 0 \(inf for no limit\); got -1.0"),
+        ("max_step", math.nan, ValueError, r"max_step must be > 0 \(inf for no limit\); got nan"),
+        (
+            "max_step",
+            [0.5, 0.5],
+            ValueError,
+            r"max_step must be a number or 3 numbers, each > 0 .*; got shape \(2,\)",
+        ),
+    ],
+)
+def test_invalid_options_raise_naming_option_value_and_what_is_allowed(option, value, error, message):
+    p, _ = linear_problem()
+    with pytest.raises(error, match=message):
+        solve(p, **{option: value})
+    assert p.calls == []  # nothing was evaluated
+
+
+def test_numpy_scalars_are_accepted():
+    p, x_true = linear_problem()
+    res = solve(
+        p,
+        epsilon=np.float64(1e-10),
+        max_iterations=np.int64(5),
+        rcond=np.float32(1e-10),
+        max_jacobian_age=np.int32(3),
+        refresh_ratio=np.float64(0.5),
+        max_backtracks=np.uint8(2),
+        warm_start=np.bool_(False),
+        max_step=np.float64(10.0),
+    )
+    assert res.success and res.nit == 1
+    assert type(res.options["max_iterations"]) is int and type(res.options["epsilon"]) is float
+    json.dumps(res.to_dict(), allow_nan=False)
+    res = solve(linear_problem()[0], epsilon=0, max_iterations=3, max_step=np.array([1.0, 2.0, np.inf]))
+    assert res.options["max_step"] == [1.0, 2.0, math.inf]
+
+
+# --------------------------------------------------------------------------- (10) pinned iteration histories
 #
 # The iteration history of a small deterministic problem under every limiter x globalization x Jacobian
 # update x probe_convergence combination (and warm starts with a state-carrying variant), pinned to the
@@ -619,14 +847,22 @@ def _pin_cases():
         for glob in PIN_GLOBALIZATIONS:
             for upd in PIN_UPDATES:
                 for probe in (False, True):
-                    yield f"{lim}/{glob}/{upd}/probe={probe}", dict(
-                        limiter=lim, globalization=glob, jacobian_update=upd, probe_convergence=probe
+                    yield (
+                        f"{lim}/{glob}/{upd}/probe={probe}",
+                        dict(limiter=lim, globalization=glob, jacobian_update=upd, probe_convergence=probe),
                     )
     for lim in ("componentwise", "box"):
         for glob in PIN_GLOBALIZATIONS:
             for upd in PIN_UPDATES:
-                yield f"{lim}/{glob}/{upd}/warm", dict(
-                    limiter=lim, globalization=glob, jacobian_update=upd, warm_start=True, probe_convergence=True
+                yield (
+                    f"{lim}/{glob}/{upd}/warm",
+                    dict(
+                        limiter=lim,
+                        globalization=glob,
+                        jacobian_update=upd,
+                        warm_start=True,
+                        probe_convergence=True,
+                    ),
                 )
 
 

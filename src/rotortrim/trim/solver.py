@@ -1,7 +1,7 @@
 """Limited Newton trim solver (Friedman & Rand, AIAA 2008-6361, section III).
 
-Each iteration follows the paper's procedure, one call per stage of
-:meth:`_Solver.step`:
+Each iteration follows the paper's procedure, one call per stage in the solver's
+loop:
 
 1. **evaluate** the base point together with its finite-difference perturbations, in
    one batch (the stencil of a :class:`~rotortrim.trim.jacobian.JacobianStrategy`);
