@@ -754,7 +754,7 @@ def test_register_checks_its_arguments():
             "max_step",
             "0.5",
             TypeError,
-            r"max_step must be a number or .* numbers, each > 0 .*; got '0.5' \(str\)",
+            r"max_step must be a number or one number per variable, each > 0 .*; got '0.5' \(str\)",
         ),
         ("max_step", True, TypeError, r"max_step must be a number or .*; got True"),
         ("max_step", -1.0, ValueError, r"max_step must be > 0 \(inf for no limit\); got -1.0"),
@@ -763,7 +763,7 @@ def test_register_checks_its_arguments():
             "max_step",
             [0.5, 0.5],
             ValueError,
-            r"max_step must be a number or 3 numbers, each > 0 .*; got shape \(2,\)",
+            r"max_step must be a number or one number per variable.* \(3 variables here\); got shape \(2,\)",
         ),
     ],
 )

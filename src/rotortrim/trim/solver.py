@@ -19,17 +19,16 @@ The step logic is a set of registered strategies, in the style of
 ``scipy.integrate.solve_ivp``'s methods; each registry is a dict from name to strategy
 (iterating over it gives the names, so it serves as ``choices`` of a command line):
 
-=========================  ========================================  ===========================
-registry                   strategy                                   register a new one with
-=========================  ========================================  ===========================
-:data:`LIMITERS`           function ``f(dx, max_step, J, r,           :func:`register_limiter`
-                           x_scale, r_scale) -> (dx, limited)``
-:data:`GLOBALIZATIONS`     :class:`Globalization` subclass            :func:`register_globalization`
-:data:`JACOBIAN_UPDATES`   :class:`~rotortrim.trim.jacobian.          :func:`register_jacobian_update`
-                           JacobianUpdate` subclass
-``JACOBIAN_METHODS``       :class:`~rotortrim.trim.jacobian.          :func:`register_jacobian`
-                           JacobianStrategy` subclass
-=========================  ========================================  ===========================
+=========================  =====================================  ==================================
+registry                   strategy                               register a new one with
+=========================  =====================================  ==================================
+:data:`LIMITERS`           a function (see :func:`limit_step`)    :func:`register_limiter`
+:data:`GLOBALIZATIONS`     a :class:`Globalization` subclass      :func:`register_globalization`
+:data:`JACOBIAN_UPDATES`   a :class:`JacobianUpdate` subclass     :func:`register_jacobian_update`
+``JACOBIAN_METHODS``       a :class:`JacobianStrategy` subclass   :func:`register_jacobian`
+=========================  =====================================  ==================================
+
+Each base class (and :func:`register_limiter`) states its contract as numbered rules.
 
 Built in beyond the paper (all off by default): the ``"uniform"`` and ``"box"``
 limiters, Jacobian reuse or Broyden updates between finite-difference Jacobians, warm
@@ -93,7 +92,12 @@ _NULL_WEIGHT = 0.3
 
 
 class NewtonStep(NamedTuple):
-    """Solution of the scaled Newton system (see :func:`newton_step`)."""
+    """Solution of the scaled Newton system (see :func:`newton_step`).
+
+    ``dx`` is in the variables' units and ``predicted_norm`` is the norm of the residuals
+    divided by their scales (dimensionless); ``condition`` and ``singular_values`` belong to
+    the scaled (dimensionless) Jacobian.
+    """
 
     dx: np.ndarray
     condition: float
@@ -124,18 +128,18 @@ def newton_step(
     J : ndarray, shape (m, n)
         Jacobian (residual units per variable unit).
     r : ndarray, shape (m,)
-        Residuals.
+        Residuals, in their own units.
     x_scale : ndarray, shape (n,), optional
-        Typical variable magnitudes; default ones.
+        Typical variable magnitudes (variables' units); default ones.
     r_scale : ndarray, shape (m,), optional
-        Typical residual magnitudes; default ones.
+        Typical residual magnitudes (residuals' units); default ones.
     rcond : float, optional
-        Relative singular-value cutoff. Default 1e-10.
+        Relative singular-value cutoff (dimensionless). Default 1e-10.
 
     Returns
     -------
     NewtonStep
-        ``dx``; ``condition`` (largest over smallest singular value of the scaled
+        ``dx`` (variables' units); ``condition`` (largest over smallest singular value of the scaled
         Jacobian, ``inf`` if one is zero); ``rank``; ``singular_values``;
         ``predicted_norm`` (scaled norm of ``r + J dx``); ``singular``
         (``rank < min(m, n)``); and the indices of residuals and variables that carry
@@ -1011,9 +1015,9 @@ def _check_bool(name: str, value: Any) -> bool:
     return bool(value)
 
 
-def _check_max_step(value: Any, n: int) -> np.ndarray:
-    """``max_step``: a number or ``n`` numbers, each > 0 (``inf`` for no limit)."""
-    allowed = f"a number or {n} numbers, each > 0 (inf for no limit)"
+def _check_max_step(value: Any, n: int | None = None) -> np.ndarray:
+    """``max_step``: a number, or one per variable (``n`` of them), each > 0 (``inf`` for no limit)."""
+    allowed = "a number or one number per variable, each > 0 (inf for no limit)"
     arr = None
     if not isinstance(value, str | bytes | bool | np.bool_):
         try:
@@ -1023,11 +1027,11 @@ def _check_max_step(value: Any, n: int) -> np.ndarray:
     if arr is None or arr.dtype.kind not in "iuf":
         raise TypeError(f"max_step must be {allowed}; got {value!r} ({_type_name(value)})")
     arr = arr.astype(float)
-    if arr.ndim > 1 or (arr.ndim == 1 and arr.size not in (1, n)):
-        raise ValueError(f"max_step must be {allowed}; got shape {arr.shape}")
+    if arr.ndim > 1 or (n is not None and arr.ndim == 1 and arr.size not in (1, n)):
+        raise ValueError(f"max_step must be {allowed} ({n} variables here); got shape {arr.shape}")
     if np.any(~(arr > 0)):
         raise ValueError(f"max_step must be > 0 (inf for no limit); got {value!r}")
-    return np.broadcast_to(arr, (n,)).copy()
+    return arr if n is None else np.broadcast_to(arr, (n,)).copy()
 
 
 # --------------------------------------------------------------------------- solve
@@ -1159,8 +1163,8 @@ def solve(
     _lookup("globalization", globalization, GLOBALIZATIONS)
     _lookup("limiter", limiter, LIMITERS)
     _lookup("norm", norm, dict.fromkeys(NORMS))
-    if max_step is not None and isinstance(max_step, str | bytes | bool | np.bool_):
-        _check_max_step(max_step, 1)  # raises TypeError; the shape is checked against the problem
+    if max_step is not None:
+        _check_max_step(max_step)  # type and sign here, the length against the problem's variables
     # the options as recorded in TrimResult.options (and handed to the strategies)
     opts = {
         "epsilon": epsilon,
