@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+
 from rotortrim.solver.newton import LIMITERS, limit_step
 
 # no subnormals: scaling 5e-324 by 1/2 underflows to 0, a sign lost to the arithmetic, not to the limiter
