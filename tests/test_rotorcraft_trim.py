@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from rotortrim.aircraft import load_aircraft
-from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, VARIABLE_NAMES, glauert_inflow, trim
+from rotortrim.model.inflow import glauert_inflow
+from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, VARIABLE_NAMES, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator
 

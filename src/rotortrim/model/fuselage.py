@@ -12,18 +12,9 @@ import math
 
 from numba import njit
 
-from rotortrim.aircraft.layout import F_FX, F_FY, F_FZ, F_POS, F_VOLM, F_VOLN, F_WASH, F_WASHK, R_C, R_SOFF
+from rotortrim.aircraft.layout import F_FX, F_FY, F_FZ, F_POS, F_VOLM, F_VOLN, F_WASH, F_WASHK
+from rotortrim.model.inflow import rotor_wash
 from rotortrim.model.vec import add, cross, scale
-
-
-@njit(cache=True, inline="always")
-def rotor_wash(x, rp, irotor, factor):
-    """Air velocity [m/s, body axes] that a fraction ``factor`` of rotor ``irotor``'s induced velocity adds."""
-    if irotor < 0 or factor == 0.0:
-        return (0.0, 0.0, 0.0)
-    vi = factor * x[int(rp[irotor, R_SOFF])]
-    c = rp[irotor]
-    return (vi * c[R_C + 2], vi * c[R_C + 5], vi * c[R_C + 8])
 
 
 @njit(cache=True, error_model="numpy")

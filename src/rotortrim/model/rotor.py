@@ -40,10 +40,14 @@ Gravity and the transport terms (a_hub, omega x (omega x .)) act on the blades i
 the rigid body's total mass and inertia already carry the blades along with the body, so the hub loads
 take only the relative and Coriolis parts of the acceleration.
 
-Inflow: one uniform induced velocity v_i along +z_s, Glauert's momentum balance with a first-order lag
-whose apparent mass is that of Pitt & Peters' uniform mode (8/3 rho R^3):
+Inflow (:mod:`rotortrim.model.inflow`): one uniform induced velocity v_i along +z_s, Glauert's momentum
+balance with a first-order lag whose apparent mass is that of Pitt & Peters' uniform mode (8/3 rho R^3):
 
-    (8/3) rho R^3 dv_i/dt = T - 2 rho A v_i sqrt(V_xy^2 + (V_c + v_i)^2)
+    (8/3) rho R^3 dv_i/dt = T - 2 rho A v_i sqrt(V_xy^2 + (V_c + v_i)^2),    T = -z_s . F_aero
+
+:func:`rotor_loads` runs the numbered steps below in this order: 1. kinematics (hub motion in the shaft
+frame; each blade's azimuth, flap and unit vectors), 2. blade pitch, 3. section aerodynamics (blade-element
+sums), 4. inertial loads, 5. flap equation, 6. thrust and inflow, 7. hub loads on the body.
 """
 
 import math
@@ -97,7 +101,57 @@ from rotortrim.aircraft.layout import (
     W_BLADE,
 )
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
+from rotortrim.model.inflow import inflow_rate
 from rotortrim.model.vec import add, cross, dot, mat_t_vec, mat_vec, scale, sub
+
+# ---------------------------------------------------------------------------------------------- 1. kinematics
+
+
+@njit(cache=True, inline="always")
+def hub_kinematics(rpi, vb, wb, gb):
+    """Hub position (body axes) and, in the shaft frame, the hub velocity, body rates, gravity and the hub's
+    transport acceleration omega x V_hub (the only hub acceleration kept)."""
+    r_h = (rpi[R_POS], rpi[R_POS + 1], rpi[R_POS + 2])
+    v_hub_b = add(vb, cross(wb, r_h))
+    vs = mat_t_vec(rpi, R_C, v_hub_b)
+    ws = mat_t_vec(rpi, R_C, wb)
+    gs = mat_t_vec(rpi, R_C, gb)
+    ahub = mat_t_vec(rpi, R_C, add(cross(wb, vb), cross(wb, cross(wb, r_h))))
+    return r_h, vs, ws, gs, ahub
+
+
+@njit(cache=True, inline="always")
+def blade_position(k, n_pos, az0, precone, sign, q, q_dot):
+    """Azimuth psi, flap beta and flap rate of blade position ``k`` of ``n_pos``: the blade flaps as
+    precone + sign q with the rate sign q' (q = q' = 0 for the rigid coned blades of a quasi-steady disc)."""
+    return az0 + 2.0 * math.pi * k / n_pos, precone + sign * q, sign * q_dot
+
+
+@njit(cache=True, inline="always")
+def blade_axes(psi, beta, dirn):
+    """cos/sin of psi and beta and the blade's unit vectors e_r, e_t, u, w, h (module docstring)."""
+    cp = math.cos(psi)
+    sp = math.sin(psi)
+    cb = math.cos(beta)
+    sb = math.sin(beta)
+    e_r = (-cp, dirn * sp, 0.0)
+    e_t = (sp, dirn * cp, 0.0)
+    u = (-cb * cp, dirn * cb * sp, -sb)
+    w = (sb * cp, -dirn * sb * sp, -cb)
+    h = scale(-dirn, e_t)
+    return cp, sp, cb, sb, e_r, e_t, u, w, h
+
+
+# --------------------------------------------------------------------------------------------- 2. blade pitch
+
+
+@njit(cache=True, inline="always")
+def blade_pitch(coll, lat, lon, pitch0, dirn, cp, sp):
+    """theta = collective + pitch offset - lon sin(psi) - dir lat cos(psi) at the 0.75 R twist reference."""
+    return coll + pitch0 - lon * sp - dirn * lat * cp
+
+
+# ------------------------------------------------------------------------------------ 3. section aerodynamics
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "nsz", "arcp"})
@@ -106,6 +160,7 @@ def blade_element_sums(rp_i, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_d
 
     ``U.e_t = a_t + s b_t - om (e + s cos(beta))`` and ``U.w = a_w + s (b_w - beta_dot)`` give the air
     velocity at a station s = r - e outboard of the hinge (linear in s, so precomputed per blade).
+    Compiled on its own (not inlined) so that its fastmath flags apply to this loop only.
     """
     sft = 0.0
     sfn = 0.0
@@ -140,6 +195,140 @@ def blade_element_sums(rp_i, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_d
     return sft, sfn, ssft, ssfn, smp
 
 
+@njit(cache=True, inline="always")
+def blade_air_velocity(u0_hub, ws, wxu, e, e_r, e_t, w):
+    """(a_t, b_t, a_w, b_w) of :func:`blade_element_sums`: U = u0_hub - omega x (e e_r + s u) at a blade point
+    s outboard of the hinge, before the blade's own rotation and flap (``wxu`` = omega x u)."""
+    u0 = sub(u0_hub, cross(ws, scale(e, e_r)))
+    return dot(u0, e_t), -dot(wxu, e_t), dot(u0, w), -dot(wxu, w)
+
+
+@njit(cache=True, inline="always")
+def blade_aero_loads(sft, sfn, ssft, ssfn, smp, e, e_r, e_t, u, w, dirn):
+    """One blade's aerodynamic force and moment about the hub centre (shaft frame) from its sums:
+    F = sum F_t e_t + F_n w,  M = e e_r x F + sum s u x (F_t e_t + F_n w) + M_pitch dir u,
+    with u x e_t = dir w and u x w = h = -dir e_t. (The moment about the flap hinge h is sum s F_n.)"""
+    f_blade = add(scale(sft, e_t), scale(sfn, w))
+    m_blade = add(
+        add(cross(scale(e, e_r), f_blade), scale(dirn * ssft, w)),
+        add(scale(-dirn * ssfn, e_t), scale(dirn * smp, u)),
+    )
+    return f_blade, m_blade
+
+
+# ------------------------------------------------------------------------------------------ 4. inertial loads
+
+
+@njit(cache=True, inline="always")
+def blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb):
+    """a(s) = a0 + t0 + s (a1 + t1) + s beta'' w: the relative parts a0, a1 (rotation, flap, Coriolis) and
+    the transport parts t0, t1 (body motion) of a blade point's acceleration; beta'' w comes later."""
+    er_e = scale(e, e_r)
+    a0 = add(scale(-e * om * om, e_r), cross(ws, scale(2.0 * e * om, e_t)))
+    t0 = add(cross(ws, cross(ws, er_e)), ahub)
+    v1 = add(scale(beta_dot, w), scale(om * cb, e_t))
+    a1 = add(
+        add(scale(-beta_dot * beta_dot, u), scale(-2.0 * om * beta_dot * sb, e_t)),
+        add(scale(-om * om * cb, e_r), cross(ws, scale(2.0, v1))),
+    )
+    t1 = cross(ws, wxu)
+    return a0, t0, a1, t1
+
+
+@njit(cache=True, inline="always")
+def blade_relative_momentum_rate(bm, bs, bi, er_e, u, a0, a1):
+    """Integral over the blade of the relative acceleration (beta'' w excluded) times mass, and its moment
+    about the hub centre: M a0 + S a1 and e M e_r x a0 + e S e_r x a1 + S u x a0 + I u x a1. The hub's
+    inertial load is minus these (the transport part is carried by the rigid body's mass and inertia)."""
+    f = add(scale(bm, a0), scale(bs, a1))
+    m = add(
+        add(scale(bm, cross(er_e, a0)), scale(bs, cross(er_e, a1))),
+        add(scale(bs, cross(u, a0)), scale(bi, cross(u, a1))),
+    )
+    return f, m
+
+
+# ------------------------------------------------------------------------------------------- 5. flap equation
+
+
+@njit(cache=True, inline="always")
+def flap_moment(bs, bi, spring, beta, precone, u, h, a0, t0, a1, t1, gs, m_aero):
+    """I beta'' of one blade: M_aero,h - [S u x (a0 + t0 - g) + I u x (a1 + t1)] . h - K (beta - beta_p).
+
+    The blade's own equation sees its whole acceleration (transport included) and gravity.
+    """
+    return (
+        m_aero
+        - dot(add(scale(bs, cross(u, sub(add(a0, t0), gs))), scale(bi, cross(u, add(a1, t1)))), h)
+        - spring * (beta - precone)
+    )
+
+
+@njit(cache=True, inline="always")
+def store_flap_share(work, base, dof, sign, bs, bi, er_e, w, h):
+    """Keep what the blade's beta'' adds to the hub loads, once known: S w beta'' to the force and
+    (e S e_r x w + I u x w) beta'' = (e S e_r x w + I h) beta'' to the moment."""
+    work[base] = dof
+    work[base + 1] = sign
+    sw = scale(bs, w)
+    mv = add(scale(bs, cross(er_e, w)), scale(bi, h))
+    work[base + 2] = sw[0]
+    work[base + 3] = sw[1]
+    work[base + 4] = sw[2]
+    work[base + 5] = mv[0]
+    work[base + 6] = mv[1]
+    work[base + 7] = mv[2]
+
+
+@njit(cache=True, inline="always")
+def solve_flap(work, gen_off, nq, soff, x, xdot):
+    """q''_j = sum_k sign_k (I beta'')_k / sum_k I_k over the blades k that dof j moves (sign_k^2 = 1);
+    writes the flap states' derivatives and leaves q'' at ``work[gen_off + j]``."""
+    for j in range(nq):
+        gi = work[gen_off + nq + j]
+        qdd = work[gen_off + j] / gi if gi > 0.0 else 0.0
+        work[gen_off + j] = qdd
+        xdot[soff + 1 + j] = x[soff + 1 + nq + j]
+        xdot[soff + 1 + nq + j] = qdd
+
+
+@njit(cache=True, inline="always")
+def flap_acceleration_loads(work, gen_off, nb, fin, mi):
+    """Subtract every blade's stored beta'' share (:func:`store_flap_share`) from the hub inertial loads."""
+    for k in range(nb):
+        base = W_BLADE * k
+        bdd = work[base + 1] * work[gen_off + int(work[base])]
+        fin = sub(fin, scale(bdd, (work[base + 2], work[base + 3], work[base + 4])))
+        mi = sub(mi, scale(bdd, (work[base + 5], work[base + 6], work[base + 7])))
+    return fin, mi
+
+
+# --------------------------------------------------------------------------------------- 6. thrust and inflow
+
+
+@njit(cache=True, inline="always")
+def rotor_thrust(fa):
+    """Rotor thrust T [N] = -z_s . F_aero: the blade-element forces summed over the blades, along the
+    thrust direction -z_s. As e_t lies in the shaft plane and w . z_s = -cos(beta), T = sum_k cos(beta_k)
+    sum_j F_n,jk (times nb / n_pos for the quasi-steady disc average)."""
+    return -fa[2]
+
+
+# ----------------------------------------------------------------------------------------------- 7. hub loads
+
+
+@njit(cache=True, inline="always")
+def hub_loads_on_body(rpi, f_hub, m_hub, r_h):
+    """Force [N] and moment about the CG [N m] on the body, body axes, of the loads ``f_hub``, ``m_hub``
+    about the hub centre in the shaft frame."""
+    f_b = mat_vec(rpi, R_C, f_hub)
+    m_b = add(mat_vec(rpi, R_C, m_hub), cross(r_h, f_b))
+    return f_b, m_b
+
+
+# ------------------------------------------------------------------------------------------------- the kernel
+
+
 @njit(cache=True, error_model="numpy")
 def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp, bp, st, dp, af_data, af_grid, work):
     """Loads of rotor ``i`` on the body and the derivatives of its states.
@@ -167,27 +356,20 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
     soff = int(rpi[R_SOFF])
     nq = int(rpi[R_NQ])
     quasi = rpi[R_QS] > 0.5
-    r_h = (rpi[R_POS], rpi[R_POS + 1], rpi[R_POS + 2])
+    vi = x[soff]  # induced velocity
 
-    # hub kinematics in the shaft frame
-    v_hub_b = add(vb, cross(wb, r_h))
-    vs = mat_t_vec(rpi, R_C, v_hub_b)
-    ws = mat_t_vec(rpi, R_C, wb)
-    gs = mat_t_vec(rpi, R_C, gb)
-    ahub = mat_t_vec(rpi, R_C, add(cross(wb, vb), cross(wb, cross(wb, r_h))))
-    vi = x[soff]
-
+    r_h, vs, ws, gs, ahub = hub_kinematics(rpi, vb, wb, gb)
+    # wind at the hub: induced velocity along +z_s minus the hub's own motion
+    u0_hub = (-vs[0], -vs[1], vi - vs[2])
+    # pilot controls wired to this rotor
     icoll = int(rpi[R_COLL])
     coll = u_ctrl[icoll] if icoll >= 0 else 0.0
     lat = u_ctrl[U_LAT] if rpi[R_CYC] > 0.5 else 0.0
     lon = u_ctrl[U_LON] if rpi[R_CYC] > 0.5 else 0.0
 
-    # wind at the hub: induced velocity along +z_s minus the hub's own motion
-    u0_hub = (-vs[0], -vs[1], vi - vs[2])
-
     n_pos = int(rpi[R_NAZ]) if quasi else nb
     weight = nb / n_pos if quasi else 1.0
-    az0 = az_d * rpi[R_GEAR] + rpi[R_PHASE]
+    az0 = 0.0 if quasi else az_d * rpi[R_GEAR] + rpi[R_PHASE]
     gen_off = W_BLADE * nb
     for j in range(nq):
         work[gen_off + j] = 0.0  # generalised flap force
@@ -203,38 +385,22 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
     for k in range(n_pos):
         kb = k % nb
         bpk = bp[i, kb]
-        if quasi:
-            psi = 2.0 * math.pi * k / n_pos
-            beta = bpk[B_PRECONE]
-            beta_dot = 0.0
-        else:
-            psi = az0 + 2.0 * math.pi * k / nb
-            dof = int(bpk[B_DOF])
-            sign = bpk[B_SIGN]
-            beta = bpk[B_PRECONE] + sign * x[soff + 1 + dof]
-            beta_dot = sign * x[soff + 1 + nq + dof]
-        cp = math.cos(psi)
-        sp = math.sin(psi)
-        cb = math.cos(beta)
-        sb = math.sin(beta)
-        e_r = (-cp, dirn * sp, 0.0)
-        e_t = (sp, dirn * cp, 0.0)
-        u = (-cb * cp, dirn * cb * sp, -sb)
-        w = (sb * cp, -dirn * sb * sp, -cb)
-        h = scale(-dirn, e_t)
-        theta = coll + bpk[B_PITCH0] - lon * sp - dirn * lat * cp
-
-        u0 = sub(u0_hub, cross(ws, scale(e, e_r)))
+        # 1. kinematics
+        dof = int(bpk[B_DOF])
+        sign = bpk[B_SIGN]
+        q = 0.0 if quasi else x[soff + 1 + dof]
+        q_dot = 0.0 if quasi else x[soff + 1 + nq + dof]
+        psi, beta, beta_dot = blade_position(k, n_pos, az0, bpk[B_PRECONE], sign, q, q_dot)
+        cp, sp, cb, sb, e_r, e_t, u, w, h = blade_axes(psi, beta, dirn)
         wxu = cross(ws, u)
+        # 2. blade pitch
+        theta = blade_pitch(coll, lat, lon, bpk[B_PITCH0], dirn, cp, sp)
+        # 3. section aerodynamics
+        a_t, b_t, a_w, b_w = blade_air_velocity(u0_hub, ws, wxu, e, e_r, e_t, w)
         sft, sfn, ssft, ssfn, smp = blade_element_sums(
-            rpi, st[i, kb], e, theta, dot(u0, e_t), -dot(wxu, e_t), dot(u0, w), -dot(wxu, w), om, cb, beta_dot,
-            rho, a_snd, af_data, af_grid,
+            rpi, st[i, kb], e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid
         )
-        f_blade = add(scale(sft, e_t), scale(sfn, w))
-        m_blade = add(
-            add(cross(scale(e, e_r), f_blade), scale(dirn * ssft, w)),
-            add(scale(-dirn * ssfn, e_t), scale(dirn * smp, u)),
-        )
+        f_blade, m_blade = blade_aero_loads(sft, sfn, ssft, ssfn, smp, e, e_r, e_t, u, w, dirn)
         fa = add(fa, scale(weight, f_blade))
         ma = add(ma, scale(weight, m_blade))
         beta_sum += beta
@@ -242,77 +408,37 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
         beta_s += beta * sp
 
         if not quasi:
+            # 4. inertial loads and 5. the blade's flap equation
             bm = bpk[B_M]
             bs = bpk[B_S]
             bi = bpk[B_I]
-            # relative (rotation, flap, Coriolis) and transport (body motion) parts of the acceleration
-            er_e = scale(e, e_r)
-            a0 = add(scale(-e * om * om, e_r), cross(ws, scale(2.0 * e * om, e_t)))
-            t0 = add(cross(ws, cross(ws, er_e)), ahub)
-            v1 = add(scale(beta_dot, w), scale(om * cb, e_t))
-            a1 = add(
-                add(scale(-beta_dot * beta_dot, u), scale(-2.0 * om * beta_dot * sb, e_t)),
-                add(scale(-om * om * cb, e_r), cross(ws, scale(2.0, v1))),
-            )
-            t1 = cross(ws, wxu)
-            # the blade's own equation sees the whole acceleration and gravity ...
-            gen = (
-                ssfn
-                - dot(add(scale(bs, cross(u, sub(add(a0, t0), gs))), scale(bi, cross(u, add(a1, t1)))), h)
-                - bpk[B_K] * (beta - bpk[B_PRECONE])
-            )
+            a0, t0, a1, t1 = blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb)
+            gen = flap_moment(bs, bi, bpk[B_K], beta, bpk[B_PRECONE], u, h, a0, t0, a1, t1, gs, ssfn)
             work[gen_off + dof] += sign * gen
             work[gen_off + nq + dof] += bi
-            # ... the hub only the relative part: the rigid body's total mass and inertia already carry
-            # the blades along with the body (transport acceleration, weight)
-            fin = sub(fin, add(scale(bm, a0), scale(bs, a1)))
-            mi = sub(
-                mi,
-                add(
-                    add(scale(bm, cross(er_e, a0)), scale(bs, cross(er_e, a1))),
-                    add(scale(bs, cross(u, a0)), scale(bi, cross(u, a1))),
-                ),
-            )
-            # the flap acceleration's share, added once beta'' is known
-            base = W_BLADE * k
-            work[base] = dof
-            work[base + 1] = sign
-            sw = scale(bs, w)
-            mv = add(scale(bs, cross(er_e, w)), scale(bi, h))
-            work[base + 2] = sw[0]
-            work[base + 3] = sw[1]
-            work[base + 4] = sw[2]
-            work[base + 5] = mv[0]
-            work[base + 6] = mv[1]
-            work[base + 7] = mv[2]
+            er_e = scale(e, e_r)
+            f_rel, m_rel = blade_relative_momentum_rate(bm, bs, bi, er_e, u, a0, a1)
+            fin = sub(fin, f_rel)
+            mi = sub(mi, m_rel)
+            store_flap_share(work, W_BLADE * k, dof, sign, bs, bi, er_e, w, h)
 
     if not quasi:
-        for j in range(nq):
-            gi = work[gen_off + nq + j]
-            qdd = work[gen_off + j] / gi if gi > 0.0 else 0.0
-            work[gen_off + j] = qdd
-            xdot[soff + 1 + j] = x[soff + 1 + nq + j]
-            xdot[soff + 1 + nq + j] = qdd
-        for k in range(nb):
-            base = W_BLADE * k
-            bdd = work[base + 1] * work[gen_off + int(work[base])]
-            fin = sub(fin, scale(bdd, (work[base + 2], work[base + 3], work[base + 4])))
-            mi = sub(mi, scale(bdd, (work[base + 5], work[base + 6], work[base + 7])))
+        # 5. flap equation: solve for q'', then add the blades' beta'' shares to the hub inertial loads
+        solve_flap(work, gen_off, nq, soff, x, xdot)
+        fin, mi = flap_acceleration_loads(work, gen_off, nb, fin, mi)
 
-    # uniform inflow (Glauert) with Pitt-Peters apparent mass
-    thrust = -fa[2]
-    v_c = -vs[2]
-    v_t = math.sqrt(vs[0] * vs[0] + vs[1] * vs[1] + (v_c + vi) * (v_c + vi))
-    xdot[soff] = (thrust - 2.0 * rho * rpi[R_AREA] * v_t * vi) / (rho * rpi[R_MAPP])
-
+    # 6. thrust and inflow
+    thrust = rotor_thrust(fa)
+    xdot[soff] = inflow_rate(thrust, vi, vs, rho, rpi[R_AREA], rpi[R_MAPP])
     torque = dirn * ma[2]  # aerodynamic torque opposing rotation (rotation vector is -dir z_s)
+
+    # 7. hub loads
     f_hub = add(fa, fin)
     m_hub = add(ma, mi)
     if dp[D_FREE] > 0.5:
         # a free drivetrain passes no shaft torque to the body (the engine's reaction is added by the caller)
         m_hub = (m_hub[0], m_hub[1], 0.0)
-    f_b = mat_vec(rpi, R_C, f_hub)
-    m_b = add(mat_vec(rpi, R_C, m_hub), cross(r_h, f_b))
+    f_b, m_b = hub_loads_on_body(rpi, f_hub, m_hub, r_h)
 
     o = int(rpi[R_OOFF])
     y[o + RO_THRUST] = thrust
@@ -331,4 +457,3 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
         y[o + RO_F + m] = f_b[m]
         y[o + RO_M + m] = m_b[m]
     return f_b[0], f_b[1], f_b[2], m_b[0], m_b[1], m_b[2], torque
-

@@ -24,6 +24,7 @@ import numpy as np
 from rotortrim.aircraft import layout as L
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import with_overrides
+from rotortrim.model.inflow import glauert_inflow
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator
 from rotortrim.trim import Evaluation, Residual, TrimProblem, Variable, solve
@@ -200,31 +201,6 @@ class RotorcraftTrim(TrimProblem):
             total += float(y[o + L.RO_POWER])
         d["total_power_W"] = total
         return d
-
-
-def glauert_inflow(thrust_N: float, rho: float, area_m2: float, v_shaft: np.ndarray) -> float:
-    """Uniform induced velocity [m/s] solving v_i = T / (2 rho A sqrt(V_xy^2 + (V_c + v_i)^2)) (Glauert).
-
-    ``v_shaft`` is the hub's air-relative velocity in the shaft frame (z along the shaft, away from the
-    thrust), so the climb velocity through the disc is V_c = -v_shaft[2]. Newton iteration on the
-    residual, started from the hover value plus the climb (monotonic for T > 0, V_c + v_i > 0).
-    """
-    v_xy2 = float(v_shaft[0] ** 2 + v_shaft[1] ** 2)
-    v_c = -float(v_shaft[2])
-    if thrust_N <= 0.0:
-        return 0.0
-    k = thrust_N / (2.0 * rho * area_m2)
-    v = max(math.sqrt(k), k / max(math.sqrt(v_xy2), 1e-9)) if v_xy2 > 0 else math.sqrt(k)
-    v = max(v, -v_c + 1e-3) if v_c < 0 else v
-    for _ in range(100):
-        vt = math.sqrt(v_xy2 + (v_c + v) ** 2)
-        f = v * vt - k
-        df = vt + v * (v_c + v) / vt
-        dv = -f / df
-        v = max(v + dv, 0.5 * v)
-        if abs(dv) < 1e-12 * max(1.0, v):
-            break
-    return v
 
 
 @dataclass
