@@ -1,10 +1,14 @@
 """Compiled fixed-step integration loops: one run, and a batch of independent runs across the cores.
 
-Methods (by integer code, see :data:`rotortrim.sim.integrators.METHODS`):
+Every method is an explicit Runge-Kutta scheme given by its Butcher tableau (``A`` stage coefficients,
+``B`` weights; the right-hand side does not depend on time, so the nodes ``c`` are not needed), run by
+one loop in :func:`run_kernel`:
 
-* 0 ``euler``: forward Euler, 1 stage;
-* 1 ``rk3``: Bogacki-Shampine third order (MATLAB/Simulink ``ode3``, the paper's solver), 3 stages;
-* 2 ``rk4``: classical fourth order, 4 stages.
+    k_i = f(x_n + dt sum_{j<i} A_ij k_j),    x_{n+1} = x_n + dt sum_i B_i k_i
+
+* ``euler``: forward Euler, 1 stage;
+* ``rk3``: Bogacki-Shampine third order (MATLAB/Simulink ``ode3``, the paper's solver), 3 stages;
+* ``rk4``: classical fourth order, 4 stages.
 
 Every step's first stage is evaluated at the step's start, so the outputs sampled there form an equally
 spaced series; averaging the last ``n_avg`` samples of a run whose step is a whole fraction of a rotor
@@ -18,15 +22,42 @@ from numba import njit, prange
 
 from rotortrim.model.aircraft import aircraft_rhs
 
+# name: (A, B), A lower-triangular rows of the stages after the first
+TABLEAUX = {
+    "euler": ((), (1.0,)),
+    "rk3": (((0.5,), (0.0, 0.75)), (2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0)),
+    "rk4": (((0.5,), (0.0, 0.5), (0.0, 0.0, 1.0)), (1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0)),
+}
+METHODS = {name: m for m, name in enumerate(TABLEAUX)}  # method code passed to the kernels
+N_STAGES_MAX = max(len(b) for _, b in TABLEAUX.values())
+
+
+def _stack_tableaux():
+    """The tableaux as zero-padded arrays indexed by method code (numba freezes them as constants)."""
+    n = len(TABLEAUX)
+    a = np.zeros((n, N_STAGES_MAX, N_STAGES_MAX))
+    b = np.zeros((n, N_STAGES_MAX))
+    stages = np.zeros(n, dtype=np.int64)
+    for m, (rows, weights) in enumerate(TABLEAUX.values()):
+        for i, row in enumerate(rows):
+            a[m, i + 1, : len(row)] = row
+        b[m, : len(weights)] = weights
+        stages[m] = len(weights)
+    return a, b, stages
+
+
+RK_A, RK_B, RK_STAGES = _stack_tableaux()
+
 
 @njit(cache=True, error_model="numpy")
-def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, rec, k1, k2, k3, k4, xt, y, work):
-    """Integrate ``x`` in place for ``n_steps`` steps of ``dt`` seconds.
+def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, rec, k, xt, y, work):
+    """Integrate ``x`` in place for ``n_steps`` steps of ``dt`` seconds with method code ``method``.
 
-    ``y_avg`` receives the mean output over the last ``n_avg`` steps. ``rec`` (shape ``(n_steps + 1,
-    n_x + n_y)`` or ``(0, 0)``) receives the state and outputs at the start of every step, and the final
-    state. Returns the number of right-hand-side evaluations, negated if the state became non-finite
-    (the run then stops and ``y_avg`` is NaN).
+    ``k`` (``(N_STAGES_MAX, n_x)``) holds the stage derivatives and ``xt`` the trial state. ``y_avg``
+    receives the mean output over the last ``n_avg`` steps. ``rec`` (shape ``(n_steps + 1, n_x + n_y)`` or
+    ``(0, 0)``) receives the state and outputs at the start of every step, and the final state. Returns the
+    number of right-hand-side evaluations, negated if the state became non-finite (the run then stops and
+    ``y_avg`` is NaN).
     """
     nx = x.shape[0]
     ny = y.shape[0]
@@ -35,8 +66,9 @@ def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, re
     record = rec.shape[0] > 0
     n_rhs = 0
     first_avg = n_steps - n_avg
+    n_stages = RK_STAGES[method]
     for step in range(n_steps):
-        aircraft_rhs(x, u_ctrl, en, hold, model, k1, y, work)
+        aircraft_rhs(x, u_ctrl, en, hold, model, k[0], y, work)
         n_rhs += 1
         if record:
             for j in range(nx):
@@ -46,32 +78,19 @@ def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, re
         if step >= first_avg:
             for j in range(ny):
                 y_avg[j] += y[j]
-        if method == 0:
+        for i in range(1, n_stages):
             for j in range(nx):
-                x[j] += dt * k1[j]
-        elif method == 1:
-            for j in range(nx):
-                xt[j] = x[j] + 0.5 * dt * k1[j]
-            aircraft_rhs(xt, u_ctrl, en, hold, model, k2, y, work)
-            for j in range(nx):
-                xt[j] = x[j] + 0.75 * dt * k2[j]
-            aircraft_rhs(xt, u_ctrl, en, hold, model, k3, y, work)
-            n_rhs += 2
-            for j in range(nx):
-                x[j] += dt * (2.0 / 9.0 * k1[j] + 1.0 / 3.0 * k2[j] + 4.0 / 9.0 * k3[j])
-        else:
-            for j in range(nx):
-                xt[j] = x[j] + 0.5 * dt * k1[j]
-            aircraft_rhs(xt, u_ctrl, en, hold, model, k2, y, work)
-            for j in range(nx):
-                xt[j] = x[j] + 0.5 * dt * k2[j]
-            aircraft_rhs(xt, u_ctrl, en, hold, model, k3, y, work)
-            for j in range(nx):
-                xt[j] = x[j] + dt * k3[j]
-            aircraft_rhs(xt, u_ctrl, en, hold, model, k4, y, work)
-            n_rhs += 3
-            for j in range(nx):
-                x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+                dx = 0.0
+                for m in range(i):
+                    dx += (dt * RK_A[method, i, m]) * k[m, j]
+                xt[j] = x[j] + dx
+            aircraft_rhs(xt, u_ctrl, en, hold, model, k[i], y, work)  # y was sampled at the first stage
+            n_rhs += 1
+        for j in range(nx):
+            dx = 0.0
+            for m in range(n_stages):
+                dx += RK_B[method, m] * k[m, j]
+            x[j] += dt * dx
         finite = True
         for j in range(nx):
             if not math.isfinite(x[j]):
@@ -82,7 +101,7 @@ def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, re
                 y_avg[j] = np.nan
             return -n_rhs
     if record:
-        aircraft_rhs(x, u_ctrl, en, hold, model, k1, y, work)
+        aircraft_rhs(x, u_ctrl, en, hold, model, k[0], y, work)
         for j in range(nx):
             rec[n_steps, j] = x[j]
         for j in range(ny):
@@ -97,8 +116,9 @@ def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, re
 def batch_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, n_rhs, scratch, work):
     """Run ``x.shape[0]`` independent runs (rows of every per-run array) in parallel over the cores.
 
-    ``scratch`` has shape ``(n_runs, 5, n_x)`` (k1..k4, trial state) and ``work`` ``(n_runs, n_w)``;
-    ``y_avg`` ``(n_runs, n_y + n_y)``: columns ``n_y:`` are scratch for the outputs.
+    ``scratch`` has shape ``(n_runs, N_STAGES_MAX + 1, n_x)`` (stage derivatives, then the trial state) and
+    ``work`` ``(n_runs, n_w)``; ``y_avg`` ``(n_runs, n_y + n_y)``: columns ``n_y:`` are scratch for the
+    outputs.
     """
     n_runs = x.shape[0]
     ny = y_avg.shape[1] // 2
@@ -107,5 +127,5 @@ def batch_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, 
         s = scratch[i]
         n_rhs[i] = run_kernel(
             x[i], u_ctrl[i], en[i], hold, method, dt, n_steps, n_avg, model,
-            y_avg[i, :ny], rec, s[0], s[1], s[2], s[3], s[4], y_avg[i, ny:], work[i],
+            y_avg[i, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y_avg[i, ny:], work[i],
         )

@@ -21,9 +21,8 @@ from rotortrim.aircraft import layout as L
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.pack import PackedModel, pack
 from rotortrim.sim.condition import FlightCondition
-from rotortrim.sim.kernels import batch_kernel, run_kernel
+from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, batch_kernel, run_kernel
 
-METHODS = {"euler": 0, "rk3": 1, "rk4": 2}
 _announced: set = set()
 
 
@@ -223,11 +222,11 @@ class Simulator:
         en = condition.environment()
         nx, ny = self.n_states, self.n_outputs
         rec = np.zeros((n_steps + 1, nx + ny)) if record else np.zeros((0, 0))
-        s = np.zeros((5, nx))
+        s = np.zeros((N_STAGES_MAX + 1, nx))
         y_avg = np.zeros(ny)
         n = run_kernel(
             x, u, en, hold, METHODS[self.method], self.dt_s, n_steps, n_avg, self.model,
-            y_avg, rec, s[0], s[1], s[2], s[3], s[4], np.zeros(ny), np.zeros(self.n_work),
+            y_avg, rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], np.zeros(ny), np.zeros(self.n_work),
         )
         return SimulationResult(
             state=x, averages=y_avg, rhs_evaluations=abs(n), dt_s=self.dt_s,
@@ -264,14 +263,14 @@ class Simulator:
         ny = self.n_outputs
         y = np.zeros((n, 2 * ny))
         n_rhs = np.zeros(n, dtype=np.int64)
-        scratch = np.zeros((n, 5, self.n_states))
+        scratch = np.zeros((n, N_STAGES_MAX + 1, self.n_states))
         work = np.zeros((n, self.n_work))
         if n == 1:
             # one run: no thread pool (its start-up costs more than the run on a loaded machine)
             s = scratch[0]
             n_rhs[0] = run_kernel(
                 x[0], u[0], en[0], hold, METHODS[self.method], self.dt_s, n_steps, n_avg, self.model,
-                y[0, :ny], np.zeros((0, 0)), s[0], s[1], s[2], s[3], s[4], y[0, ny:], work[0],
+                y[0, :ny], np.zeros((0, 0)), s[:N_STAGES_MAX], s[N_STAGES_MAX], y[0, ny:], work[0],
             )
         else:
             batch_kernel(
