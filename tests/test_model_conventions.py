@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from conftest import RHO
 
-from rotortrim.aircraft import layout as L
+from rotortrim.model import layout as L
 from rotortrim.model.atmosphere import G0_M_S2
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator

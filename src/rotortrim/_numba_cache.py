@@ -15,8 +15,7 @@ import os
 import sys
 from pathlib import Path
 
-_KERNEL_DIRS = ("model", "sim")
-_KERNEL_FILES = ("aircraft/layout.py",)
+_KERNEL_DIRS = ("model", "sim")  # every compiled kernel and the packed-array layout they read
 
 
 def configure() -> None:
@@ -24,7 +23,7 @@ def configure() -> None:
         return
     root = Path(__file__).resolve().parent
     h = hashlib.sha256()
-    files = [p for d in _KERNEL_DIRS for p in sorted((root / d).glob("*.py"))] + [root / f for f in _KERNEL_FILES]
+    files = [p for d in _KERNEL_DIRS for p in sorted((root / d).glob("*.py"))]
     for p in files:
         h.update(p.name.encode())
         h.update(p.read_bytes())

@@ -1,7 +1,7 @@
 """Validated, frozen aircraft definitions (SI units; angles in degrees only where the name says ``_deg``).
 
 These objects are what a TOML definition file becomes after validation (:mod:`rotortrim.aircraft.loader`).
-They carry no behaviour; :mod:`rotortrim.aircraft.pack` turns them into the flat float64 arrays the
+They carry no behaviour; :mod:`rotortrim.model.pack` turns them into the flat float64 arrays the
 compiled kernels read. Conventions (axes, azimuth, signs) are in ``docs/conventions.md``.
 
 Body axes: x forward, y right, z down, origin at the aircraft's reference point (positions ``*_m`` are in

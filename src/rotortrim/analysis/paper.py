@@ -38,7 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from rotortrim.aircraft import Aircraft, load_aircraft
-from rotortrim.aircraft import layout as L
+from rotortrim.model import layout as L
 from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, VARIABLE_NAMES, TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.trim.result import to_jsonable

@@ -1,7 +1,7 @@
 """The assembled aircraft right-hand side: rotors + fuselage + surfaces + drivetrain + 6-DOF.
 
 ``model`` is the tuple ``(rp, bp, st, sp, fp, mp, dp, af_data, af_grid)`` of packed arrays
-(:class:`rotortrim.aircraft.pack.PackedModel`); ``en`` is the environment (density, speed of sound,
+(:class:`rotortrim.model.pack.PackedModel`); ``en`` is the environment (density, speed of sound,
 gravity). In hold mode the body-state derivatives are computed, reported in ``y[0:6]`` and then zeroed,
 so velocity, attitude and rates stay where they are while rotor azimuth, flapping, inflow and rotor
 speed evolve (Friedman & Rand 2008, section II).
@@ -9,7 +9,8 @@ speed evolve (Friedman & Rand 2008, section II).
 
 from numba import njit
 
-from rotortrim.aircraft.layout import (
+from rotortrim.model.fuselage import fuselage_loads
+from rotortrim.model.layout import (
     CO_F,
     D_FREE,
     D_INERTIA,
@@ -28,7 +29,6 @@ from rotortrim.aircraft.layout import (
     X_OMEGA,
     Y_OMEGA_DOT,
 )
-from rotortrim.model.fuselage import fuselage_loads
 from rotortrim.model.rigid_body import gravity_body, rigid_body_derivatives
 from rotortrim.model.rotor import rotor_loads
 from rotortrim.model.surface import surface_loads

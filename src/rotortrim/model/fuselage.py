@@ -12,8 +12,8 @@ import math
 
 from numba import njit
 
-from rotortrim.aircraft.layout import F_FX, F_FY, F_FZ, F_POS, F_VOLM, F_VOLN, F_WASH, F_WASHK
 from rotortrim.model.inflow import rotor_wash
+from rotortrim.model.layout import F_FX, F_FY, F_FZ, F_POS, F_VOLM, F_VOLN, F_WASH, F_WASHK
 from rotortrim.model.vec import add, cross, scale
 
 

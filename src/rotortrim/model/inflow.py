@@ -19,7 +19,7 @@ import math
 
 from numba import njit
 
-from rotortrim.aircraft.layout import R_C, R_SOFF
+from rotortrim.model.layout import R_C, R_SOFF
 
 
 @njit(cache=True, inline="always")

@@ -11,7 +11,7 @@ import math
 
 from numba import njit
 
-from rotortrim.aircraft.layout import M_I, M_IINV, M_MASS
+from rotortrim.model.layout import M_I, M_IINV, M_MASS
 from rotortrim.model.vec import cross, mat_vec
 
 

@@ -54,7 +54,9 @@ import math
 
 from numba import njit
 
-from rotortrim.aircraft.layout import (
+from rotortrim.model.airfoil_lookup import airfoil_coefficients
+from rotortrim.model.inflow import inflow_rate
+from rotortrim.model.layout import (
     B_DOF,
     B_I,
     B_K,
@@ -100,8 +102,6 @@ from rotortrim.aircraft.layout import (
     U_LON,
     W_BLADE,
 )
-from rotortrim.model.airfoil_lookup import airfoil_coefficients
-from rotortrim.model.inflow import inflow_rate
 from rotortrim.model.vec import add, cross, dot, mat_t_vec, mat_vec, scale, sub
 
 # ---------------------------------------------------------------------------------------------- 1. kinematics

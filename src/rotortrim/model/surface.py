@@ -14,9 +14,9 @@ import math
 
 from numba import njit
 
-from rotortrim.aircraft.layout import P_AF, P_AREA, P_C, P_CHORD, P_KIND, P_KLIFT, P_POS, P_WASH, P_WASHK
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
 from rotortrim.model.inflow import rotor_wash
+from rotortrim.model.layout import P_AF, P_AREA, P_C, P_CHORD, P_KIND, P_KLIFT, P_POS, P_WASH, P_WASHK
 from rotortrim.model.vec import add, cross, mat_t_vec, mat_vec, sub
 
 

@@ -21,9 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim.aircraft import layout as L
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import with_overrides
+from rotortrim.model import layout as L
 from rotortrim.model.inflow import glauert_inflow
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator

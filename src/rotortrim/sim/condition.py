@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rotortrim.aircraft import layout as L
+from rotortrim.model import layout as L
 from rotortrim.model.atmosphere import G0_M_S2, isa, speed_of_sound
 
 

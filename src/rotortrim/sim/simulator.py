@@ -17,9 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from rotortrim.aircraft import layout as L
 from rotortrim.aircraft.definition import Aircraft
-from rotortrim.aircraft.pack import PackedModel, pack
+from rotortrim.model import layout as L
+from rotortrim.model.pack import PackedModel, pack
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, batch_kernel, run_kernel
 

@@ -1,6 +1,6 @@
 """Column layout of the packed float64 arrays that the compiled kernels read.
 
-One place defines every index: :mod:`rotortrim.aircraft.pack` writes with these names and the kernels in
+One place defines every index: :mod:`rotortrim.model.pack` writes with these names and the kernels in
 :mod:`rotortrim.model` read with them (numba freezes module-level integers as compile-time constants).
 
 State vector ``x`` (SI, rad):
@@ -33,7 +33,7 @@ RO_TORQUE = 1  # N m, aerodynamic torque opposing rotation
 RO_POWER = 2  # W
 RO_VI = 3  # m/s, induced velocity
 RO_BETA0 = 4  # rad, coning (mean flap of the blades)
-RO_BETA1C = 5  # rad, cos(psi) flap harmonic (psi = rotor azimuth; >0 tilts the disc forward... see docs)
+RO_BETA1C = 5  # rad, cos(psi) flap harmonic (psi from aft; > 0 tilts the disc forward, docs/conventions.md)
 RO_BETA1S = 6  # rad, sin(psi) flap harmonic
 RO_F = 7  # 7..9 force on the body [N], body axes
 RO_M = 10  # 10..12 moment about the CG [N m], body axes

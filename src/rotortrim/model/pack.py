@@ -1,0 +1,279 @@
+"""Aircraft definition -> flat float64 arrays for the compiled kernels (done once per aircraft).
+
+One packer per component, each writing the columns its kernel reads (all named in
+:mod:`rotortrim.model.layout`): rotors (:func:`pack_rotors`, with :func:`pack_blades` for each rotor's
+blades and stations; :mod:`rotortrim.model.rotor`), fuselage (:func:`pack_fuselage`;
+:mod:`rotortrim.model.fuselage`), surfaces (:func:`pack_surfaces`; :mod:`rotortrim.model.surface`), mass
+(:func:`pack_mass`; :mod:`rotortrim.model.rigid_body`), drivetrain (:func:`pack_drivetrain`;
+:mod:`rotortrim.model.aircraft`) and the airfoil tables (:func:`pack_airfoils`;
+:mod:`rotortrim.model.airfoil_lookup`). :func:`pack` assembles them into a :class:`PackedModel`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rotortrim.aircraft.definition import Aircraft, Drivetrain, Fuselage, MassProperties, Rotor, Surface
+from rotortrim.airfoils import load_airfoil, pack_tables
+from rotortrim.model import layout as L
+
+
+def rot_x(a: float) -> np.ndarray:
+    """Columns are the rotated frame's axes in the original frame (rotation by ``a`` rad about x)."""
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rotor_frame(rotor: Rotor) -> np.ndarray:
+    """C_bs of a rotor shaft frame: tilt forward (about body y), then cant right (about the tilted x).
+
+    Shaft frame: z along the shaft, pointing away from the thrust (down for a main rotor); x forward
+    before tilting. Thrust acts along -z_s.
+    """
+    return rot_y(-math.radians(rotor.tilt_fwd_deg)) @ rot_x(math.radians(rotor.cant_right_deg))
+
+
+@dataclass(frozen=True)
+class PackedModel:
+    """The numeric image of an :class:`Aircraft`; everything a kernel needs, nothing it must not see."""
+
+    aircraft: Aircraft
+    rp: np.ndarray
+    bp: np.ndarray
+    st: np.ndarray
+    sp: np.ndarray
+    fp: np.ndarray
+    mp: np.ndarray
+    dp: np.ndarray
+    af_grid: np.ndarray
+    af_data: np.ndarray
+    n_states: int
+    n_outputs: int
+    state_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+    omega_ref_rad_s: float  # reference drivetrain speed
+
+    @property
+    def rotor_names(self) -> tuple[str, ...]:
+        return tuple(r.name for r in self.aircraft.rotors)
+
+    def rotor_output(self, y: np.ndarray, rotor: int | str, key: int) -> np.ndarray:
+        """Pick ``layout.RO_*`` entry ``key`` of a rotor from an output vector (or an array of them)."""
+        i = rotor if isinstance(rotor, int) else self.rotor_names.index(rotor)
+        return y[..., int(self.rp[i, L.R_OOFF]) + key]
+
+
+def _flap_dofs(rotor: Rotor) -> tuple[int, list[tuple[int, float]]]:
+    """Number of flap degrees of freedom and (dof, sign) of each blade.
+
+    One mechanism for every hub: blade k flaps as precone + sign_k * q[dof_k]. A teetering pair shares one
+    degree of freedom with signs +1, -1; articulated and hingeless blades have one each.
+    """
+    nb = rotor.n_blades
+    if rotor.model == "quasi_steady":
+        return 0, [(0, 0.0)] * nb
+    if rotor.hub == "teetering":
+        return 1, [(0, 1.0), (0, -1.0)]
+    return nb, [(k, 1.0) for k in range(nb)]
+
+
+def pack_airfoils(ac: Aircraft) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
+    """The aircraft's airfoil tables on one grid (``af_grid``, ``af_data``) and each airfoil's table index.
+
+    An aircraft without airfoils gets a one-entry placeholder table of zeros.
+    """
+    airfoil_names = list(ac.airfoils())
+    tables = [load_airfoil(n) for n in airfoil_names]
+    if tables:
+        af_grid, af_data = pack_tables(tables)
+    else:
+        af_grid, af_data = np.array([-math.pi, 2 * math.pi, 0.0, 1.0, 1 / (2 * math.pi), 1.0]), np.zeros((1, 2, 2, 3))
+    af_index = {n: i for i, n in enumerate(airfoil_names)}
+    return np.ascontiguousarray(af_grid, dtype=float), np.ascontiguousarray(af_data, dtype=float), af_index
+
+
+def pack_blades(
+    r: Rotor, blade_dofs: list[tuple[int, float]], af_index: dict[str, int], max_nb: int, max_st: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """One rotor's ``B_*`` rows (``(max_nb, N_BP)``) and ``S_*`` station rows (``(max_nb, max_st, N_ST)``).
+
+    Stations are equal annuli from the root cutout to the tip, evaluated at their midpoints; an annulus
+    lifts over the fraction of it inboard of the tip-loss radius B R.
+    """
+    bp = np.zeros((max_nb, L.N_BP))
+    st = np.zeros((max_nb, max_st, L.N_ST))
+    tip = r.tip_loss_factor * r.radius_m
+    edges = np.linspace(r.root_cutout_m, r.radius_m, r.stations + 1)
+    for k, b in enumerate(r.blades):
+        dof, sign = blade_dofs[k]
+        bp[k, L.B_I] = b.flap_inertia_kgm2
+        bp[k, L.B_S] = b.flap_moment_kgm
+        bp[k, L.B_M] = b.mass_kg
+        bp[k, L.B_K] = r.flap_spring_Nm_per_rad
+        bp[k, L.B_PRECONE] = math.radians(r.precone_deg)
+        bp[k, L.B_PITCH0] = math.radians(b.pitch_offset_deg)
+        bp[k, L.B_DOF] = dof
+        bp[k, L.B_SIGN] = sign
+        for j in range(r.stations):
+            r0, r1 = edges[j], edges[j + 1]
+            rm = 0.5 * (r0 + r1)
+            st[k, j, L.S_R] = rm
+            st[k, j, L.S_DR] = r1 - r0
+            st[k, j, L.S_CHORD] = b.chord_m
+            st[k, j, L.S_TWIST] = math.radians(b.twist_deg) * (rm / r.radius_m - 0.75)
+            st[k, j, L.S_WLIFT] = min(max((tip - r0) / (r1 - r0), 0.0), 1.0)
+            st[k, j, L.S_AF] = af_index[b.airfoil]
+    return bp, st
+
+
+def pack_rotors(
+    rotors: tuple[Rotor, ...], cg: np.ndarray, af_index: dict[str, int]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """``R_*`` rows of every rotor with their blades and stations (``rp``, ``bp``, ``st``), and the state
+    count: each rotor's states (induced velocity, flap dofs, flap rates) and outputs (the ``RO_*`` block)
+    follow the fixed ones in rotor order."""
+    nr = len(rotors)
+    max_nb = max([r.n_blades for r in rotors], default=1)
+    max_st = max([r.stations for r in rotors], default=1)
+    control_index = {"collective": L.U_COLL, "pedal": L.U_PED, "none": -1}
+    rp = np.zeros((nr, L.N_RP))
+    bp = np.zeros((nr, max_nb, L.N_BP))
+    st = np.zeros((nr, max_nb, max_st, L.N_ST))
+    soff, ooff = L.N_FIXED_STATES, L.N_FIXED_OUTPUTS
+    for i, r in enumerate(rotors):
+        nq, blade_dofs = _flap_dofs(r)
+        rp[i, L.R_POS : L.R_POS + 3] = np.asarray(r.position_m) - cg
+        rp[i, L.R_C : L.R_C + 9] = rotor_frame(r).ravel()
+        rp[i, L.R_DIR] = 1.0 if r.rotation == "ccw" else -1.0
+        rp[i, L.R_GEAR] = r.gear_ratio
+        rp[i, L.R_PHASE] = math.radians(r.phase_deg)
+        rp[i, L.R_E] = r.hinge_offset_m
+        rp[i, L.R_NB] = r.n_blades
+        rp[i, L.R_QS] = 1.0 if r.model == "quasi_steady" else 0.0
+        rp[i, L.R_NAZ] = r.azimuth_points
+        rp[i, L.R_SOFF] = soff
+        rp[i, L.R_NQ] = nq
+        rp[i, L.R_OOFF] = ooff
+        rp[i, L.R_RADIUS] = r.radius_m
+        rp[i, L.R_AREA] = math.pi * r.radius_m**2
+        rp[i, L.R_MAPP] = 8.0 * r.radius_m**3 / 3.0
+        rp[i, L.R_NST] = r.stations
+        rp[i, L.R_COLL] = control_index[r.collective_control]
+        rp[i, L.R_CYC] = 1.0 if r.cyclic else 0.0
+        bp[i], st[i] = pack_blades(r, blade_dofs, af_index, max_nb, max_st)
+        soff += 1 + 2 * nq
+        ooff += L.N_RO
+    return rp, bp, st, soff
+
+
+def pack_fuselage(f: Fuselage | None, cg: np.ndarray, rotor_index: dict[str, int]) -> np.ndarray:
+    """``F_*`` row of the fuselage, shape ``(0 or 1, N_FP)``."""
+    fp = np.zeros((1 if f is not None else 0, L.N_FP))
+    if f is not None:
+        fp[0, L.F_POS : L.F_POS + 3] = np.asarray(f.position_m) - cg
+        fp[0, L.F_FX], fp[0, L.F_FY], fp[0, L.F_FZ] = f.drag_area_x_m2, f.drag_area_y_m2, f.drag_area_z_m2
+        fp[0, L.F_VOLM], fp[0, L.F_VOLN] = f.pitch_moment_volume_m3, f.yaw_moment_volume_m3
+        fp[0, L.F_WASH] = rotor_index[f.wash_rotor] if f.wash_rotor else -1
+        fp[0, L.F_WASHK] = f.wash_factor
+    return fp
+
+
+def pack_surfaces(
+    surfaces: tuple[Surface, ...], cg: np.ndarray, af_index: dict[str, int], rotor_index: dict[str, int]
+) -> np.ndarray:
+    """``P_*`` rows of the lifting surfaces, shape ``(n_surfaces, N_SP)``."""
+    sp = np.zeros((len(surfaces), L.N_SP))
+    for i, s in enumerate(surfaces):
+        ar = s.aspect_ratio
+        sp[i, L.P_POS : L.P_POS + 3] = np.asarray(s.position_m) - cg
+        c_bs = rot_x(math.radians(s.dihedral_deg)) @ rot_y(math.radians(s.incidence_deg))
+        sp[i, L.P_C : L.P_C + 9] = c_bs.ravel()
+        sp[i, L.P_AREA] = s.area_m2
+        sp[i, L.P_KLIFT] = ar / (ar + 2.0)  # lifting-line slope reduction a = a0 AR/(AR+2) for a0 = 2 pi
+        sp[i, L.P_KIND] = 1.0 / (math.pi * s.oswald_efficiency * ar)
+        sp[i, L.P_AF] = af_index[s.airfoil]
+        sp[i, L.P_WASH] = rotor_index[s.wash_rotor] if s.wash_rotor else -1
+        sp[i, L.P_WASHK] = s.wash_factor
+        sp[i, L.P_CHORD] = s.area_m2 / s.span_m
+    return sp
+
+
+def pack_mass(m: MassProperties) -> np.ndarray:
+    """``M_*``: mass, inertia tensor about the CG (products of inertia with the minus sign) and its inverse."""
+    inertia = np.array(
+        [
+            [m.ixx_kgm2, -m.ixy_kgm2, -m.ixz_kgm2],
+            [-m.ixy_kgm2, m.iyy_kgm2, -m.iyz_kgm2],
+            [-m.ixz_kgm2, -m.iyz_kgm2, m.izz_kgm2],
+        ]
+    )
+    mp = np.zeros(L.N_MP)
+    mp[L.M_MASS] = m.mass_kg
+    mp[L.M_I : L.M_I + 9] = inertia.ravel()
+    mp[L.M_IINV : L.M_IINV + 9] = np.linalg.inv(inertia).ravel()
+    return mp
+
+
+def pack_drivetrain(d: Drivetrain) -> np.ndarray:
+    """``D_*``: governed or free, rotating inertia, engine torque, reference speed [rad/s]."""
+    dp = np.zeros(L.N_DP)
+    dp[L.D_FREE] = 1.0 if d.mode == "free" else 0.0
+    dp[L.D_INERTIA] = d.polar_inertia_kgm2
+    dp[L.D_TORQUE] = d.engine_torque_Nm
+    dp[L.D_OMEGA] = d.rpm * 2.0 * math.pi / 60.0
+    return dp
+
+
+def _names(ac: Aircraft) -> tuple[list[str], list[str]]:
+    """Names of the state vector's and the output vector's entries, in layout order."""
+    state_names = ["u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x_n", "y_e", "z_d", "azimuth", "omega"]
+    output_names = ["du", "dv", "dw", "dp", "dq", "dr", "domega"]
+    for r in ac.rotors:
+        nq, _ = _flap_dofs(r)
+        state_names.append(f"{r.name}.vi")
+        state_names += [f"{r.name}.flap{j}" for j in range(nq)]
+        state_names += [f"{r.name}.flap{j}_rate" for j in range(nq)]
+        output_names += [
+            f"{r.name}.{k}"
+            for k in ("thrust", "torque", "power", "vi", "beta0", "beta1c", "beta1s", "fx", "fy", "fz", "mx", "my", "mz")
+        ]
+    if ac.fuselage is not None:
+        output_names += [f"fuselage.{k}" for k in ("fx", "fy", "fz", "mx", "my", "mz")]
+    for s in ac.surfaces:
+        output_names += [f"{s.name}.{k}" for k in ("fx", "fy", "fz", "mx", "my", "mz")]
+    return state_names, output_names
+
+
+def pack(ac: Aircraft) -> PackedModel:
+    """Pack a validated aircraft into kernel arrays."""
+    cg = np.asarray(ac.mass.cg_m, dtype=float)
+    af_grid, af_data, af_index = pack_airfoils(ac)
+    rotor_index = {r.name: i for i, r in enumerate(ac.rotors)}
+    rp, bp, st, n_states = pack_rotors(ac.rotors, cg, af_index)
+    dp = pack_drivetrain(ac.drivetrain)
+    state_names, output_names = _names(ac)
+    return PackedModel(
+        aircraft=ac,
+        rp=rp,
+        bp=bp,
+        st=st,
+        sp=pack_surfaces(ac.surfaces, cg, af_index, rotor_index),
+        fp=pack_fuselage(ac.fuselage, cg, rotor_index),
+        mp=pack_mass(ac.mass),
+        dp=dp,
+        af_grid=af_grid,
+        af_data=af_data,
+        n_states=n_states,
+        n_outputs=len(output_names),
+        state_names=tuple(state_names),
+        output_names=tuple(output_names),
+        omega_ref_rad_s=float(dp[L.D_OMEGA]),
+    )
