@@ -93,19 +93,19 @@ P_KLIFT = 13  # finite-aspect-ratio lift factor AR / (AR + 2)
 P_KIND = 14  # induced-drag factor 1 / (pi e AR)
 P_AF = 15
 P_WASH = 16  # rotor index (-1: none)
-P_WASHK = 17
+P_WASHK = 17  # fraction of that rotor's induced velocity
 P_CHORD = 18  # mean chord S/b [m] (pitching moment)
 N_SP = 19
 
 # --- fuselage FP[n_fuselage (0 or 1), N_FP] --------------------------------------------------------------
-F_POS = 0
-F_FX = 3
+F_POS = 0  # 0..2 reference point relative to the CG, body axes [m]
+F_FX = 3  # drag areas f along body x, y, z [m^2]
 F_FY = 4
 F_FZ = 5
-F_VOLM = 6
-F_VOLN = 7
-F_WASH = 8
-F_WASHK = 9
+F_VOLM = 6  # pitching-moment volume [m^3]
+F_VOLN = 7  # yawing-moment volume [m^3]
+F_WASH = 8  # rotor index (-1: none)
+F_WASHK = 9  # fraction of that rotor's induced velocity
 N_FP = 10
 
 # --- mass MP[N_MP] -----------------------------------------------------------------------------------------

@@ -31,10 +31,11 @@ a1 = beta'' w - beta'^2 u - 2 Om beta' sin(beta) e_t - Om^2 cos(beta) e_r + 2 om
 V1 = beta' w + Om cos(beta) e_t. Integrating over the blade with M (mass), S (first moment) and I (second
 moment) about the hinge gives the flap equation, about h,
 
-    I beta'' = M_aero,h - [S u x (a0 - g) + I u x a1_rest] . h - K (beta - beta_p)
+    I beta'' = M_aero,h - [S u x (a0 - g) + I u x a1_rest] . h - K (beta - beta_p),    M_aero,h = sum s F_n
 
-(with omega = 0 this is I beta'' + Om^2 sin(beta) (I cos(beta) + e S) + K (beta - beta_p) = M_aero,h, the
-classical rigid-blade equation, Johnson, Helicopter Theory, ch. 9) and the hub loads
+(a1_rest: a1 without beta'' w; F_t and the section pitching moment have no moment about h)
+With omega = 0 this is I beta'' + Om^2 sin(beta) (I cos(beta) + e S) + K (beta - beta_p) = M_aero,h, the
+classical rigid-blade equation (Johnson, Helicopter Theory, ch. 9). The hub loads are
 F_in = -(M a0 + S a1), M_in = -(e M e_r x a0 + e S e_r x a1 + S u x a0 + I u x a1) about the hub centre.
 Gravity and the transport terms (a_hub, omega x (omega x .)) act on the blades in the flap equation only:
 the rigid body's total mass and inertia already carry the blades along with the body, so the hub loads
