@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 from conftest import RHO
 
-from rotortrim.aircraft import layout as L
+from rotortrim import signals
+from rotortrim.model import layout as L
 from rotortrim.model.atmosphere import G0_M_S2
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator
@@ -286,7 +287,7 @@ def test_state_and_output_names(bell206_sim):
         ):
             assert f"{rotor}.{k}" in p.output_names
     assert "fuselage.fx" in p.output_names and "horizontal_stabilizer.mz" in p.output_names
-    assert L.CONTROL_NAMES == ("collective", "lateral_cyclic", "longitudinal_cyclic", "pedal")
+    assert L.CONTROL_NAMES == tuple(s.name for s in signals.CONTROLS) == ("collective", "lateral_cyclic", "longitudinal_cyclic", "pedal")
 
 
 def test_controls_in_degrees_at_the_edge(bell206_sim):

@@ -20,8 +20,7 @@ import shutil
 import time
 from pathlib import Path
 
-_KERNEL_DIRS = ("model", "sim")
-_KERNEL_FILES = ("aircraft/layout.py",)
+_KERNEL_DIRS = ("model", "sim")  # every compiled kernel and the packed-array layout they read
 #: Cache folders (kernel versions) kept besides the current one.
 KEEP = 4
 _configured: Path | None = None
@@ -36,7 +35,7 @@ def kernel_hash() -> str:
     """First 16 hex digits of the SHA-256 of every kernel source file (names and contents)."""
     root = Path(__file__).resolve().parent
     h = hashlib.sha256()
-    files = [p for d in _KERNEL_DIRS for p in sorted((root / d).glob("*.py"))] + [root / f for f in _KERNEL_FILES]
+    files = [p for d in _KERNEL_DIRS for p in sorted((root / d).glob("*.py"))]
     for p in files:
         h.update(p.name.encode())
         h.update(p.read_bytes())

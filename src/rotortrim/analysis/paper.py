@@ -39,7 +39,7 @@ from typing import Any
 from rotortrim import signals as S
 from rotortrim._io import atomic_write, atomic_write_text
 from rotortrim.aircraft import Aircraft, load_aircraft
-from rotortrim.aircraft import layout as L
+from rotortrim.model import layout as L
 from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, VARIABLE_NAMES, TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.solver.result import to_jsonable

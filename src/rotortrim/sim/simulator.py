@@ -11,6 +11,7 @@ import math
 import numbers
 import os
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -18,29 +19,12 @@ import numpy as np
 
 from rotortrim import signals as S
 from rotortrim._io import atomic_write
-from rotortrim.aircraft import layout as L
 from rotortrim.aircraft.definition import Aircraft
-from rotortrim.aircraft.pack import PackedModel, pack
-from rotortrim.sim.condition import FlightCondition
-from rotortrim.sim.kernels import batch_kernel, run_kernel
+from rotortrim.model import layout as L
+from rotortrim.model.pack import PackedModel, pack
+from rotortrim.sim.condition import FlightCondition, real_number
+from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, batch_kernel, run_kernel
 
-METHODS = {"euler": 0, "rk3": 1, "rk4": 2}
-
-
-def model_signals(packed: PackedModel) -> tuple[tuple[S.Signal, ...], tuple[S.Signal, ...]]:
-    """The state and output signals of a packed aircraft, in vector order (from :mod:`rotortrim.signals`)."""
-    states = [*S.BODY_STATES, *S.DRIVETRAIN_STATES]
-    outputs = [*S.ACCELERATIONS, *S.DRIVETRAIN_OUTPUTS]
-    for i, name in enumerate(packed.rotor_names):
-        states += S.rotor_states(name, int(packed.rp[i, L.R_NQ]), int(packed.rp[i, L.R_SOFF]))
-        outputs += S.rotor_outputs(name, int(packed.rp[i, L.R_OOFF]))
-    ac = packed.aircraft
-    components = (["fuselage"] if ac.fuselage is not None else []) + [s.name for s in ac.surfaces]
-    for name in components:
-        outputs += S.component_outputs(name, len(outputs))
-    if len(states) != packed.n_states or len(outputs) != packed.n_outputs:
-        raise AssertionError("signal table and packed layout disagree")  # a layout change missed here
-    return tuple(states), tuple(outputs)
 _announced: set = set()
 
 
@@ -57,25 +41,23 @@ def announce_compile(kernel) -> None:
         print("rotortrim: compiling the model kernels (first run only, cached afterwards; ~1 min)...", file=sys.stderr)
 
 
-def controls_array(controls: dict[str, float] | np.ndarray | None) -> np.ndarray:
-    """Pilot controls [rad] from a dict of ``layout.CONTROL_NAMES`` in degrees (or an array in rad)."""
+def controls_array(controls: Mapping[str, float] | np.ndarray | None) -> np.ndarray:
+    """Pilot controls [rad] from a dict ``{name: deg}`` of :data:`rotortrim.signals.CONTROLS` names (a
+    ``_deg`` suffix allowed) or an array in rad in that order; ``None`` gives zeros."""
     u = np.zeros(L.N_U)
+    names = [c.name for c in S.CONTROLS]
     if controls is None:
         return u
-    if isinstance(controls, dict):
+    if isinstance(controls, Mapping):
         for k, v in controls.items():
-            name = k.removesuffix("_deg")
-            if name not in L.CONTROL_NAMES:
-                raise ValueError(f"control {k!r}: unknown; allowed: {', '.join(L.CONTROL_NAMES)} (degrees)")
-            if not math.isfinite(float(v)):
-                raise ValueError(f"control {k!r} = {v!r}: must be a finite number of degrees")
-            u[L.CONTROL_NAMES.index(name)] = math.radians(float(v))
+            name = str(k).removesuffix("_deg")
+            if name not in names:
+                raise ValueError(f"control {k!r}: unknown; allowed: {', '.join(names)} (degrees)")
+            u[names.index(name)] = math.radians(real_number(v, f"control {k}"))
         return u
     arr = np.asarray(controls, dtype=float).reshape(-1)
     if arr.size != L.N_U or not np.all(np.isfinite(arr)):
-        raise ValueError(
-            f"controls = {arr.tolist()}: must be {L.N_U} finite values in rad ({', '.join(L.CONTROL_NAMES)})"
-        )
+        raise ValueError(f"controls = {arr.tolist()}: must be {L.N_U} finite values in rad ({', '.join(names)})")
     u[:] = arr
     return u
 
@@ -181,7 +163,7 @@ class Simulator:
         gear0 = p.rp[0, L.R_GEAR] if p.rp.shape[0] else 1.0
         self.omega_main_rad_s = p.omega_ref_rad_s * gear0
         self.dt_s = 2.0 * math.pi / (self.omega_main_rad_s * steps_per_rev)
-        self.state_signals, self.output_signals = model_signals(p)
+        self.state_signals, self.output_signals = p.state_signals, p.output_signals
         self.model = (p.rp, p.bp, p.st, p.sp, p.fp, p.mp, p.dp, p.af_data, p.af_grid)
         max_nb = int(p.rp[:, L.R_NB].max()) if p.rp.shape[0] else 1
         self.n_work = L.W_BLADE * max_nb + 2 * max_nb + 8
@@ -274,11 +256,11 @@ class Simulator:
         en = condition.environment()
         nx, ny = self.n_states, self.n_outputs
         rec = np.zeros((n_steps + 1, nx + ny)) if record else np.zeros((0, 0))
-        s = np.zeros((5, nx))
+        s = np.zeros((N_STAGES_MAX + 1, nx))
         y_avg = np.zeros(ny)
         n = run_kernel(
             x, u, en, hold, METHODS[self.method], self.dt_s, n_steps, n_avg, self.model,
-            y_avg, rec, s[0], s[1], s[2], s[3], s[4], np.zeros(ny), np.zeros(self.n_work),
+            y_avg, rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], np.zeros(ny), np.zeros(self.n_work),
         )
         return SimulationResult(
             state=x, averages=y_avg, rhs_evaluations=abs(n), dt_s=self.dt_s,
@@ -315,14 +297,14 @@ class Simulator:
         ny = self.n_outputs
         y = np.zeros((n, 2 * ny))
         n_rhs = np.zeros(n, dtype=np.int64)
-        scratch = np.zeros((n, 5, self.n_states))
+        scratch = np.zeros((n, N_STAGES_MAX + 1, self.n_states))
         work = np.zeros((n, self.n_work))
         if n == 1:
             # one run: no thread pool (its start-up costs more than the run on a loaded machine)
             s = scratch[0]
             n_rhs[0] = run_kernel(
                 x[0], u[0], en[0], hold, METHODS[self.method], self.dt_s, n_steps, n_avg, self.model,
-                y[0, :ny], np.zeros((0, 0)), s[0], s[1], s[2], s[3], s[4], y[0, ny:], work[0],
+                y[0, :ny], np.zeros((0, 0)), s[:N_STAGES_MAX], s[N_STAGES_MAX], y[0, ny:], work[0],
             )
         else:
             batch_kernel(

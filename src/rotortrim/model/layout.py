@@ -1,6 +1,6 @@
 """Column layout of the packed float64 arrays that the compiled kernels read.
 
-One place defines every index: :mod:`rotortrim.aircraft.pack` writes with these names and the kernels in
+One place defines every index: :mod:`rotortrim.model.pack` writes with these names and the kernels in
 :mod:`rotortrim.model` read with them (numba freezes module-level integers as compile-time constants).
 
 State vector ``x`` (SI, rad):
@@ -33,7 +33,7 @@ RO_TORQUE = 1  # N m, aerodynamic torque opposing rotation
 RO_POWER = 2  # W
 RO_VI = 3  # m/s, induced velocity
 RO_BETA0 = 4  # rad, coning (mean flap of the blades)
-RO_BETA1C = 5  # rad, cos(psi) flap harmonic (psi = rotor azimuth; >0 tilts the disc forward... see docs)
+RO_BETA1C = 5  # rad, cos(psi) flap harmonic (psi from aft; > 0 tilts the disc forward, docs/conventions.md)
 RO_BETA1S = 6  # rad, sin(psi) flap harmonic
 RO_F = 7  # 7..9 force on the body [N], body axes
 RO_M = 10  # 10..12 moment about the CG [N m], body axes
@@ -93,19 +93,19 @@ P_KLIFT = 13  # finite-aspect-ratio lift factor AR / (AR + 2)
 P_KIND = 14  # induced-drag factor 1 / (pi e AR)
 P_AF = 15
 P_WASH = 16  # rotor index (-1: none)
-P_WASHK = 17
+P_WASHK = 17  # fraction of that rotor's induced velocity
 P_CHORD = 18  # mean chord S/b [m] (pitching moment)
 N_SP = 19
 
 # --- fuselage FP[n_fuselage (0 or 1), N_FP] --------------------------------------------------------------
-F_POS = 0
-F_FX = 3
+F_POS = 0  # 0..2 reference point relative to the CG, body axes [m]
+F_FX = 3  # drag areas f along body x, y, z [m^2]
 F_FY = 4
 F_FZ = 5
-F_VOLM = 6
-F_VOLN = 7
-F_WASH = 8
-F_WASHK = 9
+F_VOLM = 6  # pitching-moment volume [m^3]
+F_VOLN = 7  # yawing-moment volume [m^3]
+F_WASH = 8  # rotor index (-1: none)
+F_WASHK = 9  # fraction of that rotor's induced velocity
 N_FP = 10
 
 # --- mass MP[N_MP] -----------------------------------------------------------------------------------------
@@ -133,7 +133,7 @@ U_LAT = 1  # lateral cyclic: + tilts the disc to the right
 U_LON = 2  # longitudinal cyclic: + tilts the disc forward (stick forward)
 U_PED = 3  # tail-rotor collective (pedal): + more tail-rotor thrust
 N_U = 4
-CONTROL_NAMES = ("collective", "lateral_cyclic", "longitudinal_cyclic", "pedal")
+CONTROL_NAMES = ("collective", "lateral_cyclic", "longitudinal_cyclic", "pedal")  # = rotortrim.signals.CONTROLS (tested)
 
 # --- per-blade scratch in the rotor kernel -----------------------------------------------------------
 W_BLADE = 8  # per blade: dof, sign, S*w (3), (e S e_r x w + I h) (3)
