@@ -1,0 +1,522 @@
+"""The paper's claims, checked against the data of :mod:`.experiments`.
+
+Each ``assess_*`` function takes an experiment's data and returns a :class:`PaperResult`: what the paper
+claims, our acceptance target, what was measured, the individual pass/fail checks and the thresholds they
+used (``criteria``), as plain data. It runs nothing and writes nothing.
+
+The public functions of the same name without ``assess_`` (:func:`convergence`, :func:`swapped_guesses`,
+:func:`epsilon_sweep`, :func:`speed_sweep`, :func:`robustness`, :func:`hover_physics`) run the experiment
+and assess it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from rotortrim.aircraft import Aircraft
+from rotortrim.problems.rotorcraft import TrimSettings
+from rotortrim.trim.result import to_jsonable
+
+from . import experiments as E
+from .experiments import CLAIM_EPSILON, EPSILONS, SWAP_EPSILON, SWEEP_SPEEDS
+
+__all__ = [
+    "CLAIM_MAX_ITERATIONS",
+    "FM_RANGE",
+    "PAPER",
+    "PAPER_MAX_ITERATIONS_FIG7",
+    "SWAP_TOLERANCE_DEG",
+    "THRUST_TOLERANCE",
+    "PaperResult",
+    "assess_convergence",
+    "assess_epsilon_sweep",
+    "assess_hover_physics",
+    "assess_robustness",
+    "assess_speed_sweep",
+    "assess_swapped_guesses",
+    "convergence",
+    "epsilon_sweep",
+    "hover_physics",
+    "robustness",
+    "speed_sweep",
+    "swapped_guesses",
+]
+
+PAPER = "Friedman & Rand, A Highly Robust Trim Procedure for Rotorcraft Simulations, AIAA 2008-6361"
+
+#: Our acceptance target for a trim from a zero guess (the paper: 4 at hover, 3-5 at 50 m/s).
+CLAIM_MAX_ITERATIONS = 6
+#: Figure 4: tolerance on the solution [deg].
+SWAP_TOLERANCE_DEG = 0.01
+#: Figure 7: the paper's largest iteration count (3 to 9 iterations for epsilon 1 .. 1e-15).
+PAPER_MAX_ITERATIONS_FIG7 = 9
+#: Hover physics: |T/W - 1| allowed (fuselage download, tail-rotor thrust and shaft tilt take the rest).
+THRUST_TOLERANCE = 0.03
+#: Hover physics: the figure of merit of a typical full-scale rotor.
+FM_RANGE = (0.6, 0.8)
+
+
+@dataclass
+class PaperResult:
+    """One of the paper's results reproduced on our model: the experiment's data and the checks of the claim.
+
+    Attributes
+    ----------
+    key : str
+        ``"fig1"`` ... ``"fig7"``, ``"robustness"``, ``"physics"`` (also the figure's file name).
+    experiment : str
+        The experiment of :mod:`.experiments` that made :attr:`data` (``"convergence"`` for
+        ``run_convergence`` ...); :mod:`.figures` draws by it.
+    title : str
+        One line.
+    paper : str
+        What the paper shows.
+    target : str
+        Our acceptance target on our model.
+    measured : str
+        What we got, in a sentence or two.
+    checks : dict of str to bool
+        The individual checks; the result passes when all pass.
+    notes : list of str
+        Settings used, deviations from the paper and other remarks.
+    data : dict
+        The experiment's data (:mod:`.experiments`), plain and JSON-serialisable.
+    criteria : dict
+        The thresholds the checks used (units in the keys).
+    elapsed_s : float
+        Wall time of the experiment.
+    """
+
+    key: str
+    experiment: str
+    title: str
+    paper: str
+    target: str
+    measured: str
+    checks: dict[str, bool]
+    notes: list[str] = field(default_factory=list)
+    data: dict[str, Any] = field(default_factory=dict)
+    criteria: dict[str, Any] = field(default_factory=dict)
+    elapsed_s: float = 0.0
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.checks) and all(bool(v) for v in self.checks.values())
+
+    def to_dict(self, include_data: bool = True) -> dict:
+        d = {
+            "key": self.key,
+            "experiment": self.experiment,
+            "title": self.title,
+            "passed": self.passed,
+            "paper": self.paper,
+            "target": self.target,
+            "measured": self.measured,
+            "checks": {k: bool(v) for k, v in self.checks.items()},
+            "criteria": to_jsonable(self.criteria),
+            "notes": list(self.notes),
+            "elapsed_s": self.elapsed_s,
+        }
+        if include_data:
+            d["data"] = to_jsonable(self.data)
+        return d
+
+    def summary_lines(self) -> list[str]:
+        lines = [f"{self.key:<11} {self.title}: {'PASS' if self.passed else 'FAIL'}"]
+        lines.append(f"  paper:    {self.paper}")
+        lines.append(f"  target:   {self.target}")
+        lines.append(f"  measured: {self.measured}")
+        for name, ok in self.checks.items():
+            lines.append(f"  [{'x' if ok else ' '}] {name}")
+        for note in self.notes:
+            lines.append(f"  note: {note}")
+        return lines
+
+
+# ----------------------------------------------------------------------------------------------- helpers
+
+
+def _fmt_steps(steps: Sequence[int]) -> str:
+    return ", ".join(str(s) for s in steps) if steps else "none"
+
+
+def _where(speed_m_s: float) -> str:
+    return "hover" if speed_m_s == 0 else f"{speed_m_s:g} m/s"
+
+
+def _options_note(data: dict) -> list[str]:
+    opts = data.get("trim_options") or {}
+    return [f"solver options: {', '.join(f'{k}={v}' for k, v in opts.items())}"] if opts else []
+
+
+def _timed(run, assess) -> PaperResult:
+    t0 = time.perf_counter()
+    r = assess(run())
+    r.elapsed_s = time.perf_counter() - t0
+    return r
+
+
+# ----------------------------------------------------------------------------------------------- fig 2, 3
+
+
+def assess_convergence(data: dict, key: str | None = None,
+                       max_iterations: int = CLAIM_MAX_ITERATIONS) -> PaperResult:
+    """Figures 2 and 3 from :func:`.experiments.run_convergence`'s data.
+
+    Checks: converged below its epsilon (1e-3) in at most ``max_iterations`` (6) iterations; the limiter
+    cuts the first step and no longer the last one (the paper: inactive after about 3 iterations).
+    """
+    d = data
+    n = d["iterations"]
+    eps = d["epsilon"]
+    limited_steps = d["limited_steps"]
+    speed = d["speed_m_s"]
+    paper_its = "4" if speed == 0 else "3-5"
+    where = _where(speed)
+    checks = {
+        f"converged below {eps:g}": bool(d["converged"]) and d["residual_norm"] < eps,
+        f"at most {max_iterations} iterations": bool(d["converged"]) and n <= max_iterations,
+        "limiter active on the first step": n > 0 and 0 in limited_steps,
+        "limiter inactive on the last step": n > 0 and (n - 1) not in limited_steps,
+    }
+    off_from = (max(limited_steps) + 1) if limited_steps else 0
+    measured = (
+        f"{'converged' if d['converged'] else 'NOT converged'} in {n} iterations, norm {d['residual_norm']:.2e} "
+        f"(from {d['series']['residual_norm'][0]:.3g}); limiter active on steps {_fmt_steps(limited_steps)}, "
+        f"inactive from step {off_from}; {d['simulations']} runs, {d['rhs_evaluations']} right-hand-side "
+        "evaluations"
+    )
+    return PaperResult(
+        key=key or ("fig2" if speed == 0 else "fig3"),
+        experiment="convergence",
+        title=f"convergence from a zero guess, {where}",
+        paper=f"{where}: converged to 1e-3 in {paper_its} iterations from an all-zero guess",
+        target=f"norm < {eps:g} in <= {max_iterations} iterations; limiter active early, inactive at the end",
+        measured=measured,
+        checks=checks,
+        notes=_options_note(d),
+        data=d,
+        criteria={"epsilon": eps, "max_iterations": max_iterations},
+    )
+
+
+def convergence(
+    speed_m_s: float = 0.0,
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = CLAIM_EPSILON,
+    max_iterations: int = 20,
+    key: str | None = None,
+    **trim_options,
+) -> PaperResult:
+    """Figures 2 (hover) and 3 (50 m/s): :func:`.experiments.run_convergence` assessed by
+    :func:`assess_convergence`."""
+    return _timed(lambda: E.run_convergence(speed_m_s, aircraft=aircraft, epsilon=epsilon,
+                                            max_iterations=max_iterations, **trim_options),
+                  lambda d: assess_convergence(d, key=key))
+
+
+# ----------------------------------------------------------------------------------------------- fig 4
+
+
+def assess_swapped_guesses(data: dict, tolerance_deg: float = SWAP_TOLERANCE_DEG) -> PaperResult:
+    """Figure 4 from :func:`.experiments.run_swapped_guesses`'s data.
+
+    Checks: the reference and every case converge (to the data's epsilon, 1e-6), every case to the
+    reference within ``tolerance_deg`` (0.01 deg) in every variable.
+    """
+    ref = data["reference"]
+    cases = data["cases"]
+    eps = data["epsilon"]
+    checks = {f"reference converged below {eps:g}": bool(ref["converged"])}
+    for c in cases:
+        checks[f"{c['label']}: converged below {eps:g}"] = bool(c["converged"])
+        checks[f"{c['label']}: same solution within {tolerance_deg:g} deg"] = (
+            bool(c["converged"]) and c["max_deviation_deg"] <= tolerance_deg
+        )
+    measured = "; ".join(
+        f"{c['label']}: {c['iterations']} iterations to {eps:g} ({c['iterations_to_1e-3']} to 1e-3), "
+        f"max deviation {c['max_deviation_deg']:.1e} deg"
+        for c in cases
+    )
+    swapped = {n for c in cases for pair in c["swapped"] for n in pair}
+    others = [n for n in ref["variables_deg"] if n not in swapped]
+    notes = [
+        f"reference: zero guess, {ref['iterations']} iterations to {eps:g}; solution [deg] "
+        + ", ".join(f"{n} {v:.3f}" for n, v in ref["variables_deg"].items()),
+        f"the swaps exchange the converged values between the pairs ({' and '.join(others) or 'no other variable'} "
+        f"start{'s' if len(others) == 1 else ''} at {'its' if len(others) == 1 else 'their'} trimmed values); "
+        "the starting points lie "
+        + ", ".join(f"{c['distance_from_solution_deg']:.2f}" for c in cases)
+        + " deg (largest variable) from the solution",
+        *_options_note(data),
+    ]
+    return PaperResult(
+        key="fig4",
+        experiment="swapped_guesses",
+        title=f"{data['speed_m_s']:g} m/s from swapped guesses",
+        paper="50 m/s, initial pitch and roll (Fig. 4a) or lateral and longitudinal cyclic (Fig. 4b) exchanged: "
+        "the same solution as from zero, in 4 iterations",
+        target=f"every case converges to the zero-guess solution within {tolerance_deg:g} deg (epsilon {eps:g})",
+        measured=measured,
+        checks=checks,
+        notes=notes,
+        data=data,
+        criteria={"epsilon": eps, "tolerance_deg": tolerance_deg},
+    )
+
+
+def swapped_guesses(
+    speed_m_s: float = 50.0,
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = SWAP_EPSILON,
+    tolerance_deg: float = SWAP_TOLERANCE_DEG,
+    max_iterations: int = 20,
+    **trim_options,
+) -> PaperResult:
+    """Figure 4: :func:`.experiments.run_swapped_guesses` assessed by :func:`assess_swapped_guesses`."""
+    return _timed(lambda: E.run_swapped_guesses(speed_m_s, aircraft=aircraft, epsilon=epsilon,
+                                                max_iterations=max_iterations, **trim_options),
+                  lambda d: assess_swapped_guesses(d, tolerance_deg=tolerance_deg))
+
+
+# ----------------------------------------------------------------------------------------------- fig 7
+
+
+def assess_epsilon_sweep(data: dict, paper_max_iterations: int = PAPER_MAX_ITERATIONS_FIG7) -> PaperResult:
+    """Figure 7 from :func:`.experiments.run_epsilon_sweep`'s data.
+
+    Checks, per speed of the ``"default"`` curves: every epsilon reached (achieved norm < epsilon), and
+    iterations non-decreasing as epsilon shrinks. The paper's largest count (``paper_max_iterations``) and
+    the comparison curves are reported in the notes, not checked.
+    """
+    epsilons = data["epsilons"]
+    max_iterations = data["max_iterations"]
+    curves = data["curves"]
+    default = curves["default"]
+    trim_options = dict(data["variants"]["default"])
+    checks = {}
+    for c in default.values():
+        where = _where(c["speed_m_s"])
+        checks[f"{where}: every epsilon down to {min(epsilons):g} reached"] = c["reached"]
+        checks[f"{where}: iterations non-decreasing as epsilon shrinks"] = c["monotone"]
+    measured = "; ".join(
+        f"{_where(c['speed_m_s'])}: iterations {c['iterations']} for epsilon "
+        f"{max(epsilons):g}..{min(epsilons):g}, achieved {c['rows'][-1]['residual_norm']:.1e}"
+        for c in default.values()
+    )
+    all_reached = all(c["reached"] for c in default.values())
+    settings = TrimSettings()
+    opts = ", ".join(f"{k}={v}" for k, v in trim_options.items())
+    notes = [
+        f"checked curves: the library's default settings (forward differences, {settings.warm_revolutions} "
+        "warm revolutions)"
+        + (f" with solver options {opts}" if opts else "")
+        + (f", which reach {min(epsilons):g} within {max_iterations} iterations, so no other setting was needed"
+           if all_reached else f", which do NOT reach every epsilon within {max_iterations} iterations"),
+        "below about 1e-3 convergence is linear, not quadratic: each warm run leaves a transient proportional "
+        "to the last step, so the residual falls by a roughly constant factor per iteration",
+    ]
+    for c in default.values():
+        where = _where(c["speed_m_s"])
+        most = max(c["iterations"])
+        verdict = (f"within the paper's at most {paper_max_iterations}" if most <= paper_max_iterations
+                   else f"DEVIATION: more than the paper's at most {paper_max_iterations}")
+        notes.append(
+            f"{where}: {min(c['iterations'])}..{most} iterations ({verdict}; the paper's range "
+            f"3..{paper_max_iterations} reaches 1e-15); the six variables change by at most "
+            f"{c['variable_change_deg']:.1e} deg from epsilon 1e-3 to {min(epsilons):g}"
+        )
+    for vname, comp in curves.items():
+        if vname == "default":
+            continue
+        notes.append(
+            f"comparison (dashed, not checked) with {vname}: "
+            + "; ".join(f"{_where(c['speed_m_s'])} {c['iterations']}" for c in comp.values())
+        )
+    return PaperResult(
+        key="fig7",
+        experiment="epsilon_sweep",
+        title="iterations versus epsilon",
+        paper=f"hover and 50 m/s, epsilon 1 .. 1e-15: 3 to {paper_max_iterations} iterations, the trim states "
+        "practically unchanged",
+        target=f"epsilon {max(epsilons):g} .. {min(epsilons):g} each reached (norm recorded), iterations "
+        "non-decreasing as epsilon shrinks",
+        measured=measured,
+        checks=checks,
+        notes=notes,
+        data=data,
+        criteria={"epsilons": list(epsilons), "paper_max_iterations": paper_max_iterations},
+    )
+
+
+def epsilon_sweep(
+    speeds: Sequence[float] = (0.0, 50.0),
+    epsilons: Sequence[float] = EPSILONS,
+    *,
+    aircraft: Aircraft | str | None = None,
+    max_iterations: int = 30,
+    comparison: bool = True,
+    **trim_options,
+) -> PaperResult:
+    """Figure 7: :func:`.experiments.run_epsilon_sweep` assessed by :func:`assess_epsilon_sweep`."""
+    return _timed(lambda: E.run_epsilon_sweep(speeds, epsilons, aircraft=aircraft, max_iterations=max_iterations,
+                                              comparison=comparison, **trim_options),
+                  assess_epsilon_sweep)
+
+
+# ----------------------------------------------------------------------------------------------- fig 1
+
+
+def assess_speed_sweep(data: dict) -> PaperResult:
+    """Figure 1 from :func:`.experiments.run_speed_sweep`'s data.
+
+    Checks: every speed converged below the data's epsilon; the main-rotor power has a bucket (its minimum
+    lies at an interior speed, below both the hover and the top-speed values).
+    """
+    rows = data["rows"]
+    eps = data["epsilon"]
+    power = [r["main_power_W"] for r in rows]
+    kmin = min(range(len(power)), key=lambda i: power[i])
+    bucket = 0 < kmin < len(power) - 1 and power[kmin] < power[0] and power[kmin] < power[-1]
+    all_conv = all(r["converged"] and r["residual_norm"] < eps for r in rows)
+    checks = {
+        f"every speed converged below {eps:g}": all_conv,
+        "main-rotor power bucket (interior minimum)": bucket,
+    }
+    worst = max(rows, key=lambda r: r["residual_norm"])
+    measured = (
+        f"{sum(r['converged'] for r in rows)}/{len(rows)} speeds converged, iterations "
+        f"{[r['iterations'] for r in rows]}, largest norm {worst['residual_norm']:.1e} at "
+        f"{worst['speed_m_s']:g} m/s; main-rotor power {power[0] / 1e3:.1f} kW at {rows[0]['speed_m_s']:g} m/s, "
+        f"minimum {power[kmin] / 1e3:.1f} kW at {rows[kmin]['speed_m_s']:g} m/s, {power[-1] / 1e3:.1f} kW at "
+        f"{rows[-1]['speed_m_s']:g} m/s"
+    )
+    return PaperResult(
+        key="fig1",
+        experiment="speed_sweep",
+        title=f"speed sweep {rows[0]['speed_m_s']:g}..{rows[-1]['speed_m_s']:g} m/s",
+        paper="hover .. 50 m/s: the six trim states vary smoothly, all residual accelerations < 1e-3",
+        target=f"every speed converges from a zero guess below {eps:g}; a power bucket in main-rotor power",
+        measured=measured,
+        checks=checks,
+        notes=["every speed trimmed from a zero guess, no continuation", *_options_note(data)],
+        data=data,
+        criteria={"epsilon": eps},
+    )
+
+
+def speed_sweep(
+    speeds: Sequence[float] = SWEEP_SPEEDS,
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = CLAIM_EPSILON,
+    max_iterations: int = 20,
+    **trim_options,
+) -> PaperResult:
+    """Figure 1: :func:`.experiments.run_speed_sweep` assessed by :func:`assess_speed_sweep`."""
+    return _timed(lambda: E.run_speed_sweep(speeds, aircraft=aircraft, epsilon=epsilon,
+                                            max_iterations=max_iterations, **trim_options),
+                  assess_speed_sweep)
+
+
+# ----------------------------------------------------------------------------------------------- robustness
+
+
+def assess_robustness(data: dict) -> PaperResult:
+    """The robustness table from :func:`.experiments.run_robustness`'s data. Check: every case converges."""
+    rows = data["rows"]
+    n_ok = sum(bool(r["converged"]) for r in rows)
+    its = [r["iterations"] for r in rows if r["converged"]]
+    failed = [r["case"] for r in rows if not r["converged"]]
+    measured = (
+        f"{n_ok}/{len(rows)} cases converged"
+        + (f" (failed: {', '.join(failed)})" if failed else "")
+        + (f", {min(its)}..{max(its)} iterations, {sum(its)} in all; at most "
+           f"{max(r['rhs_evaluations'] for r in rows)} right-hand-side evaluations per trim" if its else "")
+    )
+    return PaperResult(
+        key="robustness",
+        experiment="robustness",
+        title="robustness from a zero guess",
+        paper="robust for climb, descent and combined velocities, insensitive to the initial guess (some "
+        "extreme climbs/descents needed a better guess)",
+        target=f"every case converges from a zero guess below {data['epsilon']:g}, no continuation",
+        measured=measured,
+        checks={"every case converged from a zero guess": n_ok == len(rows)},
+        notes=_options_note(data),
+        data=data,
+        criteria={"epsilon": data["epsilon"]},
+    )
+
+
+def robustness(
+    cases: Sequence[tuple[str, dict[str, float]]] | None = None,
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = CLAIM_EPSILON,
+    max_iterations: int = 20,
+    speeds: Sequence[float] = SWEEP_SPEEDS,
+    **trim_options,
+) -> PaperResult:
+    """Robustness: :func:`.experiments.run_robustness` assessed by :func:`assess_robustness`."""
+    return _timed(lambda: E.run_robustness(cases, aircraft=aircraft, epsilon=epsilon,
+                                           max_iterations=max_iterations, speeds=speeds, **trim_options),
+                  assess_robustness)
+
+
+# ----------------------------------------------------------------------------------------------- physics
+
+
+def assess_hover_physics(
+    data: dict,
+    thrust_tolerance: float = THRUST_TOLERANCE,
+    fm_range: tuple[float, float] = FM_RANGE,
+) -> PaperResult:
+    """Hover sanity from :func:`.experiments.run_hover_physics`'s data.
+
+    Checks: |T/W - 1| <= ``thrust_tolerance`` (3 %; the fuselage download, the tail-rotor thrust and the
+    shaft tilt account for the rest); FM within ``fm_range`` (0.6..0.8, a typical full-scale rotor).
+    """
+    d = data
+    conv = bool(d["converged"])
+    ratio, fm = d["thrust_over_weight"], d["figure_of_merit"]
+    checks = {
+        f"main-rotor thrust within {thrust_tolerance:.0%} of the weight": conv and abs(ratio - 1.0) <= thrust_tolerance,
+        f"figure of merit in {fm_range[0]:g}..{fm_range[1]:g}": conv and fm_range[0] <= fm <= fm_range[1],
+    }
+    measured = (
+        f"T = {d['thrust_N']:.0f} N vs W = {d['weight_N']:.0f} N (T/W = {ratio:.4f}); P_main = "
+        f"{d['main_power_W'] / 1e3:.1f} kW, ideal {d['ideal_power_W'] / 1e3:.1f} kW, FM = {fm:.3f}; "
+        f"collective {d['variables_deg']['collective']:.2f} deg"
+    )
+    return PaperResult(
+        key="physics",
+        experiment="hover_physics",
+        title="trimmed hover, physics sanity",
+        paper="(not in the paper) the trimmed state is the model's real hover",
+        target=f"|T/W - 1| <= {thrust_tolerance:g}; FM in {fm_range[0]:g}..{fm_range[1]:g}",
+        measured=measured,
+        checks=checks,
+        notes=[f"A = pi R^2, R = {d['radius_m']:g} m; rho = {d['rho_kg_m3']:.4f} kg/m^3 (ISA sea level); "
+               f"m = {d['mass_kg']:g} kg, g = {d['gravity_m_s2']}", *_options_note(d)],
+        data=d,
+        criteria={"thrust_tolerance": thrust_tolerance, "figure_of_merit_range": list(fm_range)},
+    )
+
+
+def hover_physics(
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = CLAIM_EPSILON,
+    thrust_tolerance: float = THRUST_TOLERANCE,
+    fm_range: tuple[float, float] = FM_RANGE,
+    **trim_options,
+) -> PaperResult:
+    """Hover physics: :func:`.experiments.run_hover_physics` assessed by :func:`assess_hover_physics`."""
+    return _timed(lambda: E.run_hover_physics(aircraft=aircraft, epsilon=epsilon, **trim_options),
+                  lambda d: assess_hover_physics(d, thrust_tolerance=thrust_tolerance, fm_range=fm_range))

@@ -1,0 +1,390 @@
+"""The paper's experiments on the built-in model: each runs trims and returns plain data.
+
+Every function here returns a ``dict`` of plain Python data (lists, dicts, str, int, float, bool, None;
+JSON-serialisable with ``json.dumps``, strictly so after :func:`rotortrim.trim.result.to_jsonable`), with
+the unit in every key that carries one (``speed_m_s``, ``variables_deg``, ``main_power_W``, the SI keys of
+:mod:`rotortrim.signals` for residuals and outputs). No figure is drawn and no file is written:
+:mod:`.claims` checks the data against the paper, :mod:`.figures` draws it, :mod:`.report` writes files.
+
+Every trim starts from a zero guess (or the stated swapped solution) with the library's defaults
+(:func:`rotortrim.problems.rotorcraft.trim`: :data:`~rotortrim.problems.rotorcraft.SOLVER_DEFAULTS` and the
+run lengths of :class:`~rotortrim.problems.rotorcraft.TrimSettings`) unless the caller passes options.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from typing import Any
+
+from rotortrim import signals as S
+from rotortrim.aircraft import Aircraft, load_aircraft
+from rotortrim.aircraft import layout as L
+from rotortrim.problems.rotorcraft import RESIDUAL_NAMES, VARIABLE_NAMES, TrimSettings, trim
+from rotortrim.sim.condition import FlightCondition
+
+__all__ = [
+    "CLAIM_EPSILON",
+    "COMPARISON_SETTINGS",
+    "EPSILONS",
+    "ROBUSTNESS_CASES",
+    "SWAPS",
+    "SWAP_EPSILON",
+    "SWEEP_SPEEDS",
+    "comparison_variant",
+    "resolve_aircraft",
+    "run_convergence",
+    "run_epsilon_sweep",
+    "run_hover_physics",
+    "run_robustness",
+    "run_speed_sweep",
+    "run_swapped_guesses",
+]
+
+#: The paper's convergence threshold on sqrt(u'^2 + v'^2 + w'^2 + p'^2 + q'^2 + r'^2).
+CLAIM_EPSILON = 1e-3
+#: Figure 7's thresholds: every decade from 1 to 1e-10.
+EPSILONS = tuple(10.0**-k for k in range(0, 11))
+#: Figure 1's speeds [m/s].
+SWEEP_SPEEDS = tuple(float(v) for v in range(0, 55, 5))
+#: Figure 4: the tight epsilon used to compare solutions.
+SWAP_EPSILON = 1e-6
+#: Figure 7's comparison setting: longer warm runs (closer to the paper's ~10-revolution runs).
+COMPARISON_SETTINGS = TrimSettings(warm_revolutions=6)
+
+#: Figure 4's starting points: (label, pairs of variables whose trimmed values are exchanged).
+SWAPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
+    ("pitch <-> roll", (("pitch", "roll"),)),
+    ("lateral <-> longitudinal cyclic", (("lateral_cyclic", "longitudinal_cyclic"),)),
+    ("both swaps", (("pitch", "roll"), ("lateral_cyclic", "longitudinal_cyclic"))),
+)
+
+#: Robustness cases beyond the speed sweep: (label, FlightCondition keywords). All from a zero guess.
+ROBUSTNESS_CASES: tuple[tuple[str, dict[str, float]], ...] = (
+    ("hover, climb 5 m/s", {"climb_m_s": 5.0}),
+    ("hover, descent 5 m/s", {"climb_m_s": -5.0}),
+    ("30 m/s, sideslip +10 deg", {"speed_m_s": 30.0, "sideslip_deg": 10.0}),
+    ("30 m/s, sideslip -10 deg", {"speed_m_s": 30.0, "sideslip_deg": -10.0}),
+    ("20 m/s, climb 5 m/s", {"speed_m_s": 20.0, "climb_m_s": 5.0}),
+    ("30 m/s, descent 5 m/s", {"speed_m_s": 30.0, "climb_m_s": -5.0}),
+    ("sideways 10 m/s (to the right)", {"lateral_speed_m_s": 10.0}),
+    ("20 m/s + 5 m/s right + climb 3 m/s", {"speed_m_s": 20.0, "lateral_speed_m_s": 5.0, "climb_m_s": 3.0}),
+)
+
+#: Residual name -> its SI key (``udot`` -> ``udot_m_s2``).
+RESIDUAL_KEYS = {s.name: s.key for s in S.ACCELERATIONS}
+
+
+def comparison_variant(settings: TrimSettings = COMPARISON_SETTINGS) -> str:
+    """The name of figure 7's comparison curves: the settings that differ from :class:`TrimSettings`'s
+    defaults (``"warm_revolutions=6"``)."""
+    default = TrimSettings().to_dict()
+    changed = [f"{k}={v}" for k, v in settings.to_dict().items() if default[k] != v]
+    return ", ".join(changed) or "default"
+
+
+# ----------------------------------------------------------------------------------------------- helpers
+
+
+def resolve_aircraft(aircraft: Aircraft | str | os.PathLike | None) -> Aircraft:
+    """An :class:`Aircraft` from itself, a built-in name or a path; ``None`` is bell206 (the paper's)."""
+    if aircraft is None:
+        return load_aircraft("bell206")
+    if isinstance(aircraft, Aircraft):
+        return aircraft
+    return load_aircraft(aircraft)
+
+
+def _trim(ac: Aircraft, condition: FlightCondition, include_history: bool = True, **kw) -> dict:
+    return trim(ac, condition, **kw).to_dict(include_history=include_history)
+
+
+def _history_series(d: dict) -> dict:
+    """Per-iteration series of a trim dict (with history)."""
+    hist = d["history"]
+    return {
+        "iteration": [h["iteration"] for h in hist],
+        "variables_deg": {n: [h["variables"][f"{n}_deg"] for h in hist] for n in VARIABLE_NAMES},
+        "residuals": {RESIDUAL_KEYS[n]: [h["residuals"][RESIDUAL_KEYS[n]] for h in hist] for n in RESIDUAL_NAMES},
+        "residual_norm": [h["residual_norm"] for h in hist],
+        # step k (from iterate k to k+1): which variables the limiter cut
+        "limited": [list(h["limited"]) for h in hist if h["limited"] is not None],
+    }
+
+
+def _first_below(norms: Sequence[float], eps: float) -> int | None:
+    for k, v in enumerate(norms):
+        if v < eps:
+            return k
+    return None
+
+
+def _deg(d: dict) -> dict[str, float]:
+    return {n: d["variables"][f"{n}_deg"] for n in VARIABLE_NAMES}
+
+
+# ----------------------------------------------------------------------------------------------- fig 2, 3
+
+
+def run_convergence(
+    speed_m_s: float = 0.0,
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = CLAIM_EPSILON,
+    max_iterations: int = 20,
+    **trim_options,
+) -> dict[str, Any]:
+    """Figures 2 (hover) and 3 (50 m/s): trim from a zero guess; variables and residuals per iteration.
+
+    Returns ``speed_m_s``, ``epsilon``, ``converged``, ``iterations``, ``residual_norm``, ``simulations``,
+    ``rhs_evaluations``, ``variables_deg`` (the trim), ``limited_steps`` (the steps the limiter cut),
+    ``series`` (per iterate: ``iteration``, ``variables_deg``, ``residuals`` by SI key, ``residual_norm``,
+    ``limited``), ``outputs``, ``status`` and ``trim_options`` (the solver options given).
+    """
+    ac = resolve_aircraft(aircraft)
+    d = _trim(ac, FlightCondition(speed_m_s=speed_m_s), epsilon=epsilon, max_iterations=max_iterations,
+              **trim_options)
+    s = _history_series(d)
+    return {
+        "speed_m_s": speed_m_s,
+        "epsilon": epsilon,
+        "converged": d["converged"],
+        "iterations": d["iterations"],
+        "residual_norm": d["residual_norm"],
+        "simulations": d["simulations"],
+        "rhs_evaluations": d["rhs_evaluations"],
+        "variables_deg": _deg(d),
+        "limited_steps": [k for k, names in enumerate(s["limited"]) if names],
+        "series": s,
+        "outputs": d["outputs"],
+        "status": d["status"],
+        "trim_options": {k: repr(v) for k, v in trim_options.items()},
+    }
+
+
+# ----------------------------------------------------------------------------------------------- fig 4
+
+
+def run_swapped_guesses(
+    speed_m_s: float = 50.0,
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = SWAP_EPSILON,
+    max_iterations: int = 20,
+    swaps: Sequence[tuple[str, Sequence[tuple[str, str]]]] = SWAPS,
+    **trim_options,
+) -> dict[str, Any]:
+    """Figure 4: ``speed_m_s`` started from the trimmed solution with values exchanged between pairs.
+
+    The reference is the trim from a zero guess at ``epsilon`` (1e-6). Each case of ``swaps`` starts from
+    that solution with the *converged values* exchanged: initial pitch = trimmed roll and initial roll =
+    trimmed pitch (paper's Fig. 4a); initial lateral cyclic = trimmed longitudinal cyclic and vice versa
+    (Fig. 4b); and both at once. The variables not swapped (collective, pedal) start at their trimmed
+    values.
+
+    Returns ``speed_m_s``, ``epsilon``, ``reference`` (``variables_deg``, ``iterations``, ``residual_norm``,
+    ``converged``), ``cases`` (per case: ``label``, ``swapped``, ``initial_deg``,
+    ``distance_from_solution_deg``, ``converged``, ``iterations``, ``iterations_to_1e-3``, ``residual_norm``,
+    ``variables_deg``, ``deviation_deg``, ``max_deviation_deg``, ``series``) and ``trim_options``.
+    """
+    ac = resolve_aircraft(aircraft)
+    fc = FlightCondition(speed_m_s=speed_m_s)
+    opts = dict(epsilon=epsilon, max_iterations=max_iterations, **trim_options)
+    ref = _trim(ac, fc, **opts)
+    sol = _deg(ref)
+    cases = []
+    for label, pairs in swaps:
+        init = dict(sol)
+        for a, b in pairs:
+            init[a], init[b] = sol[b], sol[a]
+        d = _trim(ac, fc, initial_deg=init, **opts)
+        final = _deg(d)
+        dev = {n: final[n] - sol[n] for n in VARIABLE_NAMES}
+        s = _history_series(d)
+        cases.append(
+            {
+                "label": label,
+                "swapped": [list(p) for p in pairs],
+                "initial_deg": init,
+                "distance_from_solution_deg": max(abs(init[n] - sol[n]) for n in VARIABLE_NAMES),
+                "converged": d["converged"],
+                "iterations": d["iterations"],
+                "iterations_to_1e-3": _first_below(s["residual_norm"], CLAIM_EPSILON),
+                "residual_norm": d["residual_norm"],
+                "variables_deg": final,
+                "deviation_deg": dev,
+                "max_deviation_deg": max(abs(v) for v in dev.values()),
+                "series": s,
+            }
+        )
+    return {
+        "speed_m_s": speed_m_s,
+        "epsilon": epsilon,
+        "reference": {"variables_deg": sol, "iterations": ref["iterations"], "residual_norm": ref["residual_norm"],
+                      "converged": ref["converged"]},
+        "cases": cases,
+        "trim_options": {k: repr(v) for k, v in trim_options.items()},
+    }
+
+
+# ----------------------------------------------------------------------------------------------- fig 7
+
+
+def run_epsilon_sweep(
+    speeds: Sequence[float] = (0.0, 50.0),
+    epsilons: Sequence[float] = EPSILONS,
+    *,
+    aircraft: Aircraft | str | None = None,
+    max_iterations: int = 30,
+    comparison: bool = True,
+    **trim_options,
+) -> dict[str, Any]:
+    """Figure 7: iterations versus epsilon (1 .. 1e-10) at hover and 50 m/s, one trim per epsilon.
+
+    The ``"default"`` curves use the library's default settings (plus ``trim_options``); with
+    ``comparison`` the sweep is repeated with :data:`COMPARISON_SETTINGS` (longer warm runs), under the
+    name :func:`comparison_variant`.
+
+    Returns ``epsilons``, ``max_iterations``, ``curves`` (variant -> speed as ``"%g"`` -> ``speed_m_s``,
+    ``rows`` (one per epsilon), ``iterations``, ``reached`` (every epsilon reached), ``monotone``
+    (iterations non-decreasing as epsilon shrinks), ``variable_change_deg`` (largest change of a variable
+    from epsilon 1e-3 to the smallest)) and ``variants`` (variant -> its options, as text).
+    """
+    ac = resolve_aircraft(aircraft)
+    variants: dict[str, dict] = {"default": dict(trim_options)}
+    if comparison:
+        variants[comparison_variant()] = {**trim_options, "settings": COMPARISON_SETTINGS}
+    curves: dict[str, dict[str, dict]] = {}
+    for vname, opts in variants.items():
+        curves[vname] = {}
+        for v in speeds:
+            fc = FlightCondition(speed_m_s=v)
+            rows = []
+            for eps in epsilons:
+                d = _trim(ac, fc, include_history=False, epsilon=eps, max_iterations=max_iterations, **opts)
+                rows.append({"epsilon": eps, "converged": d["converged"], "iterations": d["iterations"],
+                             "residual_norm": d["residual_norm"], "variables_deg": _deg(d),
+                             "simulations": d["simulations"], "rhs_evaluations": d["rhs_evaluations"],
+                             "status": d["status"]})
+            its = [r["iterations"] for r in rows]
+            reached = all(r["converged"] and r["residual_norm"] < r["epsilon"] for r in rows)
+            monotone = all(b >= a for a, b in zip(its, its[1:], strict=False))
+            i3 = min(range(len(rows)), key=lambda i: abs(math.log10(rows[i]["epsilon"] / CLAIM_EPSILON)))
+            change = max(abs(rows[-1]["variables_deg"][n] - rows[i3]["variables_deg"][n]) for n in VARIABLE_NAMES)
+            curves[vname][f"{v:g}"] = {"speed_m_s": v, "rows": rows, "iterations": its, "reached": reached,
+                                     "monotone": monotone, "variable_change_deg": change}
+    return {
+        "epsilons": list(epsilons),
+        "max_iterations": max_iterations,
+        "curves": curves,
+        "variants": {k: {kk: repr(vv) for kk, vv in v.items()} for k, v in variants.items()},
+    }
+
+
+# ----------------------------------------------------------------------------------------------- fig 1
+
+
+def run_speed_sweep(
+    speeds: Sequence[float] = SWEEP_SPEEDS,
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = CLAIM_EPSILON,
+    max_iterations: int = 20,
+    **trim_options,
+) -> dict[str, Any]:
+    """Figure 1: trim at every speed from a zero guess (no continuation).
+
+    Returns ``epsilon``, ``main_rotor`` (its name), ``rows`` (per speed: ``speed_m_s``, ``converged``,
+    ``iterations``, ``residual_norm``, ``variables_deg``, ``main_power_W``, ``total_power_W``,
+    ``main_thrust_N``, ``outputs``), ``min_power_speed_m_s`` (the speed of least main-rotor power) and
+    ``trim_options``.
+    """
+    ac = resolve_aircraft(aircraft)
+    main = ac.rotors[0].name
+    rows = []
+    for v in speeds:
+        d = _trim(ac, FlightCondition(speed_m_s=v), include_history=False, epsilon=epsilon,
+                  max_iterations=max_iterations, **trim_options)
+        o = d["outputs"]
+        rows.append({"speed_m_s": v, "converged": d["converged"], "iterations": d["iterations"],
+                     "residual_norm": d["residual_norm"], "variables_deg": _deg(d),
+                     "main_power_W": o.get(f"{main}.power_W", math.nan),
+                     "total_power_W": o.get(S.TOTAL_POWER.key, math.nan),
+                     "main_thrust_N": o.get(f"{main}.thrust_N", math.nan), "outputs": o})
+    power = [r["main_power_W"] for r in rows]
+    kmin = min(range(len(power)), key=lambda i: power[i])
+    return {"epsilon": epsilon, "main_rotor": main, "rows": rows, "min_power_speed_m_s": rows[kmin]["speed_m_s"],
+            "trim_options": {k: repr(v) for k, v in trim_options.items()}}
+
+
+# ----------------------------------------------------------------------------------------------- robustness
+
+
+def run_robustness(
+    cases: Sequence[tuple[str, dict[str, float]]] | None = None,
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = CLAIM_EPSILON,
+    max_iterations: int = 20,
+    speeds: Sequence[float] = SWEEP_SPEEDS,
+    **trim_options,
+) -> dict[str, Any]:
+    """Climb, descent, sideslip, sideways and combined velocities (``cases``, default
+    :data:`ROBUSTNESS_CASES`) and level flight at every speed of ``speeds``, each from a zero guess with no
+    continuation.
+
+    Returns ``epsilon``, ``rows`` (per case: ``case``, ``condition`` (FlightCondition keywords),
+    ``converged``, ``iterations``, ``simulations``, ``rhs_evaluations``, ``residual_norm``, ``status``,
+    ``variables_deg``) and ``trim_options``.
+    """
+    ac = resolve_aircraft(aircraft)
+    all_cases = list(ROBUSTNESS_CASES if cases is None else cases)
+    all_cases += [(f"level flight {v:g} m/s", {"speed_m_s": float(v)}) for v in speeds]
+    rows = []
+    for label, kw in all_cases:
+        d = _trim(ac, FlightCondition(**kw), include_history=False, epsilon=epsilon,
+                  max_iterations=max_iterations, **trim_options)
+        rows.append({"case": label, "condition": dict(kw), "converged": d["converged"],
+                     "iterations": d["iterations"], "simulations": d["simulations"],
+                     "rhs_evaluations": d["rhs_evaluations"], "residual_norm": d["residual_norm"],
+                     "status": d["status"], "variables_deg": _deg(d)})
+    return {"epsilon": epsilon, "rows": rows, "trim_options": {k: repr(v) for k, v in trim_options.items()}}
+
+
+# ----------------------------------------------------------------------------------------------- physics
+
+
+def run_hover_physics(
+    *,
+    aircraft: Aircraft | str | None = None,
+    epsilon: float = CLAIM_EPSILON,
+    **trim_options,
+) -> dict[str, Any]:
+    """The trimmed hover at sea level: main-rotor thrust versus weight and figure of merit.
+
+    FM = T^1.5 / sqrt(2 rho A) / P_main with A = pi R^2 of the main rotor.
+
+    Returns ``thrust_N``, ``weight_N``, ``thrust_over_weight``, ``main_power_W``, ``ideal_power_W``,
+    ``figure_of_merit``, ``rho_kg_m3``, ``gravity_m_s2``, ``disc_area_m2``, ``radius_m``, ``mass_kg``,
+    ``converged``, ``variables_deg``, ``outputs`` and ``trim_options``.
+    """
+    ac = resolve_aircraft(aircraft)
+    fc = FlightCondition()
+    d = _trim(ac, fc, include_history=False, epsilon=epsilon, **trim_options)
+    rotor = ac.rotors[0]
+    o = d["outputs"]
+    env = fc.environment()
+    rho = float(env[L.E_RHO])
+    g = float(env[L.E_G])
+    weight = ac.mass.mass_kg * g
+    thrust = o[f"{rotor.name}.thrust_N"]
+    power = o[f"{rotor.name}.power_W"]
+    area = math.pi * rotor.radius_m**2
+    ideal = max(thrust, 0.0) ** 1.5 / math.sqrt(2.0 * rho * area)
+    fm = ideal / power if power > 0 else math.nan
+    return {"thrust_N": thrust, "weight_N": weight, "thrust_over_weight": thrust / weight, "main_power_W": power,
+            "ideal_power_W": ideal, "figure_of_merit": fm, "rho_kg_m3": rho, "gravity_m_s2": g,
+            "disc_area_m2": area, "radius_m": rotor.radius_m, "mass_kg": ac.mass.mass_kg,
+            "converged": d["converged"], "variables_deg": _deg(d), "outputs": o,
+            "trim_options": {k: repr(v) for k, v in trim_options.items()}}

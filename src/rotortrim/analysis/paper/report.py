@@ -1,0 +1,137 @@
+"""The reproduction's files: run every experiment, check the claims, write the figures and summaries.
+
+Every file goes through :func:`rotortrim._io.atomic_write` (never half-written, the user's umask).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from rotortrim._io import atomic_write, atomic_write_text
+from rotortrim.aircraft import Aircraft
+from rotortrim.problems.rotorcraft import SOLVER_DEFAULTS, TrimSettings
+from rotortrim.trim.result import to_jsonable
+
+from . import claims as C
+from .claims import PAPER, PaperResult
+from .experiments import resolve_aircraft
+
+__all__ = ["reproduce", "robustness_table", "settings_line", "summary_text", "write_figure"]
+
+
+def _write_text(path: str | os.PathLike, text: str) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, text)
+
+
+def write_figure(result: PaperResult, path: str | os.PathLike, dpi: int = 110) -> Path:
+    """Draw the figure of ``result`` (:func:`.figures.figure`) into the PNG file ``path``; returns the path."""
+    from .figures import figure  # matplotlib only when a figure is drawn
+
+    fig = figure(result)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=dpi), binary=True)
+    return Path(path)
+
+
+def robustness_table(r: PaperResult) -> str:
+    """Plain-text table of a :func:`.claims.robustness` result."""
+    head = ("case", "converged", "iterations", "simulations", "rhs evals", "norm", "status")
+    body = [(row["case"], "yes" if row["converged"] else "NO", str(row["iterations"]), str(row["simulations"]),
+             str(row["rhs_evaluations"]), f"{row['residual_norm']:.2e}", row["status"]) for row in r.data["rows"]]
+    widths = [max(len(h), *(len(b[i]) for b in body)) for i, h in enumerate(head)]
+
+    def line(cells):
+        return "  ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(cells, widths, strict=True)))
+
+    out = [line(head), line(["-" * w for w in widths])] + [line(b) for b in body]
+    return "\n".join(out) + "\n"
+
+
+def settings_line(settings: TrimSettings | None = None) -> str:
+    """One line: the trim defaults the experiments use (run lengths from :class:`TrimSettings`, solver
+    options from :data:`SOLVER_DEFAULTS`)."""
+    s = settings or TrimSettings()
+    solver = ", ".join(f"{k}={v}" for k, v in SOLVER_DEFAULTS.items())
+    return (f"trim defaults: {s.cold_revolutions} cold / {s.warm_revolutions} warm revolutions, averaged over "
+            f"the last {s.average_revolutions}, {s.integrator} with {s.steps_per_rev} steps per revolution; "
+            f"{solver}")
+
+
+def summary_text(results: Sequence[PaperResult], header: str = "") -> str:
+    """The text summary: each result's lines, then the overall verdict."""
+    lines = [header] if header else []
+    for r in results:
+        lines += r.summary_lines()
+        lines.append("")
+    n_pass = sum(r.passed for r in results)
+    lines.append(f"overall: {'PASS' if n_pass == len(results) else 'FAIL'} ({n_pass}/{len(results)} results pass)")
+    return "\n".join(lines) + "\n"
+
+
+def reproduce(
+    out_dir: str | os.PathLike = "out/paper",
+    *,
+    aircraft: Aircraft | str | None = None,
+    progress: Callable[[str], Any] | None = None,
+) -> dict:
+    """Run every experiment and write ``fig1.png``, ``fig2.png``, ``fig3.png``, ``fig4.png``, ``fig7.png``,
+    ``robustness.txt``, ``summary.txt`` and ``summary.json`` into ``out_dir`` (each file atomically).
+
+    Returns the summary: ``paper``, ``aircraft``, ``passed`` (all results pass), ``elapsed_s``,
+    ``trim_settings``, ``solver_defaults``, ``results`` (key -> :meth:`PaperResult.to_dict` without data),
+    ``files`` and ``text`` (the text summary). ``summary.json`` holds the same with the data, less ``text``.
+    """
+    from .figures import has_figure
+
+    t0 = time.perf_counter()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    ac = resolve_aircraft(aircraft)
+    say = progress or (lambda msg: None)
+    steps: list[tuple[str, Callable[[], PaperResult]]] = [
+        ("fig1: speed sweep", lambda: C.speed_sweep(aircraft=ac)),
+        ("fig2: hover from zero", lambda: C.convergence(0.0, aircraft=ac)),
+        ("fig3: 50 m/s from zero", lambda: C.convergence(50.0, aircraft=ac)),
+        ("fig4: 50 m/s from swapped guesses", lambda: C.swapped_guesses(50.0, aircraft=ac)),
+        ("fig7: iterations versus epsilon", lambda: C.epsilon_sweep(aircraft=ac)),
+        ("robustness", lambda: C.robustness(aircraft=ac)),
+        ("physics: trimmed hover", lambda: C.hover_physics(aircraft=ac)),
+    ]
+    results: list[PaperResult] = []
+    files: list[str] = []
+    for label, fn in steps:
+        say(f"{label} ...")
+        r = fn()
+        results.append(r)
+        if has_figure(r):
+            files.append(str(write_figure(r, out / f"{r.key}.png")))
+        say(f"{label}: {'PASS' if r.passed else 'FAIL'} ({r.elapsed_s:.1f} s)")
+    rob = next(r for r in results if r.key == "robustness")
+    _write_text(out / "robustness.txt", f"{rob.title} ({ac.name})\n\n" + robustness_table(rob))
+    files.append(str(out / "robustness.txt"))
+    header = f"{PAPER}\nreproduced on {ac.name} ({ac.source})\n{settings_line()}\n"
+    text = summary_text(results, header)
+    _write_text(out / "summary.txt", text)
+    files.append(str(out / "summary.txt"))
+    passed = all(r.passed for r in results)
+    elapsed = time.perf_counter() - t0
+    head = {
+        "paper": PAPER,
+        "aircraft": ac.name,
+        "passed": passed,
+        "elapsed_s": elapsed,
+        "trim_settings": TrimSettings().to_dict(),
+        "solver_defaults": dict(SOLVER_DEFAULTS),
+    }
+    json_path = out / "summary.json"
+    files.append(str(json_path))
+    full = {**head, "results": {r.key: r.to_dict(include_data=True) for r in results}, "files": files}
+    _write_text(json_path, json.dumps(to_jsonable(full), indent=1, allow_nan=False) + "\n")
+    return {**head, "results": {r.key: r.to_dict(include_data=False) for r in results}, "files": files,
+            "text": text}
