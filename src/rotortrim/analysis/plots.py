@@ -13,6 +13,12 @@ from typing import Any
 
 from rotortrim import signals as S
 from rotortrim._io import atomic_write
+from rotortrim.problems.rotorcraft import DEFAULT_AXES
+
+#: Signals whose keys a trim result carries, to find a unit where the result has no ``units`` map.
+_KNOWN = (*(a.signal for a in DEFAULT_AXES), *S.ACCELERATIONS, *S.DRIVETRAIN_OUTPUTS, *S.CONTROLS)
+#: Key suffix -> unit (``m_s2`` -> ``m/s^2``), longest first.
+_SUFFIX_UNIT = dict(sorted(((sfx, u) for u, sfx in S.UNIT_SUFFIX.items() if sfx), key=lambda t: -len(t[0])))
 
 
 def _as_dict(result: Any) -> dict:
@@ -25,6 +31,51 @@ def _as_dict(result: Any) -> dict:
 
 def _finite(v) -> float:
     return float(v) if v is not None and math.isfinite(float(v)) else math.nan
+
+
+def _unit(key: str, units: dict) -> str:
+    """The unit of ``key``: from the result's ``units`` map, else the signal table, else the key's suffix."""
+    if key in units:
+        return units[key]
+    for sig in _KNOWN:
+        if key == sig.display_key:
+            return sig.display_unit
+        if key == sig.key:
+            return sig.unit
+    for sfx, unit in _SUFFIX_UNIT.items():
+        if key.endswith("_" + sfx):
+            return unit
+    return ""
+
+
+def _name(key: str, unit: str) -> str:
+    """``key`` without its unit suffix (``collective_deg`` -> ``collective``)."""
+    return key.removesuffix("_" + S.unit_suffix(unit)) if unit else key
+
+
+def _axis_label(name: str, units: list[str]) -> str:
+    u = ", ".join(dict.fromkeys(x for x in units if x))
+    return f"{name} [{u}]" if u else name
+
+
+def describe_condition(d: dict) -> str:
+    """The flight condition of a trim result dict, with units: speed, climb, sideslip, altitude and mass
+    always; lateral speed when not zero; density and temperature when given (ISA otherwise)."""
+    c = d.get("condition") or {}
+    parts = []
+    for sig in S.CONDITION:
+        v = c.get(sig.key)
+        always = sig.name in ("speed", "climb", "sideslip", "altitude")
+        if v is None and always:
+            v = 0.0
+        if v is None or (not always and sig.name == "lateral_speed" and v == 0):
+            continue
+        parts.append(f"{sig.name.replace('_', ' ')} {float(v):g} {sig.unit}")
+    ac = d.get("aircraft")
+    mass = ac.get("mass_kg") if isinstance(ac, dict) else None
+    if mass is not None:
+        parts.append(f"mass {float(mass):g} {_unit('mass_kg', {})}")
+    return ", ".join(parts)
 
 
 def _atomic_savefig(fig, path: Path) -> None:
@@ -43,7 +94,8 @@ def plot_convergence(result: Any, path: str | os.PathLike, title: str | None = N
     result : dict or RotorcraftTrimResult
         :meth:`RotorcraftTrimResult.to_dict` output (with ``history``) or the result itself.
     path : file to write
-    title : optional title; default: aircraft, speed, and the outcome
+    title : optional title; default: the aircraft, the flight condition with units (speed, climb,
+        sideslip, altitude, mass; lateral speed, density and temperature where given) and the outcome
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -59,22 +111,26 @@ def plot_convergence(result: Any, path: str | os.PathLike, title: str | None = N
     FigureCanvasAgg(fig)
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
 
-    units = d.get("units", {})
+    units = d.get("units") or {}
+    var_units = []
     for key in history[0]["variables"]:
         ys = [_finite(h["variables"].get(key)) for h in history]
-        unit = units.get(key, "")
-        name = key.removesuffix("_" + S.unit_suffix(unit)) if unit else key
-        ax1.plot(its, ys, marker="o", ms=4, label=f"{name.replace('_', ' ')} [{unit}]" if unit else name)
-    ax1.set_ylabel("trim variable")
+        unit = _unit(key, units)
+        var_units.append(unit)
+        name = _name(key, unit).replace("_", " ")
+        ax1.plot(its, ys, marker="o", ms=4, label=f"{name} [{unit}]" if unit else name)
+    ax1.set_ylabel(_axis_label("trim variable", var_units))
     ax1.grid(True, alpha=0.3)
     ax1.legend(loc="best", fontsize=8, ncol=2)
 
     tiny = 1e-300
+    res_units = []
     for key in history[0]["residuals"]:
         ys = [abs(_finite(h["residuals"].get(key))) for h in history]
         ys = [y if y > 0 else tiny if y == 0 else math.nan for y in ys]
-        unit = units.get(key, "")
-        name = key.removesuffix("_" + S.unit_suffix(unit)) if unit else key
+        unit = _unit(key, units)
+        res_units.append(unit)
+        name = _name(key, unit)
         ax2.semilogy(its, ys, marker=".", lw=1, label=f"|{name}| [{unit}]" if unit else f"|{name}|")
     norms = [_finite(h.get("residual_norm")) for h in history]
     ax2.semilogy(its, [n if n > 0 else math.nan for n in norms], color="k", lw=2.2, marker="o", ms=5,
@@ -87,20 +143,21 @@ def plot_convergence(result: Any, path: str | os.PathLike, title: str | None = N
         lo = min(min(finite), eps if eps else min(finite))
         ax2.set_ylim(lo / 10.0, max(finite) * 10.0)
     ax2.set_xlabel("iteration")
-    ax2.set_ylabel("|residual acceleration|")
+    ax2.set_ylabel(_axis_label("|residual acceleration|", res_units))
     ax2.grid(True, which="both", alpha=0.3)
     ax2.legend(loc="best", fontsize=8, ncol=2)
     ax2.set_xticks(its if len(its) <= 25 else its[:: max(1, len(its) // 20)])
 
     if title is None:
-        c = d.get("condition") or {}
+        ac = d.get("aircraft")
+        name = ac.get("name", "trim") if isinstance(ac, dict) else (ac or "trim")
         outcome = (f"converged in {d.get('iterations')} iterations" if d.get("converged")
                    else f"not converged ({d.get('status')})")
-        title = f"{d.get('aircraft', 'trim')}: {c.get('speed_m_s', 0):g} m/s - {outcome}"
-    fig.suptitle(title)
+        title = f"{name}: {describe_condition(d)}\n{outcome}"
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     _atomic_savefig(fig, path)
     return path
 
 
-__all__ = ["plot_convergence"]
+__all__ = ["describe_condition", "plot_convergence"]
