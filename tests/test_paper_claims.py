@@ -7,13 +7,20 @@ are made on the data, not only on the ``passed`` flags of :mod:`rotortrim.analys
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import math
+import os
+import subprocess
+import sys
 
 import pytest
 
+import rotortrim
+from rotortrim import signals as S
 from rotortrim.aircraft import load_aircraft
 from rotortrim.analysis import paper as P
+from rotortrim.analysis.paper import figures as F
 from rotortrim.cli import paper_cmd
 from rotortrim.problems.rotorcraft import VARIABLE_NAMES
 
@@ -198,6 +205,69 @@ def test_power_bucket(sweep):
     assert all(b < a for a, b in zip(down, down[1:], strict=False))
     assert all(b > a for a, b in zip(up, up[1:], strict=False))
     assert power[vmin] < 0.8 * power[0.0]
+
+
+# ------------------------------------------------------------------------------------------- the split
+
+
+def _labels(fig) -> str:
+    return " | ".join(t for ax in fig.axes for t in (ax.get_xlabel(), ax.get_ylabel(),
+                                                        *(x.get_text() for x in ax.get_legend().get_texts())))
+
+
+def test_experiment_returns_plain_data_and_writes_nothing(ac, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    data = P.run_convergence(0.0, aircraft=ac)
+    assert list(tmp_path.iterdir()) == []  # no file, no folder
+    assert isinstance(data, dict)
+    assert json.loads(json.dumps(data, allow_nan=False)) == data  # plain JSON data as it is
+    assert data["speed_m_s"] == 0.0 and data["converged"]
+    assert set(data["series"]["residuals"]) == {s.key for s in S.ACCELERATIONS}  # units in the keys
+    assert set(data["series"]["variables_deg"]) == set(VARIABLE_NAMES)
+    # the claims are checked on the data alone, the figure is drawn from it
+    r = P.assess_convergence(data)
+    assert r.key == "fig2" and r.passed, r.summary_lines()
+    fig = F.draw_convergence(data)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    assert buf.getvalue()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert list(tmp_path.iterdir()) == []
+    labels = _labels(fig)
+    for sig in S.ACCELERATIONS:  # the residuals' units come from the signal table
+        assert sig.display_unit.split("^")[0] in labels
+    assert "trim variable [deg]" in labels
+
+
+def test_figures_draw_from_the_data(sweep, hover):
+    fig = F.draw_speed_sweep(sweep.data)
+    assert len(fig.axes) == 4
+    assert S.find(S.CONDITION, "speed").label in _labels(fig)
+    assert F.has_figure(hover) and F.has_figure(sweep)
+    titled = F.figure(hover)
+    assert titled.get_suptitle() == f"fig2: {hover.title} (PASS)"
+    physics = P.PaperResult(key="physics", experiment="hover_physics", title="", paper="", target="",
+                            measured="", checks={})
+    assert not F.has_figure(physics)
+    with pytest.raises(ValueError, match="no figure"):
+        F.figure(physics)
+
+
+def test_importing_the_paper_package_needs_no_matplotlib():
+    code = ("import sys, rotortrim.analysis.paper as P, rotortrim.analysis.paper.claims; "
+            "assert 'matplotlib' not in sys.modules, 'matplotlib imported'")
+    src = os.path.dirname(os.path.dirname(rotortrim.__file__))
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([src, os.environ.get("PYTHONPATH", "")])}
+    subprocess.run([sys.executable, "-c", code], check=True, env=env)
+
+
+def test_plot_title_names_the_condition_with_units():
+    from rotortrim.analysis.plots import describe_condition
+
+    d = {"condition": {"speed_m_s": 30.0, "lateral_speed_m_s": 0.0, "climb_m_s": -2.0, "sideslip_deg": 5.0,
+                       "altitude_m": 1000.0, "density_kg_m3": None, "temperature_K": None},
+         "aircraft": {"name": "bell206", "mass_kg": 1451.0}}
+    text = describe_condition(d)
+    assert text == "speed 30 m/s, climb -2 m/s, sideslip 5 deg, altitude 1000 m, mass 1451 kg"
 
 
 # ------------------------------------------------------------------------------------------- CLI
