@@ -78,10 +78,10 @@ RESIDUAL_KEYS = {s.name: s.key for s in S.ACCELERATIONS}
 
 def comparison_variant(settings: TrimSettings = COMPARISON_SETTINGS) -> str:
     """The name of figure 7's comparison curves: the settings that differ from :class:`TrimSettings`'s
-    defaults (``"warm_revolutions=6"``)."""
+    defaults (``"warm_revolutions=6"``; ``"comparison (same settings)"`` where none differs)."""
     default = TrimSettings().to_dict()
     changed = [f"{k}={v}" for k, v in settings.to_dict().items() if default[k] != v]
-    return ", ".join(changed) or "default"
+    return ", ".join(changed) or "comparison (same settings)"
 
 
 # ----------------------------------------------------------------------------------------------- helpers
