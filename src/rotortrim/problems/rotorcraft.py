@@ -257,6 +257,14 @@ class RotorcraftTrim(TrimProblem):
         self.residual_signals = tuple(S.find(out, n) for n in residuals)
         self.residuals = tuple(Residual(s.name, unit=s.unit) for s in self.residual_signals)
         self._residual_index = np.array([s.index for s in self.residual_signals], dtype=int)
+        # the reported outputs: every output that is not a residual, in display units (computed once)
+        residual_names = {s.name for s in self.residual_signals}
+        shown = [s for s in out if s.name not in residual_names]
+        self._output_keys = tuple(s.display_key for s in shown)
+        self._output_index = np.array([s.index for s in shown], dtype=int)
+        self._output_factor = np.array([s.display_factor for s in shown])
+        self._power_index = np.array([S.find(out, f"{r}.power").index for r in self.simulator.packed.rotor_names],
+                                     dtype=int)
         control_index = {s.name: s.index for s in S.CONTROLS}
         self._controls = [(j, control_index[a.target]) for j, a in enumerate(self.axes) if a.drives == "control"]
         self._base_controls = np.zeros(L.N_U)
@@ -372,12 +380,11 @@ class RotorcraftTrim(TrimProblem):
 
     def outputs(self, y: np.ndarray) -> dict[str, float]:
         """Named averaged outputs of one run's output vector ``y`` (SI) in display units
-        (:attr:`Signal.display_key`: N, N m, W, m/s, deg): every output that is not a residual (per rotor thrust, torque, power, inflow, flapping, hub loads; component
-        loads; the drivetrain acceleration) and the total rotor power."""
-        residual = {s.name for s in self.residual_signals}
-        d = {s.display_key: float(y[s.index]) * s.display_factor
-             for s in self.simulator.output_signals if s.name not in residual}
-        d[S.TOTAL_POWER.key] = float(sum(d[f"{n}.power_W"] for n in self.simulator.packed.rotor_names))
+        (:attr:`Signal.display_key`: N, N m, W, m/s, deg): every output that is not a residual (per rotor
+        thrust, torque, power, inflow, flapping, hub loads; component loads; the drivetrain acceleration)
+        and the total rotor power."""
+        d = dict(zip(self._output_keys, (y[self._output_index] * self._output_factor).tolist(), strict=True))
+        d[S.TOTAL_POWER.key] = float(y[self._power_index].sum())
         return d
 
 
