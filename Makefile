@@ -6,10 +6,10 @@ BIN := $(VENV)/bin
 $(BIN)/rotortrim: pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -e '.[dev]'
+	$(BIN)/pip install -q -e '.[dev,docs]'
 	touch $@
 
-.PHONY: setup run test lint bench paper
+.PHONY: setup run test lint bench paper docs
 setup: $(BIN)/rotortrim
 
 run: setup
@@ -24,3 +24,6 @@ bench: setup
 
 paper: setup
 	$(BIN)/rotortrim paper --out out/paper
+
+docs: setup
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict

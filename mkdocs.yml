@@ -1,0 +1,50 @@
+# `make docs` builds the site into site/ (strict: a broken link, a missing reference or a warning fails).
+site_name: rotortrim
+site_description: Robust hold-mode trim of time-domain rotorcraft simulations (Friedman & Rand, AIAA 2008-6361)
+docs_dir: docs
+site_dir: site
+strict: true
+theme:
+  name: material
+  font: false          # no web fonts: the site builds and reads offline
+  features:
+    - navigation.sections
+    - content.code.copy
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - Conventions: conventions.md
+  - Command line: cli.md
+  - Aircraft definitions: aircraft.md
+  - Sources of the built-in numbers:
+      - sources/README.md
+      - Bell 206-like: sources/bell206.md
+  - API reference:
+      - Front door: api/front-door.md
+      - Vocabulary (signals): api/signals.md
+      - Trim problem and results: api/problems.md
+      - Generic solver: api/solver.md
+      - Simulation: api/sim.md
+      - Aircraft definitions: api/aircraft.md
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            members_order: source
+            filters: ["!^_"]
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+validation:
+  links:
+    not_found: warn
+    anchors: warn
