@@ -13,12 +13,14 @@ theme:
 nav:
   - Home: index.md
   - Getting started: getting-started.md
+  - Defining your own aircraft: own-aircraft.md
   - Conventions: conventions.md
   - Command line: cli.md
   - Aircraft definitions: aircraft.md
   - Sources of the built-in numbers:
       - sources/README.md
       - Bell 206-like: sources/bell206.md
+      - UH-1H: sources/uh1h.md
   - API reference:
       - Front door: api/front-door.md
       - Vocabulary (signals): api/signals.md
