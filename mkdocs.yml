@@ -13,6 +13,7 @@ theme:
 nav:
   - Home: index.md
   - Getting started: getting-started.md
+  - The method: method.md
   - Defining your own aircraft: own-aircraft.md
   - Conventions: conventions.md
   - Command line: cli.md
