@@ -25,6 +25,24 @@ class Blade:
     """One rotor blade: rigid in flap about its hinge (or the teeter hinge).
 
     Spanwise properties are uniform in chord and linear in twist.
+
+    Attributes
+    ----------
+    chord_m : float
+        Chord [m], the same at every station.
+    twist_deg : float
+        Linear twist [deg]: the change of pitch from the shaft axis (r = 0) to the tip, referenced to
+        0.75 R (a section at radius r gets ``twist_deg * (r / R - 0.75)``).
+    airfoil : str
+        Airfoil name or path (:func:`rotortrim.airfoils.load_airfoil`).
+    mass_kg : float
+        Blade mass outboard of the flap hinge [kg].
+    flap_inertia_kgm2 : float
+        Second mass moment about the flap hinge [kg m^2].
+    flap_moment_kgm : float
+        First mass moment about the flap hinge [kg m].
+    pitch_offset_deg : float
+        Rigging pitch offset of this blade [deg] (dissimilar blades, track and balance). Default 0.
     """
 
     chord_m: float
@@ -38,7 +56,53 @@ class Blade:
 
 @dataclass(frozen=True)
 class Rotor:
-    """A rotor of any orientation; a tail rotor or a propeller is a rotor pointing elsewhere."""
+    """A rotor of any orientation; a tail rotor or a propeller is a rotor pointing elsewhere.
+
+    Attributes
+    ----------
+    name : str
+        Unique name, the prefix of the rotor's signals (``main.thrust_N``).
+    position_m : tuple of 3 float
+        Hub position [m], body axes, from the reference point.
+    tilt_fwd_deg : float
+        Shaft tilt [deg] leaning the thrust forward (rotation about body y).
+    cant_right_deg : float
+        Then the cant [deg] about the tilted x axis, leaning the thrust to the right (90: thrust along +y).
+    rotation : str
+        ``"ccw"`` or ``"cw"``, seen from the side the thrust points to (from above for a main rotor).
+    gear_ratio : float
+        Rotor speed / drivetrain reference speed (dimensionless).
+    phase_deg : float
+        Azimuth of blade 0 [deg] when the drivetrain azimuth is zero.
+    hub : str
+        ``"teetering"``, ``"articulated"`` or ``"hingeless"`` (:data:`HUB_TYPES`).
+    hinge_offset_m : float
+        Flap hinge (or equivalent hinge) distance from the shaft axis [m].
+    flap_spring_Nm_per_rad : float
+        Flap spring per blade about its hinge (teetering: about the teeter hinge) [N m/rad].
+    precone_deg : float
+        Built-in coning [deg]; blade flap = precone + flap degree of freedom.
+    model : str
+        ``"dynamic"`` (flap integrated in time) or ``"quasi_steady"`` (disc-averaged at each step).
+    azimuth_points : int
+        ``quasi_steady`` only: azimuth samples of the disc average.
+    radius_m : float
+        Rotor radius R [m].
+    root_cutout_m : float
+        Start of the lifting blade, from the shaft axis [m].
+    stations : int
+        Blade-element stations (equal annuli, evaluated at their midpoints).
+    tip_loss_factor : float
+        B (dimensionless): lift acts inboard of B R only (Wheatley/Prandtl effective radius).
+    inflow : str
+        Inflow model, ``"uniform"`` (Glauert momentum, first-order lag with Pitt-Peters apparent mass).
+    collective_control : str
+        Which pilot control sets this rotor's collective pitch: ``"collective"``, ``"pedal"`` or ``"none"``.
+    cyclic : bool
+        Whether the cyclic controls act on this rotor.
+    blades : tuple of Blade
+        The blades, blade 0 at ``phase_deg``.
+    """
 
     name: str
     position_m: tuple[float, float, float]  # hub, body axes
@@ -64,12 +128,29 @@ class Rotor:
 
     @property
     def n_blades(self) -> int:
+        """Number of blades."""
         return len(self.blades)
 
 
 @dataclass(frozen=True)
 class Fuselage:
-    """Fuselage drag areas and Munk-type moment volumes, acting at ``position_m``."""
+    """Fuselage drag areas and Munk-type moment volumes, acting at ``position_m``.
+
+    Attributes
+    ----------
+    position_m : tuple of 3 float
+        Point of action [m], body axes, from the reference point.
+    drag_area_x_m2, drag_area_y_m2, drag_area_z_m2 : float
+        Flat-plate drag areas f = C_D S [m^2] along body x, y (side) and z (vertical, download).
+    pitch_moment_volume_m3 : float
+        V_m [m^3] of the pitching moment M = q V_m sin(2 alpha) (destabilising for V_m > 0).
+    yaw_moment_volume_m3 : float
+        V_n [m^3] of the yawing moment N = -q V_n sin(2 beta).
+    wash_rotor : str
+        Rotor whose induced velocity washes the fuselage (``""`` for none).
+    wash_factor : float
+        Fraction of that rotor's induced velocity felt here (dimensionless).
+    """
 
     position_m: tuple[float, float, float]
     drag_area_x_m2: float  # f along body x (flat-plate area, C_D*S)
@@ -83,7 +164,31 @@ class Fuselage:
 
 @dataclass(frozen=True)
 class Surface:
-    """A lifting surface (horizontal stabiliser, fin, wing) with its own frame."""
+    """A lifting surface (horizontal stabiliser, fin, wing) with its own frame.
+
+    Attributes
+    ----------
+    name : str
+        Unique name, the prefix of the surface's signals.
+    position_m : tuple of 3 float
+        Aerodynamic centre [m], body axes, from the reference point.
+    area_m2 : float
+        Planform area S [m^2].
+    span_m : float
+        Span b [m].
+    incidence_deg : float
+        Nose-up rotation of the chord about the span [deg].
+    dihedral_deg : float
+        Rotation about body x [deg]; 90 is a vertical fin whose lift at positive angle of attack is along +y.
+    airfoil : str
+        Airfoil name or path (:func:`rotortrim.airfoils.load_airfoil`).
+    oswald_efficiency : float
+        e of the induced drag C_L^2 / (pi e AR) (dimensionless).
+    wash_rotor : str
+        Rotor whose induced velocity washes the surface (``""`` for none).
+    wash_factor : float
+        Fraction of that rotor's induced velocity felt here (dimensionless).
+    """
 
     name: str
     position_m: tuple[float, float, float]  # aerodynamic centre, body axes
@@ -98,11 +203,28 @@ class Surface:
 
     @property
     def aspect_ratio(self) -> float:
+        """AR = b^2 / S (dimensionless)."""
         return self.span_m**2 / self.area_m2
 
 
 @dataclass(frozen=True)
 class MassProperties:
+    """Mass and inertia of the whole aircraft, blades included.
+
+    Attributes
+    ----------
+    mass_kg : float
+        Gross mass [kg].
+    cg_m : tuple of 3 float
+        Centre of gravity [m], body axes, from the reference point.
+    ixx_kgm2, iyy_kgm2, izz_kgm2 : float
+        Moments of inertia about the CG [kg m^2], body axes.
+    ixz_kgm2, ixy_kgm2, iyz_kgm2 : float
+        Products of inertia [kg m^2], entering the tensor with a minus sign:
+        ``I = [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]]`` (Ixz > 0: nose-down principal
+        axis). Default 0.
+    """
+
     mass_kg: float
     cg_m: tuple[float, float, float]
     ixx_kgm2: float
@@ -115,6 +237,20 @@ class MassProperties:
 
 @dataclass(frozen=True)
 class Drivetrain:
+    """The drivetrain: one reference shaft speed, each rotor turning at ``rpm * gear_ratio``.
+
+    Attributes
+    ----------
+    rpm : float
+        Reference (governed) speed [rev/min] of a rotor with ``gear_ratio`` 1.
+    mode : str
+        ``"governed"`` (constant speed) or ``"free"`` (rotor speed is a state). Default ``"governed"``.
+    polar_inertia_kgm2 : float
+        ``free`` only: rotating inertia referred to the reference shaft [kg m^2]. Default 0.
+    engine_torque_Nm : float
+        ``free`` only: engine torque on the reference shaft [N m] (0: autorotation). Default 0.
+    """
+
     rpm: float  # reference (governed) speed of a rotor with gear_ratio 1
     mode: str = "governed"  # governed (constant speed) | free (rotor speed is a state)
     polar_inertia_kgm2: float = 0.0  # free: rotating inertia referred to the reference shaft
@@ -123,6 +259,28 @@ class Drivetrain:
 
 @dataclass(frozen=True)
 class Aircraft:
+    """A validated aircraft definition (SI units; angles in deg where the name says ``_deg``).
+
+    Attributes
+    ----------
+    name : str
+        The aircraft's name.
+    description : str
+        One line of text.
+    source : str
+        Where the definition came from (file path or ``builtin:NAME``).
+    mass : MassProperties
+        Mass, centre of gravity and inertia.
+    drivetrain : Drivetrain
+        Reference rotor speed and drivetrain mode.
+    rotors : tuple of Rotor
+        The rotors; the first is the main rotor (it sets the time step and the averaging revolutions).
+    fuselage : Fuselage or None
+        The fuselage, if any.
+    surfaces : tuple of Surface
+        The lifting surfaces. Default none.
+    """
+
     name: str
     description: str
     source: str  # where the definition came from (file path or builtin:NAME)
@@ -133,13 +291,16 @@ class Aircraft:
     surfaces: tuple[Surface, ...] = field(default_factory=tuple)
 
     def rotor(self, name: str) -> Rotor:
+        """The rotor called ``name``; raises ``KeyError`` naming the rotors there are."""
         for r in self.rotors:
             if r.name == name:
                 return r
         raise KeyError(f"aircraft {self.name!r} has no rotor {name!r}; rotors: {[r.name for r in self.rotors]}")
 
     def airfoils(self) -> tuple[str, ...]:
+        """The airfoil names of the blades and the surfaces, each once, in order of first use."""
         names: list[str] = []
+
         for r in self.rotors:
             for b in r.blades:
                 if b.airfoil not in names:

@@ -391,7 +391,18 @@ def _read_mass(r: _Reader) -> MassProperties:
 
 
 def inertia_tensor(m: MassProperties) -> np.ndarray:
-    """The body-axis inertia tensor ``[[Ixx,-Ixy,-Ixz],[-Ixy,Iyy,-Iyz],[-Ixz,-Iyz,Izz]]`` (kg m^2)."""
+    """The body-axis inertia tensor ``[[Ixx,-Ixy,-Ixz],[-Ixy,Iyy,-Iyz],[-Ixz,-Iyz,Izz]]`` [kg m^2] about the CG.
+
+    Parameters
+    ----------
+    m : MassProperties
+        The moments and products of inertia (``*_kgm2``).
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        The symmetric tensor [kg m^2], products of inertia with the minus sign.
+    """
     return np.array(
         [
             [m.ixx_kgm2, -m.ixy_kgm2, -m.ixz_kgm2],
@@ -653,7 +664,25 @@ def load_aircraft_toml(
 
 
 def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
-    """Load a built-in aircraft by name (see :func:`builtin_aircraft`) or a definition file by path."""
+    """Load a built-in aircraft by name (see :func:`builtin_aircraft`) or a definition file by path.
+
+    Parameters
+    ----------
+    name_or_path : str or os.PathLike
+        A built-in name (``"bell206"``), or a path to a TOML definition (``~`` expanded); relative airfoil
+        paths in the file start from the file's folder.
+
+    Returns
+    -------
+    Aircraft
+        The validated definition (SI units, angles in deg where the key says ``_deg``).
+
+    Raises
+    ------
+    DefinitionError
+        When the name is neither built in nor a readable UTF-8 file, or the definition is invalid (the
+        message names the file, key, value and what is allowed).
+    """
     names = builtin_aircraft()
     if isinstance(name_or_path, str) and name_or_path in names:
         text = _builtin_dir().joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
@@ -678,7 +707,27 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
 def with_overrides(
     ac: Aircraft, mass_kg: float | None = None, cg_m: Any = None
 ) -> Aircraft:
-    """A copy of ``ac`` with a different gross mass and/or centre of gravity (validated like the file)."""
+    """A copy of ``ac`` with a different gross mass and/or centre of gravity (validated like the file).
+
+    Parameters
+    ----------
+    ac : Aircraft
+        The definition to copy.
+    mass_kg : float, optional
+        Gross mass [kg], > 0. ``None`` keeps ``ac.mass.mass_kg``.
+    cg_m : sequence of 3 float, optional
+        Centre of gravity [m], body axes from the reference point. ``None`` keeps ``ac.mass.cg_m``.
+
+    Returns
+    -------
+    Aircraft
+        ``ac`` itself when neither is given, else a copy with the new mass properties (inertia unchanged).
+
+    Raises
+    ------
+    DefinitionError
+        For a value the definition file would not accept (it names ``mass_kg`` or ``cg_m`` and the value).
+    """
     data: dict[str, Any] = {}
     if mass_kg is not None:
         data["mass_kg"] = mass_kg
@@ -819,7 +868,9 @@ def _dump_table(d: dict[str, Any], prefix: str, out: list[str]) -> None:
 
 
 def aircraft_to_toml(ac: Aircraft) -> str:
-    """The definition as TOML text in the schema :func:`load_aircraft_toml` reads."""
+    """The definition ``ac`` as TOML text in the schema :func:`load_aircraft_toml` reads (see
+    :func:`aircraft_to_dict`: every key written out, airfoil file paths absolute)."""
+
     out: list[str] = []
     _dump_table(aircraft_to_dict(ac), "", out)
     return "\n".join(out) + "\n"

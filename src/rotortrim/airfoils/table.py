@@ -341,8 +341,11 @@ def pack_tables(tables: Sequence[AirfoilTable]) -> tuple[np.ndarray, np.ndarray]
     Returns
     -------
     grid : numpy.ndarray
-        float64[4] = ``[alpha0_rad, dalpha_rad, mach0, dmach]``: first alpha
-        (-pi) [rad], alpha step [rad], first Mach (0) [-], Mach step [-].
+        float64[6] = ``[alpha0_rad, dalpha_rad, mach0, dmach, 1/dalpha_rad,
+        1/dmach]``: first alpha (-pi) [rad], alpha step [rad], first Mach (0)
+        [-], Mach step [-], and the reciprocals of the two steps [1/rad], [-]
+        (the compiled lookup multiplies instead of dividing).
+
     data : numpy.ndarray
         float64[n_tables, n_alpha, n_mach, 3], C-contiguous; last axis is
         (cl, cd, cm) [-]. ``data[k, i, j]`` is the value at alpha

@@ -60,7 +60,14 @@ def _axis_label(name: str, units: list[str]) -> str:
 
 def describe_condition(d: dict) -> str:
     """The flight condition of a trim result dict, with units: speed, climb, sideslip, altitude and mass
-    always; lateral speed when not zero; density and temperature when given (ISA otherwise)."""
+    always; lateral speed when not zero; density and temperature when given (ISA otherwise).
+
+    ``d`` is the dict of :meth:`~rotortrim.problems.rotorcraft.RotorcraftTrimResult.to_dict`: its
+    ``condition`` keyed by SI key (``speed_m_s`` ...) and ``aircraft.mass_kg``; missing entries are left
+    out (the always-shown ones as 0).
+    Returns one line, e.g. ``"speed 50 m/s, climb 0 m/s, sideslip 0 deg, altitude 0 m, mass 1451 kg"``.
+    """
+
     c = d.get("condition") or {}
     parts = []
     for sig in S.CONDITION:

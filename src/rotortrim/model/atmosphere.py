@@ -17,8 +17,25 @@ MAX_ALTITUDE_M = 20000.0
 def isa(altitude_m: float, temperature_offset_K: float = 0.0) -> tuple[float, float, float, float]:
     """Density [kg/m^3], pressure [Pa], temperature [K] and speed of sound [m/s] at a geopotential altitude.
 
-    ``temperature_offset_K`` shifts the temperature profile (ISA+dT) at the ISA pressure.
+    Parameters
+    ----------
+    altitude_m : float
+        Geopotential altitude [m], -500 to 20000 (troposphere with its lapse rate, isothermal above
+        11000 m).
+    temperature_offset_K : float, optional
+        Shift of the temperature profile [K] (ISA+dT) at the ISA pressure. Default 0.
+
+    Returns
+    -------
+    (float, float, float, float)
+        ``(rho [kg/m^3], p [Pa], T [K], a [m/s])``.
+
+    Raises
+    ------
+    ValueError
+        For an altitude outside -500..20000 m (or not finite), or an offset that makes T <= 0 K.
     """
+
     if not math.isfinite(altitude_m) or not (-500.0 <= altitude_m <= MAX_ALTITUDE_M):
         raise ValueError(f"altitude_m = {altitude_m}: must be between -500 and {MAX_ALTITUDE_M:.0f} m")
     if altitude_m <= TROPOPAUSE_M:

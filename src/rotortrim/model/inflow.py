@@ -44,10 +44,27 @@ def rotor_wash(x, rp, irotor, factor):
 def glauert_inflow(thrust_N: float, rho: float, area_m2: float, v_shaft) -> float:
     """Uniform induced velocity [m/s] solving v_i = T / (2 rho A sqrt(V_xy^2 + (V_c + v_i)^2)) (Glauert).
 
-    ``v_shaft`` is the hub's air-relative velocity in the shaft frame (z along the shaft, away from the
-    thrust), so the climb velocity through the disc is V_c = -v_shaft[2]. Newton iteration on the
-    residual, started from the hover value plus the climb (monotonic for T > 0, V_c + v_i > 0).
+    Newton iteration on the residual, started from the hover value plus the climb (monotonic for T > 0,
+    V_c + v_i > 0).
+
+    Parameters
+    ----------
+    thrust_N : float
+        Rotor thrust T [N] along the thrust direction (-z of the shaft frame); T <= 0 gives 0.
+    rho : float
+        Air density [kg/m^3].
+    area_m2 : float
+        Disc area A = pi R^2 [m^2].
+    v_shaft : array_like, shape (3,)
+        The hub's air-relative velocity [m/s] in the shaft frame (z along the shaft, away from the
+        thrust), so the climb velocity through the disc is V_c = -v_shaft[2].
+
+    Returns
+    -------
+    float
+        The induced velocity v_i [m/s] along +z of the shaft frame (>= 0).
     """
+
     v_xy2 = float(v_shaft[0] ** 2 + v_shaft[1] ** 2)
     v_c = -float(v_shaft[2])
     if thrust_N <= 0.0:

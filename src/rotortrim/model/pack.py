@@ -29,6 +29,8 @@ def rot_x(a: float) -> np.ndarray:
 
 
 def rot_y(a: float) -> np.ndarray:
+    """Columns are the rotated frame's axes in the original frame (rotation by ``a`` rad about y; a > 0
+    turns x towards -z)."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
@@ -44,7 +46,39 @@ def rotor_frame(rotor: Rotor) -> np.ndarray:
 
 @dataclass(frozen=True)
 class PackedModel:
-    """The numeric image of an :class:`Aircraft`; everything a kernel needs, nothing it must not see."""
+    """The numeric image of an :class:`Aircraft`; everything a kernel needs, nothing it must not see.
+
+    Every array is float64 in SI units with angles in rad, laid out by the column constants of
+    :mod:`rotortrim.model.layout` (which also gives each column's unit); positions are relative to the CG,
+    body axes [m].
+
+    Attributes
+    ----------
+    aircraft : Aircraft
+        The definition packed.
+    rp : ndarray, shape (n_rotors, N_RP)
+        ``R_*`` rotor rows (:func:`pack_rotors`).
+    bp : ndarray, shape (n_rotors, max_blades, N_BP)
+        ``B_*`` blade rows (:func:`pack_blades`).
+    st : ndarray, shape (n_rotors, max_blades, max_stations, N_ST)
+        ``S_*`` blade-station rows (:func:`pack_blades`).
+    sp : ndarray, shape (n_surfaces, N_SP)
+        ``P_*`` lifting-surface rows (:func:`pack_surfaces`).
+    fp : ndarray, shape (0 or 1, N_FP)
+        ``F_*`` fuselage row (:func:`pack_fuselage`).
+    mp : ndarray, shape (N_MP,)
+        ``M_*`` mass [kg], inertia tensor [kg m^2] and its inverse (:func:`pack_mass`).
+    dp : ndarray, shape (N_DP,)
+        ``D_*`` drivetrain entries (:func:`pack_drivetrain`).
+    af_grid, af_data : ndarray
+        The airfoil tables on one grid (:func:`pack_airfoils`; alpha in rad, coefficients dimensionless).
+    n_states, n_outputs : int
+        Lengths of the state and output vectors.
+    state_signals, output_signals : tuple of Signal
+        The state and output signals in vector order (:func:`signals_of`), each with its SI unit.
+    omega_ref_rad_s : float
+        Reference drivetrain speed [rad/s] (a rotor with gear ratio 1).
+    """
 
     aircraft: Aircraft
     rp: np.ndarray
@@ -64,10 +98,26 @@ class PackedModel:
 
     @property
     def rotor_names(self) -> tuple[str, ...]:
+        """The rotors' names, in packed order."""
         return tuple(r.name for r in self.aircraft.rotors)
 
     def rotor_output(self, y: np.ndarray, rotor: int | str, key: int) -> np.ndarray:
-        """Pick ``layout.RO_*`` entry ``key`` of a rotor from an output vector (or an array of them)."""
+        """Pick ``layout.RO_*`` entry ``key`` of a rotor from an output vector (or an array of them).
+
+        Parameters
+        ----------
+        y : ndarray, shape (..., n_outputs)
+            Output vector(s) (SI units, angles in rad), the last axis in :attr:`output_signals` order.
+        rotor : int or str
+            The rotor's index or name.
+        key : int
+            Entry of the rotor's output block (``layout.RO_THRUST`` [N], ``RO_POWER`` [W] ...).
+
+        Returns
+        -------
+        ndarray, shape (...)
+            That entry of every vector, in its SI unit (the unit of ``layout.RO_*``).
+        """
         i = rotor if isinstance(rotor, int) else self.rotor_names.index(rotor)
         return y[..., int(self.rp[i, L.R_OOFF]) + key]
 
@@ -90,6 +140,21 @@ def pack_airfoils(ac: Aircraft) -> tuple[np.ndarray, np.ndarray, dict[str, int]]
     """The aircraft's airfoil tables on one grid (``af_grid``, ``af_data``) and each airfoil's table index.
 
     An aircraft without airfoils gets a one-entry placeholder table of zeros.
+
+    Parameters
+    ----------
+    ac : Aircraft
+        Its airfoils (:meth:`Aircraft.airfoils`) are loaded with :func:`rotortrim.airfoils.load_airfoil`.
+
+    Returns
+    -------
+    af_grid : ndarray, shape (6,)
+        The grid of :func:`rotortrim.airfoils.pack_tables`: first alpha and alpha step [rad], first Mach
+        and Mach step (dimensionless), and the two reciprocal steps.
+    af_data : ndarray, shape (n_airfoils, n_alpha, n_mach, 3)
+        cl, cd, cm (dimensionless) on that grid.
+    af_index : dict of str to int
+        Airfoil name -> its index along the first axis of ``af_data``.
     """
     airfoil_names = list(ac.airfoils())
     tables = [load_airfoil(n) for n in airfoil_names]
@@ -108,6 +173,26 @@ def pack_blades(
 
     Stations are equal annuli from the root cutout to the tip, evaluated at their midpoints; an annulus
     lifts over the fraction of it inboard of the tip-loss radius B R.
+
+    Parameters
+    ----------
+    r : Rotor
+        The rotor (lengths [m], angles [deg], converted to rad here).
+    blade_dofs : list of (int, float)
+        Per blade: its flap degree of freedom and the sign it flaps with (blade flap = precone + sign q).
+    af_index : dict of str to int
+        Airfoil name -> table index (:func:`pack_airfoils`).
+    max_nb, max_st : int
+        Rows and stations of the arrays (the most of any rotor); unused rows stay zero.
+
+    Returns
+    -------
+    bp : ndarray, shape (max_nb, N_BP)
+        Flap inertia [kg m^2], first mass moment [kg m], mass [kg], flap spring [N m/rad], precone and
+        pitch offset [rad], flap dof and sign.
+    st : ndarray, shape (max_nb, max_st, N_ST)
+        Station radius and width [m], chord [m], twist relative to 0.75 R [rad], lifting fraction
+        (dimensionless) and airfoil index.
     """
     bp = np.zeros((max_nb, L.N_BP))
     st = np.zeros((max_nb, max_st, L.N_ST))
@@ -140,7 +225,30 @@ def pack_rotors(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """``R_*`` rows of every rotor with their blades and stations (``rp``, ``bp``, ``st``), and the state
     count: each rotor's states (induced velocity, flap dofs, flap rates) and outputs (the ``RO_*`` block)
-    follow the fixed ones in rotor order."""
+    follow the fixed ones in rotor order.
+
+    Parameters
+    ----------
+    rotors : tuple of Rotor
+        The rotors, in order (lengths [m], angles [deg], converted to rad here).
+    cg : ndarray, shape (3,)
+        Centre of gravity [m], body axes from the reference point; hub positions are packed relative to it.
+    af_index : dict of str to int
+        Airfoil name -> table index (:func:`pack_airfoils`).
+
+    Returns
+    -------
+    rp : ndarray, shape (n_rotors, N_RP)
+        Hub position from the CG [m], shaft frame C_bs, direction, gear ratio, phase [rad], hinge offset
+        [m], blade count, rotor model, azimuth points, state/output offsets, flap dofs, radius [m], disc
+        area [m^2], apparent-mass volume 8 R^3 / 3 [m^3], stations, collective control index, cyclic flag.
+    bp : ndarray, shape (n_rotors, max_blades, N_BP)
+        Blade rows (:func:`pack_blades`).
+    st : ndarray, shape (n_rotors, max_blades, max_stations, N_ST)
+        Station rows (:func:`pack_blades`).
+    n_states : int
+        Length of the state vector.
+    """
     nr = len(rotors)
     max_nb = max([r.n_blades for r in rotors], default=1)
     max_st = max([r.stations for r in rotors], default=1)
@@ -176,7 +284,23 @@ def pack_rotors(
 
 
 def pack_fuselage(f: Fuselage | None, cg: np.ndarray, rotor_index: dict[str, int]) -> np.ndarray:
-    """``F_*`` row of the fuselage, shape ``(0 or 1, N_FP)``."""
+    """``F_*`` row of the fuselage, shape ``(0 or 1, N_FP)``.
+
+    Parameters
+    ----------
+    f : Fuselage or None
+        The fuselage (``None``: no row).
+    cg : ndarray, shape (3,)
+        Centre of gravity [m], body axes from the reference point.
+    rotor_index : dict of str to int
+        Rotor name -> packed index, for the wash rotor.
+
+    Returns
+    -------
+    ndarray, shape (0 or 1, N_FP)
+        Position from the CG [m], drag areas [m^2], moment volumes [m^3], wash rotor index (-1: none) and
+        wash factor (dimensionless).
+    """
     fp = np.zeros((1 if f is not None else 0, L.N_FP))
     if f is not None:
         fp[0, L.F_POS : L.F_POS + 3] = np.asarray(f.position_m) - cg
@@ -190,7 +314,26 @@ def pack_fuselage(f: Fuselage | None, cg: np.ndarray, rotor_index: dict[str, int
 def pack_surfaces(
     surfaces: tuple[Surface, ...], cg: np.ndarray, af_index: dict[str, int], rotor_index: dict[str, int]
 ) -> np.ndarray:
-    """``P_*`` rows of the lifting surfaces, shape ``(n_surfaces, N_SP)``."""
+    """``P_*`` rows of the lifting surfaces, shape ``(n_surfaces, N_SP)``.
+
+    Parameters
+    ----------
+    surfaces : tuple of Surface
+        The surfaces, in order (lengths [m], areas [m^2], angles [deg], converted to rad here).
+    cg : ndarray, shape (3,)
+        Centre of gravity [m], body axes from the reference point.
+    af_index : dict of str to int
+        Airfoil name -> table index (:func:`pack_airfoils`).
+    rotor_index : dict of str to int
+        Rotor name -> packed index, for the wash rotor.
+
+    Returns
+    -------
+    ndarray, shape (n_surfaces, N_SP)
+        Position from the CG [m], surface frame C_bs (dihedral, then incidence), area [m^2], lift factor
+        AR / (AR + 2) and induced-drag factor 1 / (pi e AR) (dimensionless), airfoil index, wash rotor
+        index (-1: none), wash factor and mean chord S / b [m].
+    """
     sp = np.zeros((len(surfaces), L.N_SP))
     for i, s in enumerate(surfaces):
         ar = s.aspect_ratio
@@ -208,7 +351,18 @@ def pack_surfaces(
 
 
 def pack_mass(m: MassProperties) -> np.ndarray:
-    """``M_*``: mass, inertia tensor about the CG (products of inertia with the minus sign) and its inverse."""
+    """``M_*``: mass, inertia tensor about the CG (products of inertia with the minus sign) and its inverse.
+
+    Parameters
+    ----------
+    m : MassProperties
+        Mass [kg] and moments and products of inertia [kg m^2].
+
+    Returns
+    -------
+    ndarray, shape (N_MP,)
+        Mass [kg], the tensor row-major [kg m^2] and its inverse row-major [1/(kg m^2)].
+    """
     inertia = np.array(
         [
             [m.ixx_kgm2, -m.ixy_kgm2, -m.ixz_kgm2],
@@ -224,7 +378,8 @@ def pack_mass(m: MassProperties) -> np.ndarray:
 
 
 def pack_drivetrain(d: Drivetrain) -> np.ndarray:
-    """``D_*``: governed or free, rotating inertia, engine torque, reference speed [rad/s]."""
+    """``D_*`` of drivetrain ``d``: governed (0) or free (1), rotating inertia [kg m^2], engine torque [N m],
+    reference speed [rad/s] (from ``d.rpm``)."""
     dp = np.zeros(L.N_DP)
     dp[L.D_FREE] = 1.0 if d.mode == "free" else 0.0
     dp[L.D_INERTIA] = d.polar_inertia_kgm2
@@ -236,7 +391,20 @@ def pack_drivetrain(d: Drivetrain) -> np.ndarray:
 def signals_of(ac: Aircraft, rp: np.ndarray) -> tuple[tuple[S.Signal, ...], tuple[S.Signal, ...]]:
     """The state and output signals (:mod:`rotortrim.signals`) of a packed aircraft, in vector order: the
     fixed blocks, then each rotor's block from its packed offsets (``R_SOFF``, ``R_NQ``, ``R_OOFF``), then the
-    fuselage and each surface."""
+    fuselage and each surface.
+
+    Parameters
+    ----------
+    ac : Aircraft
+        The aircraft (its rotors' and surfaces' names, whether it has a fuselage).
+    rp : ndarray, shape (n_rotors, N_RP)
+        Its packed rotor rows (:func:`pack_rotors`).
+
+    Returns
+    -------
+    (tuple of Signal, tuple of Signal)
+        The state and the output signals; each carries its name, SI unit (angles in rad) and index.
+    """
     states = [*S.BODY_STATES, *S.DRIVETRAIN_STATES]
     outputs = [*S.ACCELERATIONS, *S.DRIVETRAIN_OUTPUTS]
     for i, r in enumerate(ac.rotors):
@@ -249,7 +417,9 @@ def signals_of(ac: Aircraft, rp: np.ndarray) -> tuple[tuple[S.Signal, ...], tupl
 
 
 def pack(ac: Aircraft) -> PackedModel:
-    """Pack a validated aircraft into kernel arrays."""
+    """Pack ``ac``, a validated aircraft, into kernel arrays (SI units, angles in rad; see
+    :class:`PackedModel`)."""
+
     cg = np.asarray(ac.mass.cg_m, dtype=float)
     af_grid, af_data, af_index = pack_airfoils(ac)
     rotor_index = {r.name: i for i, r in enumerate(ac.rotors)}

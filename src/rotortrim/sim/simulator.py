@@ -64,7 +64,31 @@ def controls_array(controls: Mapping[str, float] | np.ndarray | None) -> np.ndar
 
 @dataclass
 class SimulationResult:
-    """One run: settled final state, outputs averaged over the last whole revolutions, optional history."""
+    """One run: settled final state, outputs averaged over the last whole revolutions, optional history.
+
+    Every value is SI with angles in rad, in the order and units of :attr:`state_signals` and
+    :attr:`output_signals` (:mod:`rotortrim.signals`).
+
+    Attributes
+    ----------
+    state : ndarray, shape (n_x,)
+        The final state.
+    averages : ndarray, shape (n_y,)
+        The outputs averaged over the last ``average_revolutions`` (NaN when the run went non-finite).
+    rhs_evaluations : int
+        Right-hand-side evaluations spent.
+    dt_s : float
+        Time step [s].
+    state_signals, output_signals : tuple of Signal
+        Names, units and order of the state and output vectors.
+    history : ndarray, shape (n_steps + 1, n_x + n_y), optional
+        With ``record=True``: the state and outputs at the start of every step, then after the last one.
+    hold : bool
+        Whether the run was in hold mode (body states fixed).
+    meta : dict
+        ``finite`` (whether the state stayed finite), ``controls_rad`` (the controls [rad]) and
+        ``condition`` (the flight condition's fields, in their keys' units).
+    """
 
     state: np.ndarray
     averages: np.ndarray
@@ -101,6 +125,7 @@ class SimulationResult:
 
     @property
     def time_s(self) -> np.ndarray:
+        """Time [s] of every row of :attr:`history` (from 0); ``ValueError`` without a history."""
         if self.history is None:
             raise ValueError("this run was made with record=False: no time history")
         return np.arange(self.history.shape[0]) * self.dt_s
@@ -122,7 +147,11 @@ class SimulationResult:
         return keys, data
 
     def to_csv(self, path: str | Path) -> None:
-        """Write the time history (SI, rad) as CSV; written to a temporary file and renamed (never half-written)."""
+        """Write the time history (SI, rad) as CSV; written to a temporary file and renamed (never half-written).
+
+        ``path`` is the file to write; the header holds the column keys of :meth:`csv_columns` (each with
+        its SI unit, ``t_s`` first). ``ValueError`` for a run made with ``record=False``.
+        """
         if self.history is None:
             raise ValueError("this run was made with record=False: no time history")
         path = Path(path)
@@ -133,6 +162,21 @@ class SimulationResult:
 
 @dataclass
 class BatchResult:
+    """Independent runs of :meth:`Simulator.run_batch`, one row per run (SI units, angles in rad).
+
+    Attributes
+    ----------
+    states : ndarray, shape (n_runs, n_x)
+        Final states, in the order of :attr:`Simulator.state_signals`.
+    averages : ndarray, shape (n_runs, n_y)
+        Outputs averaged over the last ``average_revolutions``, in the order of
+        :attr:`Simulator.output_signals` (NaN for a run that went non-finite).
+    rhs_evaluations : ndarray of int, shape (n_runs,)
+        Right-hand-side evaluations per run.
+    finite : ndarray of bool, shape (n_runs,)
+        Whether each run's state stayed finite.
+    """
+
     states: np.ndarray  # (n_runs, n_x) final states
     averages: np.ndarray  # (n_runs, n_y)
     rhs_evaluations: np.ndarray  # (n_runs,)
@@ -145,8 +189,12 @@ class Simulator:
     Parameters
     ----------
     aircraft : Aircraft or PackedModel
-    method : "rk3" (default, Bogacki-Shampine as Simulink ode3), "rk4" or "euler"
-    steps_per_rev : integration steps per main-rotor revolution (default 36, 10 deg of azimuth)
+        The aircraft, packed here unless already packed.
+    method : str, optional
+        ``"rk3"`` (default, Bogacki-Shampine as Simulink ode3), ``"rk4"`` or ``"euler"``.
+    steps_per_rev : int, optional
+        Integration steps per main-rotor revolution, 4..3600 (default 36, 10 deg of azimuth); the time
+        step :attr:`dt_s` [s] is ``2 pi / (omega_main_rad_s * steps_per_rev)``.
     """
 
     def __init__(self, aircraft: Aircraft | PackedModel, method: str = "rk3", steps_per_rev: int = 36):
@@ -170,6 +218,7 @@ class Simulator:
 
     @property
     def aircraft(self) -> Aircraft:
+        """The aircraft definition simulated."""
         return self.packed.aircraft
 
     @property
@@ -184,10 +233,12 @@ class Simulator:
 
     @property
     def n_states(self) -> int:
+        """Length of the state vector."""
         return self.packed.n_states
 
     @property
     def n_outputs(self) -> int:
+        """Length of the output vector."""
         return self.packed.n_outputs
 
     def initial_state(
@@ -202,6 +253,24 @@ class Simulator:
 
         Rotor states start at rest (zero flap, zero inflow) unless ``internal`` (a previous state vector,
         for instance a settled one) supplies everything after the body states.
+
+        Parameters
+        ----------
+        condition : FlightCondition
+            Sets the body velocity [m/s] (air-relative, turned into body axes at the attitude, heading
+            zero) and the height (``z_d = -altitude_m`` [m]).
+        pitch_rad, roll_rad : float, optional
+            Attitude theta and phi [rad]. Default 0.
+        rates_rad_s : (float, float, float), optional
+            Body rates p, q, r [rad/s]. Default 0.
+        internal : ndarray, shape (n_x,), optional
+            State vector whose entries after the 12 body states (drivetrain, rotors) are copied; without
+            it the drivetrain turns at the reference speed [rad/s] and the rotors start at rest.
+
+        Returns
+        -------
+        ndarray, shape (n_x,)
+            In the order and SI units of :attr:`state_signals` (angles in rad).
         """
         x = np.zeros(self.n_states)
         if internal is not None:
@@ -247,7 +316,35 @@ class Simulator:
         hold: bool = True,
         record: bool = False,
     ) -> SimulationResult:
-        """One run from ``x0`` (copied) for ``revolutions`` main-rotor revolutions."""
+        """One run from ``x0`` (copied) for ``revolutions`` main-rotor revolutions.
+
+        Parameters
+        ----------
+        x0 : ndarray, shape (n_x,)
+            Initial state (SI, angles in rad; :meth:`initial_state`), copied.
+        controls : dict, ndarray or None
+            Pilot controls: ``{name: deg}`` of :data:`rotortrim.signals.CONTROLS` names (a ``_deg`` suffix
+            allowed), an array of the 4 in rad in that order, or ``None`` for zeros
+            (:func:`controls_array`).
+        condition : FlightCondition
+            Sets the air density [kg/m^3], speed of sound [m/s] and gravity [m/s^2] of the run.
+        revolutions : float, optional
+            Run length in main-rotor revolutions, a positive multiple of ``1 / steps_per_rev``. Default 12.
+        average_revolutions : float, optional
+            The last revolutions over which the outputs are averaged (same rule, at most
+            ``revolutions``). Default 2.
+        hold : bool, optional
+            Hold mode (default True): the 12 body states stay fixed and their accelerations are reported;
+            rotor azimuth, flapping, inflow and rotor speed evolve. False: free flight.
+        record : bool, optional
+            Whether to keep the time history (:attr:`SimulationResult.history`). Default False.
+
+        Returns
+        -------
+        SimulationResult
+            Final state and averaged outputs (SI, angles in rad). A run whose state goes non-finite stops;
+            its averages are NaN and ``meta["finite"]`` is False.
+        """
         n_steps, n_avg = self._windows(revolutions, average_revolutions)
         x = np.array(x0, dtype=float)
         self._check_states(x)
@@ -279,7 +376,30 @@ class Simulator:
         hold: bool = True,
     ) -> BatchResult:
         """Independent runs, one per row of ``x0`` (n, n_x), ``controls`` (n, 4) [rad] and
-        ``environment`` (n, 3), spread over the cores (numba ``prange``)."""
+        ``environment`` (n, 3), spread over the cores (numba ``prange``).
+
+        Parameters
+        ----------
+        x0 : ndarray, shape (n, n_x) or (n_x,)
+            Initial states (SI, angles in rad), copied.
+        controls : ndarray, shape (n, 4) or (4,)
+            Pilot controls [rad] in :data:`rotortrim.signals.CONTROLS` order, broadcast over the runs.
+        environment : ndarray, shape (n, 3) or (3,)
+            ``[density kg/m^3, speed of sound m/s, gravity m/s^2]`` (:meth:`FlightCondition.environment`),
+            broadcast over the runs.
+        revolutions : float, optional
+            Run length in main-rotor revolutions, a positive multiple of ``1 / steps_per_rev``. Default 12.
+        average_revolutions : float, optional
+            The last revolutions over which the outputs are averaged (same rule, at most
+            ``revolutions``). Default 2.
+        hold : bool, optional
+            Hold mode (default True) or free flight, for every run (see :meth:`run`).
+
+        Returns
+        -------
+        BatchResult
+        """
+
         n_steps, n_avg = self._windows(revolutions, average_revolutions)
         x = np.array(x0, dtype=float, order="C", ndmin=2)
         self._check_states(x)

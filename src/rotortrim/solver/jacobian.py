@@ -126,7 +126,7 @@ class JacobianStrategy:
     order: int = 1
 
     def n_runs(self, n_variables: int) -> int:
-        """Number of runs of one Jacobian, base run included."""
+        """Number of runs of one Jacobian of ``n_variables`` variables, base run included."""
         return 1 + self.runs_per_variable * n_variables
 
     def stencil(self, x: np.ndarray, h: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> Stencil:
@@ -412,8 +412,16 @@ class JacobianUpdate:
     def keep(self, norm_old: float, norm_new: float) -> bool:
         """Whether a carried Jacobian is kept, from the residual norms before and after the step.
 
-        Norms are the solver's convergence norm (residual units, or scaled with
-        ``norm="scaled"``). Default True.
+        Parameters
+        ----------
+        norm_old, norm_new : float
+            The solver's convergence norm at the iterates before and after the step (in the residuals'
+            units, or scaled with ``norm="scaled"``).
+
+        Returns
+        -------
+        bool
+            Default True.
         """
         return True
 
@@ -440,6 +448,16 @@ class ReuseUpdate(JacobianUpdate):
     The Jacobian is kept while each step reduces the norm at least by the factor
     ``refresh_ratio`` (new norm <= ``refresh_ratio`` times the old) and is differenced anew
     with the iterate at which it would reach the age ``max_jacobian_age`` (steps).
+
+    Parameters
+    ----------
+    max_jacobian_age : int, optional
+        Steps a Jacobian may serve before the next iterate is differenced with its stencil.
+        Default 5.
+    refresh_ratio : float, optional
+        Largest ratio new norm / old norm (dimensionless) that keeps the Jacobian. Default 0.5.
+    **options
+        The solver's other options, ignored.
     """
 
     name = "reuse"
@@ -456,6 +474,8 @@ class ReuseUpdate(JacobianUpdate):
         return J
 
     def keep(self, norm_old: float, norm_new: float) -> bool:
+        """Whether the step reduced the norm enough: ``norm_new <= refresh_ratio * norm_old`` (both in the
+        solver's convergence norm, in the residuals' units)."""
         return not norm_new > self.refresh_ratio * norm_old
 
     def __repr__(self) -> str:
@@ -470,8 +490,16 @@ class BroydenUpdate(ReuseUpdate):
 
     In scaled variables ``z = x / x_scale``: ``J += (dr - J dx) (dx / x_scale**2)^T / |dz|^2``,
     so that the updated Jacobian reproduces the last step exactly (``J dx = dr``) and changes
-    least in the scaled norm. A zero step leaves the Jacobian as it is.
+    least in the scaled norm. A zero step leaves the Jacobian as it is. ``dx`` and ``x_scale``
+    are in the variables' units, ``dr`` in the residuals' units, ``J`` in residual units per
+    variable unit.
+
+    Parameters
+    ----------
+    max_jacobian_age, refresh_ratio, **options
+        As :class:`ReuseUpdate` (``refresh_ratio`` dimensionless).
     """
+
 
     name = "broyden"
     source = "broyden"

@@ -242,7 +242,8 @@ class FunctionProblem(TrimProblem):
     vectorized : bool, optional
         Whether ``fun`` takes a whole batch. Default False.
     x0 : array_like, optional
-        Value returned by :meth:`initial_guess`; default zeros (inside the bounds).
+        Value returned by :meth:`initial_guess`, in the variables' units; default zeros (inside the
+        bounds).
     """
 
     fun: Callable[[np.ndarray], Any]
@@ -262,7 +263,8 @@ class FunctionProblem(TrimProblem):
             self._x0 = np.asarray(self.x0, dtype=float).reshape(len(self.variables))
 
     def evaluate(self, X: np.ndarray, warm_start: Any = None, stencil: Any = None) -> Evaluation:
-        """Evaluate ``fun`` on every row of ``X``; see :meth:`TrimProblem.evaluate`."""
+        """Evaluate ``fun`` on every row of ``X`` (in the variables' units; residuals in the residuals'
+        units); see :meth:`TrimProblem.evaluate`."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         if self.vectorized:
             R = np.asarray(self.fun(X), dtype=float).reshape(X.shape[0], len(self.residuals))
@@ -271,7 +273,8 @@ class FunctionProblem(TrimProblem):
         return Evaluation(residuals=R, simulations=X.shape[0])
 
     def initial_guess(self) -> np.ndarray:
-        """Return ``x0`` if given, else zeros inside the bounds."""
+        """Return ``x0`` if given (a copy), else zeros moved inside the bounds; in the variables' units."""
+
         if self._x0 is not None:
             return self._x0.copy()
         return super().initial_guess()

@@ -57,7 +57,18 @@ def to_jsonable(value: Any) -> Any:
     Non-finite floats become ``None`` so that ``json.dumps(..., allow_nan=False)``
     works. Objects with a ``to_dict`` method are converted through it; other
     unknown objects become their ``repr``.
+
+    Parameters
+    ----------
+    value : object
+        Anything; numbers keep their values (and so their units), dict keys become ``str``.
+
+    Returns
+    -------
+    object
+        ``None``, bool, int, float, str, list or dict, recursively.
     """
+
     if value is None or isinstance(value, bool | str):
         return value
     if isinstance(value, np.bool_):

@@ -87,7 +87,7 @@ class PaperResult:
     criteria : dict
         The thresholds the checks used (units in the keys).
     elapsed_s : float
-        Wall time of the experiment.
+        Wall time of the experiment [s].
     """
 
     key: str
@@ -104,9 +104,24 @@ class PaperResult:
 
     @property
     def passed(self) -> bool:
+        """Whether there are checks and every one passed."""
         return bool(self.checks) and all(bool(v) for v in self.checks.values())
 
     def to_dict(self, include_data: bool = True) -> dict:
+        """The result as plain JSON data (``criteria`` and ``data`` through :func:`~rotortrim.solver.result.to_jsonable`).
+
+        Parameters
+        ----------
+        include_data : bool, optional
+            Whether to include :attr:`data` (the experiment's data, large with histories). Default True.
+
+        Returns
+        -------
+        dict
+            ``key``, ``experiment``, ``title``, ``passed``, ``paper``, ``target``, ``measured``, ``checks``,
+            ``criteria`` (units in the keys), ``notes``, ``elapsed_s`` [s] and, with ``include_data``,
+            ``data``.
+        """
         d = {
             "key": self.key,
             "experiment": self.experiment,
@@ -125,6 +140,8 @@ class PaperResult:
         return d
 
     def summary_lines(self) -> list[str]:
+        """Text lines for a summary: key, title and PASS/FAIL, the paper, the target, what was measured,
+        one ``[x]``/``[ ]`` line per check and one line per note."""
         lines = [f"{self.key:<11} {self.title}: {'PASS' if self.passed else 'FAIL'}"]
         lines.append(f"  paper:    {self.paper}")
         lines.append(f"  target:   {self.target}")
@@ -168,6 +185,20 @@ def assess_convergence(data: dict, key: str | None = None,
 
     Checks: converged below its epsilon (1e-3) in at most ``max_iterations`` (6) iterations; the limiter
     cuts the first step and no longer the last one (the paper: inactive after about 3 iterations).
+
+    Parameters
+    ----------
+    data : dict
+        The data of :func:`.experiments.run_convergence` (speed in ``speed_m_s`` [m/s]; ``epsilon`` and
+        ``residual_norm`` in the residuals' mixed units, m/s^2 and rad/s^2).
+    key : str, optional
+        The result's key; default ``"fig2"`` at hover, ``"fig3"`` otherwise.
+    max_iterations : int, optional
+        Most iterations the claim allows. Default :data:`CLAIM_MAX_ITERATIONS` (6).
+
+    Returns
+    -------
+    PaperResult
     """
     d = data
     n = d["iterations"]
@@ -213,7 +244,29 @@ def convergence(
     **trim_options,
 ) -> PaperResult:
     """Figures 2 (hover) and 3 (50 m/s): :func:`.experiments.run_convergence` assessed by
-    :func:`assess_convergence`."""
+    :func:`assess_convergence` (at most :data:`CLAIM_MAX_ITERATIONS` iterations).
+
+    Parameters
+    ----------
+    speed_m_s : float, optional
+        Forward speed [m/s]. Default 0 (hover).
+    aircraft : Aircraft, str or None, optional
+        An :class:`Aircraft`, a built-in name or a definition path; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
+        :data:`~.experiments.CLAIM_EPSILON` (1e-3).
+    max_iterations : int, optional
+        The solver's iteration cap (the claim checks :data:`CLAIM_MAX_ITERATIONS`). Default 20.
+    key : str, optional
+        The result's key; default ``"fig2"`` at hover, ``"fig3"`` otherwise.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    PaperResult
+        With :attr:`PaperResult.elapsed_s` [s] set.
+    """
     return _timed(lambda: E.run_convergence(speed_m_s, aircraft=aircraft, epsilon=epsilon,
                                             max_iterations=max_iterations, **trim_options),
                   lambda d: assess_convergence(d, key=key))
@@ -227,6 +280,18 @@ def assess_swapped_guesses(data: dict, tolerance_deg: float = SWAP_TOLERANCE_DEG
 
     Checks: the reference and every case converge (to the data's epsilon, 1e-6), every case to the
     reference within ``tolerance_deg`` (0.01 deg) in every variable.
+
+    Parameters
+    ----------
+    data : dict
+        The data of :func:`.experiments.run_swapped_guesses` (variables in ``*_deg`` keys [deg]).
+    tolerance_deg : float, optional
+        Largest deviation from the reference solution [deg] in any variable. Default
+        :data:`SWAP_TOLERANCE_DEG` (0.01).
+
+    Returns
+    -------
+    PaperResult
     """
     ref = data["reference"]
     cases = data["cases"]
@@ -278,7 +343,29 @@ def swapped_guesses(
     max_iterations: int = 20,
     **trim_options,
 ) -> PaperResult:
-    """Figure 4: :func:`.experiments.run_swapped_guesses` assessed by :func:`assess_swapped_guesses`."""
+    """Figure 4: :func:`.experiments.run_swapped_guesses` assessed by :func:`assess_swapped_guesses`.
+
+    Parameters
+    ----------
+    speed_m_s : float, optional
+        Forward speed [m/s]. Default 50.
+    aircraft : Aircraft, str or None, optional
+        An :class:`Aircraft`, a built-in name or a definition path; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2) of the reference and of every
+        case. Default :data:`~.experiments.SWAP_EPSILON` (1e-6).
+    tolerance_deg : float, optional
+        Largest deviation from the reference solution [deg]. Default :data:`SWAP_TOLERANCE_DEG` (0.01).
+    max_iterations : int, optional
+        The solver's iteration cap per trim. Default 20.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    PaperResult
+        With :attr:`PaperResult.elapsed_s` [s] set.
+    """
     return _timed(lambda: E.run_swapped_guesses(speed_m_s, aircraft=aircraft, epsilon=epsilon,
                                                 max_iterations=max_iterations, **trim_options),
                   lambda d: assess_swapped_guesses(d, tolerance_deg=tolerance_deg))
@@ -293,6 +380,18 @@ def assess_epsilon_sweep(data: dict, paper_max_iterations: int = PAPER_MAX_ITERA
     Checks, per speed of the ``"default"`` curves: every epsilon reached (achieved norm < epsilon), and
     iterations non-decreasing as epsilon shrinks. The paper's largest count (``paper_max_iterations``) and
     the comparison curves are reported in the notes, not checked.
+
+    Parameters
+    ----------
+    data : dict
+        The data of :func:`.experiments.run_epsilon_sweep` (``epsilons`` and norms in the residuals' mixed
+        units, m/s^2 and rad/s^2; speeds in ``speed_m_s`` [m/s]).
+    paper_max_iterations : int, optional
+        The paper's largest iteration count, for the notes. Default :data:`PAPER_MAX_ITERATIONS_FIG7` (9).
+
+    Returns
+    -------
+    PaperResult
     """
     epsilons = data["epsilons"]
     max_iterations = data["max_iterations"]
@@ -363,7 +462,31 @@ def epsilon_sweep(
     comparison: bool = True,
     **trim_options,
 ) -> PaperResult:
-    """Figure 7: :func:`.experiments.run_epsilon_sweep` assessed by :func:`assess_epsilon_sweep`."""
+    """Figure 7: :func:`.experiments.run_epsilon_sweep` assessed by :func:`assess_epsilon_sweep`.
+
+    Parameters
+    ----------
+    speeds : sequence of float, optional
+        Forward speeds [m/s]. Default hover and 50.
+    epsilons : sequence of float, optional
+        Convergence thresholds on the residual norm (mixed m/s^2 and rad/s^2), one trim each, largest
+        first (the monotonicity check follows their order). Default :data:`~.experiments.EPSILONS`
+        (1 .. 1e-10).
+    aircraft : Aircraft, str or None, optional
+        An :class:`Aircraft`, a built-in name or a definition path; ``None`` (default) is bell206.
+    max_iterations : int, optional
+        The solver's iteration cap per trim. Default 30.
+    comparison : bool, optional
+        Whether to repeat the sweep with :data:`~.experiments.COMPARISON_SETTINGS` (reported, not checked).
+        Default True.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    PaperResult
+        With :attr:`PaperResult.elapsed_s` [s] set.
+    """
     return _timed(lambda: E.run_epsilon_sweep(speeds, epsilons, aircraft=aircraft, max_iterations=max_iterations,
                                               comparison=comparison, **trim_options),
                   assess_epsilon_sweep)
@@ -377,6 +500,15 @@ def assess_speed_sweep(data: dict) -> PaperResult:
 
     Checks: every speed converged below the data's epsilon; the main-rotor power has a bucket (its minimum
     lies at an interior speed, below both the hover and the top-speed values).
+
+    Parameters
+    ----------
+    data : dict
+        The data of :func:`.experiments.run_speed_sweep` (``speed_m_s`` [m/s], ``main_power_W`` [W]).
+
+    Returns
+    -------
+    PaperResult
     """
     rows = data["rows"]
     eps = data["epsilon"]
@@ -418,7 +550,28 @@ def speed_sweep(
     max_iterations: int = 20,
     **trim_options,
 ) -> PaperResult:
-    """Figure 1: :func:`.experiments.run_speed_sweep` assessed by :func:`assess_speed_sweep`."""
+    """Figure 1: :func:`.experiments.run_speed_sweep` assessed by :func:`assess_speed_sweep`.
+
+    Parameters
+    ----------
+    speeds : sequence of float, optional
+        Forward speeds [m/s], each trimmed from a zero guess. Default :data:`~.experiments.SWEEP_SPEEDS`
+        (0, 5, ..., 50).
+    aircraft : Aircraft, str or None, optional
+        An :class:`Aircraft`, a built-in name or a definition path; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
+        :data:`~.experiments.CLAIM_EPSILON` (1e-3).
+    max_iterations : int, optional
+        The solver's iteration cap per trim. Default 20.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    PaperResult
+        With :attr:`PaperResult.elapsed_s` [s] set.
+    """
     return _timed(lambda: E.run_speed_sweep(speeds, aircraft=aircraft, epsilon=epsilon,
                                             max_iterations=max_iterations, **trim_options),
                   assess_speed_sweep)
@@ -428,7 +581,17 @@ def speed_sweep(
 
 
 def assess_robustness(data: dict) -> PaperResult:
-    """The robustness table from :func:`.experiments.run_robustness`'s data. Check: every case converges."""
+    """The robustness table from :func:`.experiments.run_robustness`'s data. Check: every case converges.
+
+    Parameters
+    ----------
+    data : dict
+        The data of :func:`.experiments.run_robustness`.
+
+    Returns
+    -------
+    PaperResult
+    """
     rows = data["rows"]
     n_ok = sum(bool(r["converged"]) for r in rows)
     its = [r["iterations"] for r in rows if r["converged"]]
@@ -463,7 +626,30 @@ def robustness(
     speeds: Sequence[float] = SWEEP_SPEEDS,
     **trim_options,
 ) -> PaperResult:
-    """Robustness: :func:`.experiments.run_robustness` assessed by :func:`assess_robustness`."""
+    """Robustness: :func:`.experiments.run_robustness` assessed by :func:`assess_robustness`.
+
+    Parameters
+    ----------
+    cases : sequence of (str, dict), optional
+        ``(label, FlightCondition keywords)`` pairs, the keywords in their keys' units (``climb_m_s`` [m/s],
+        ``sideslip_deg`` [deg] ...). Default :data:`~.experiments.ROBUSTNESS_CASES`.
+    aircraft : Aircraft, str or None, optional
+        An :class:`Aircraft`, a built-in name or a definition path; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
+        :data:`~.experiments.CLAIM_EPSILON` (1e-3).
+    max_iterations : int, optional
+        The solver's iteration cap per trim. Default 20.
+    speeds : sequence of float, optional
+        Level-flight speeds [m/s] added to the cases. Default :data:`~.experiments.SWEEP_SPEEDS`.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    PaperResult
+        With :attr:`PaperResult.elapsed_s` [s] set.
+    """
     return _timed(lambda: E.run_robustness(cases, aircraft=aircraft, epsilon=epsilon,
                                            max_iterations=max_iterations, speeds=speeds, **trim_options),
                   assess_robustness)
@@ -481,6 +667,20 @@ def assess_hover_physics(
 
     Checks: |T/W - 1| <= ``thrust_tolerance`` (3 %; the fuselage download, the tail-rotor thrust and the
     shaft tilt account for the rest); FM within ``fm_range`` (0.6..0.8, a typical full-scale rotor).
+
+    Parameters
+    ----------
+    data : dict
+        The data of :func:`.experiments.run_hover_physics` (``thrust_N`` [N], ``weight_N`` [N],
+        ``main_power_W`` [W] ...).
+    thrust_tolerance : float, optional
+        Largest |T/W - 1| (dimensionless). Default :data:`THRUST_TOLERANCE` (0.03).
+    fm_range : (float, float), optional
+        Allowed figure of merit (dimensionless), inclusive. Default :data:`FM_RANGE` (0.6, 0.8).
+
+    Returns
+    -------
+    PaperResult
     """
     d = data
     conv = bool(d["converged"])
@@ -517,6 +717,27 @@ def hover_physics(
     fm_range: tuple[float, float] = FM_RANGE,
     **trim_options,
 ) -> PaperResult:
-    """Hover physics: :func:`.experiments.run_hover_physics` assessed by :func:`assess_hover_physics`."""
+    """Hover physics: :func:`.experiments.run_hover_physics` assessed by :func:`assess_hover_physics`.
+
+    Parameters
+    ----------
+    aircraft : Aircraft, str or None, optional
+        An :class:`Aircraft`, a built-in name or a definition path; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
+        :data:`~.experiments.CLAIM_EPSILON` (1e-3).
+    thrust_tolerance : float, optional
+        Largest |T/W - 1| (dimensionless). Default :data:`THRUST_TOLERANCE` (0.03).
+    fm_range : (float, float), optional
+        Allowed figure of merit (dimensionless), inclusive. Default :data:`FM_RANGE` (0.6, 0.8).
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    PaperResult
+        With :attr:`PaperResult.elapsed_s` [s] set.
+    """
+
     return _timed(lambda: E.run_hover_physics(aircraft=aircraft, epsilon=epsilon, **trim_options),
                   lambda d: assess_hover_physics(d, thrust_tolerance=thrust_tolerance, fm_range=fm_range))

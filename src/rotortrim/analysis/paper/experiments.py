@@ -88,7 +88,8 @@ def comparison_variant(settings: TrimSettings = COMPARISON_SETTINGS) -> str:
 
 
 def resolve_aircraft(aircraft: Aircraft | str | os.PathLike | None) -> Aircraft:
-    """An :class:`Aircraft` from itself, a built-in name or a path; ``None`` is bell206 (the paper's)."""
+    """An :class:`Aircraft` from ``aircraft``: itself, a built-in name or a definition path; ``None`` is
+    bell206 (the paper's). Loading errors are :class:`~rotortrim.aircraft.DefinitionError`."""
     if aircraft is None:
         return load_aircraft("bell206")
     if isinstance(aircraft, Aircraft):
@@ -137,10 +138,28 @@ def run_convergence(
 ) -> dict[str, Any]:
     """Figures 2 (hover) and 3 (50 m/s): trim from a zero guess; variables and residuals per iteration.
 
-    Returns ``speed_m_s``, ``epsilon``, ``converged``, ``iterations``, ``residual_norm``, ``simulations``,
-    ``rhs_evaluations``, ``variables_deg`` (the trim), ``limited_steps`` (the steps the limiter cut),
-    ``series`` (per iterate: ``iteration``, ``variables_deg``, ``residuals`` by SI key, ``residual_norm``,
-    ``limited``), ``outputs``, ``status`` and ``trim_options`` (the solver options given).
+    Parameters
+    ----------
+    speed_m_s : float, optional
+        Forward speed [m/s]. Default 0 (hover).
+    aircraft : Aircraft, str or None, optional
+        As :func:`resolve_aircraft` takes it; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
+        :data:`CLAIM_EPSILON` (1e-3).
+    max_iterations : int, optional
+        The solver's iteration cap. Default 20.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    dict
+        ``speed_m_s``, ``epsilon``, ``converged``, ``iterations``, ``residual_norm``, ``simulations``,
+        ``rhs_evaluations``, ``variables_deg`` (the trim), ``limited_steps`` (the steps the limiter cut),
+        ``series`` (per iterate: ``iteration``, ``variables_deg``, ``residuals`` by SI key,
+        ``residual_norm``, ``limited``), ``outputs``, ``status`` and ``trim_options`` (the solver options
+        given).
     """
     ac = resolve_aircraft(aircraft)
     d = _trim(ac, FlightCondition(speed_m_s=speed_m_s), epsilon=epsilon, max_iterations=max_iterations,
@@ -183,10 +202,30 @@ def run_swapped_guesses(
     (Fig. 4b); and both at once. The variables not swapped (collective, pedal) start at their trimmed
     values.
 
-    Returns ``speed_m_s``, ``epsilon``, ``reference`` (``variables_deg``, ``iterations``, ``residual_norm``,
-    ``converged``), ``cases`` (per case: ``label``, ``swapped``, ``initial_deg``,
-    ``distance_from_solution_deg``, ``converged``, ``iterations``, ``iterations_to_1e-3``, ``residual_norm``,
-    ``variables_deg``, ``deviation_deg``, ``max_deviation_deg``, ``series``) and ``trim_options``.
+    Parameters
+    ----------
+    speed_m_s : float, optional
+        Forward speed [m/s]. Default 50.
+    aircraft : Aircraft, str or None, optional
+        As :func:`resolve_aircraft` takes it; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2) of every trim. Default
+        :data:`SWAP_EPSILON` (1e-6).
+    max_iterations : int, optional
+        The solver's iteration cap per trim. Default 20.
+    swaps : sequence of (str, sequence of (str, str)), optional
+        ``(label, pairs of trim variable names)`` per case. Default :data:`SWAPS`.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    dict
+        ``speed_m_s``, ``epsilon``, ``reference`` (``variables_deg``, ``iterations``, ``residual_norm``,
+        ``converged``), ``cases`` (per case: ``label``, ``swapped``, ``initial_deg``,
+        ``distance_from_solution_deg``, ``converged``, ``iterations``, ``iterations_to_1e-3``,
+        ``residual_norm``, ``variables_deg``, ``deviation_deg``, ``max_deviation_deg``, ``series``) and
+        ``trim_options``.
     """
     ac = resolve_aircraft(aircraft)
     fc = FlightCondition(speed_m_s=speed_m_s)
@@ -246,10 +285,29 @@ def run_epsilon_sweep(
     ``comparison`` the sweep is repeated with :data:`COMPARISON_SETTINGS` (longer warm runs), under the
     name :func:`comparison_variant`.
 
-    Returns ``epsilons``, ``max_iterations``, ``curves`` (variant -> speed as ``"%g"`` -> ``speed_m_s``,
-    ``rows`` (one per epsilon), ``iterations``, ``reached`` (every epsilon reached), ``monotone``
-    (iterations non-decreasing as epsilon shrinks), ``variable_change_deg`` (largest change of a variable
-    from epsilon 1e-3 to the smallest)) and ``variants`` (variant -> its options, as text).
+    Parameters
+    ----------
+    speeds : sequence of float, optional
+        Forward speeds [m/s]. Default hover and 50.
+    epsilons : sequence of float, optional
+        Convergence thresholds on the residual norm (mixed m/s^2 and rad/s^2), one trim each, largest
+        first (``monotone`` follows their order). Default :data:`EPSILONS`.
+    aircraft : Aircraft, str or None, optional
+        As :func:`resolve_aircraft` takes it; ``None`` (default) is bell206.
+    max_iterations : int, optional
+        The solver's iteration cap per trim. Default 30.
+    comparison : bool, optional
+        Whether to add the comparison curves. Default True.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`, for every curve.
+
+    Returns
+    -------
+    dict
+        ``epsilons``, ``max_iterations``, ``curves`` (variant -> speed as ``"%g"`` -> ``speed_m_s``,
+        ``rows`` (one per epsilon), ``iterations``, ``reached`` (every epsilon reached), ``monotone``
+        (iterations non-decreasing as epsilon shrinks), ``variable_change_deg`` (largest change of a
+        variable from epsilon 1e-3 to the smallest)) and ``variants`` (variant -> its options, as text).
     """
     ac = resolve_aircraft(aircraft)
     variants: dict[str, dict] = {"default": dict(trim_options)}
@@ -295,10 +353,27 @@ def run_speed_sweep(
 ) -> dict[str, Any]:
     """Figure 1: trim at every speed from a zero guess (no continuation).
 
-    Returns ``epsilon``, ``main_rotor`` (its name), ``rows`` (per speed: ``speed_m_s``, ``converged``,
-    ``iterations``, ``residual_norm``, ``variables_deg``, ``main_power_W``, ``total_power_W``,
-    ``main_thrust_N``, ``outputs``), ``min_power_speed_m_s`` (the speed of least main-rotor power) and
-    ``trim_options``.
+    Parameters
+    ----------
+    speeds : sequence of float, optional
+        Forward speeds [m/s]. Default :data:`SWEEP_SPEEDS` (0, 5, ..., 50).
+    aircraft : Aircraft, str or None, optional
+        As :func:`resolve_aircraft` takes it; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
+        :data:`CLAIM_EPSILON` (1e-3).
+    max_iterations : int, optional
+        The solver's iteration cap per trim. Default 20.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    dict
+        ``epsilon``, ``main_rotor`` (its name), ``rows`` (per speed: ``speed_m_s``, ``converged``,
+        ``iterations``, ``residual_norm``, ``variables_deg``, ``main_power_W``, ``total_power_W``,
+        ``main_thrust_N``, ``outputs``), ``min_power_speed_m_s`` (the speed of least main-rotor power) and
+        ``trim_options``.
     """
     ac = resolve_aircraft(aircraft)
     main = ac.rotors[0].name
@@ -334,9 +409,29 @@ def run_robustness(
     :data:`ROBUSTNESS_CASES`) and level flight at every speed of ``speeds``, each from a zero guess with no
     continuation.
 
-    Returns ``epsilon``, ``rows`` (per case: ``case``, ``condition`` (FlightCondition keywords),
-    ``converged``, ``iterations``, ``simulations``, ``rhs_evaluations``, ``residual_norm``, ``status``,
-    ``variables_deg``) and ``trim_options``.
+    Parameters
+    ----------
+    cases : sequence of (str, dict), optional
+        ``(label, FlightCondition keywords)`` pairs, the keywords in their keys' units (``climb_m_s``
+        [m/s], ``sideslip_deg`` [deg] ...). Default :data:`ROBUSTNESS_CASES`.
+    aircraft : Aircraft, str or None, optional
+        As :func:`resolve_aircraft` takes it; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
+        :data:`CLAIM_EPSILON` (1e-3).
+    max_iterations : int, optional
+        The solver's iteration cap per trim. Default 20.
+    speeds : sequence of float, optional
+        Level-flight speeds [m/s] added after the cases. Default :data:`SWEEP_SPEEDS`.
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    dict
+        ``epsilon``, ``rows`` (per case: ``case``, ``condition`` (FlightCondition keywords),
+        ``converged``, ``iterations``, ``simulations``, ``rhs_evaluations``, ``residual_norm``, ``status``,
+        ``variables_deg``) and ``trim_options``.
     """
     ac = resolve_aircraft(aircraft)
     all_cases = list(ROBUSTNESS_CASES if cases is None else cases)
@@ -365,10 +460,24 @@ def run_hover_physics(
 
     FM = T^1.5 / sqrt(2 rho A) / P_main with A = pi R^2 of the main rotor.
 
-    Returns ``thrust_N``, ``weight_N``, ``thrust_over_weight``, ``main_power_W``, ``ideal_power_W``,
-    ``figure_of_merit``, ``rho_kg_m3``, ``gravity_m_s2``, ``disc_area_m2``, ``radius_m``, ``mass_kg``,
-    ``converged``, ``variables_deg``, ``outputs`` and ``trim_options``.
+    Parameters
+    ----------
+    aircraft : Aircraft, str or None, optional
+        As :func:`resolve_aircraft` takes it; ``None`` (default) is bell206.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
+        :data:`CLAIM_EPSILON` (1e-3).
+    **trim_options
+        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+
+    Returns
+    -------
+    dict
+        ``thrust_N``, ``weight_N``, ``thrust_over_weight``, ``main_power_W``, ``ideal_power_W``,
+        ``figure_of_merit``, ``rho_kg_m3``, ``gravity_m_s2``, ``disc_area_m2``, ``radius_m``, ``mass_kg``,
+        ``converged``, ``variables_deg``, ``outputs`` and ``trim_options``.
     """
+
     ac = resolve_aircraft(aircraft)
     fc = FlightCondition()
     d = _trim(ac, fc, include_history=False, epsilon=epsilon, **trim_options)

@@ -88,8 +88,11 @@ def _where(speed_m_s: float) -> str:
 
 
 def draw_convergence(data: dict, title: str | None = None):
-    """Figures 2 and 3 from :func:`.experiments.run_convergence`'s data: the trim variables, the residuals
-    and the residual norm (limited steps shaded) per iteration."""
+    """Figures 2 and 3 from :func:`.experiments.run_convergence`'s data: the trim variables [deg], the
+    residuals [m/s^2, rad/s^2] and the residual norm (limited steps shaded) per iteration.
+
+    ``title`` is the figure's title (default: the condition). Returns a :class:`matplotlib.figure.Figure`.
+    """
     fig = _new_figure(13.0, 4.6)
     s = data["series"]
     it = s["iteration"]
@@ -120,8 +123,11 @@ def draw_convergence(data: dict, title: str | None = None):
 
 
 def draw_swapped_guesses(data: dict, title: str | None = None):
-    """Figure 4 from :func:`.experiments.run_swapped_guesses`'s data: per case the trim variables (dotted:
-    the zero-guess solution) and the residual norm per iteration."""
+    """Figure 4 from :func:`.experiments.run_swapped_guesses`'s data: per case the trim variables [deg]
+    (dotted: the zero-guess solution) and the residual norm per iteration.
+
+    ``title`` is the figure's title (default: the speed). Returns a :class:`matplotlib.figure.Figure`.
+    """
     cases = data["cases"]
     fig = _new_figure(13.0, 7.0)
     axes = fig.subplots(2, len(cases), squeeze=False)
@@ -159,7 +165,11 @@ def draw_swapped_guesses(data: dict, title: str | None = None):
 
 def draw_epsilon_sweep(data: dict, title: str | None = None):
     """Figure 7 from :func:`.experiments.run_epsilon_sweep`'s data: iterations and achieved norm versus
-    epsilon (dashed: the comparison settings)."""
+    epsilon (dashed: the comparison settings).
+
+    ``title`` is the figure's title (default ``"iterations versus epsilon"``). Returns a
+    :class:`matplotlib.figure.Figure`.
+    """
     fig = _new_figure(13.0, 4.6)
     ax1, ax2 = fig.subplots(1, 2)
     eps = data["epsilons"]
@@ -184,8 +194,12 @@ def draw_epsilon_sweep(data: dict, title: str | None = None):
 
 
 def draw_speed_sweep(data: dict, title: str | None = None):
-    """Figure 1 from :func:`.experiments.run_speed_sweep`'s data: controls, attitude, residual norm and
-    rotor power versus speed."""
+    """Figure 1 from :func:`.experiments.run_speed_sweep`'s data: controls and attitude [deg], residual
+    norm and rotor power [kW] versus speed [m/s].
+
+    ``title`` is the figure's title (default: the speed range). Returns a :class:`matplotlib.figure.Figure`.
+    """
+
     rows = data["rows"]
     v = [row["speed_m_s"] for row in rows]
     fig = _new_figure(13.0, 8.0)

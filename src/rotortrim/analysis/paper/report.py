@@ -30,7 +30,8 @@ def _write_text(path: str | os.PathLike, text: str) -> None:
 
 
 def write_figure(result: PaperResult, path: str | os.PathLike, dpi: int = 110) -> Path:
-    """Draw the figure of ``result`` (:func:`.figures.figure`) into the PNG file ``path``; returns the path."""
+    """Draw the figure of ``result`` (:func:`.figures.figure`) into the PNG file ``path`` at ``dpi`` dots
+    per inch (default 110), atomically, creating the folder; returns the path."""
     from .figures import figure  # matplotlib only when a figure is drawn
 
     fig = figure(result)
@@ -40,7 +41,8 @@ def write_figure(result: PaperResult, path: str | os.PathLike, dpi: int = 110) -
 
 
 def robustness_table(r: PaperResult) -> str:
-    """Plain-text table of a :func:`.claims.robustness` result."""
+    """Plain-text table of ``r``, a :func:`.claims.robustness` result: one row per case (converged,
+    iterations, simulations, right-hand-side evaluations, residual norm, status)."""
     head = ("case", "converged", "iterations", "simulations", "rhs evals", "norm", "status")
     body = [(row["case"], "yes" if row["converged"] else "NO", str(row["iterations"]), str(row["simulations"]),
              str(row["rhs_evaluations"]), f"{row['residual_norm']:.2e}", row["status"]) for row in r.data["rows"]]
@@ -54,8 +56,8 @@ def robustness_table(r: PaperResult) -> str:
 
 
 def settings_line(settings: TrimSettings | None = None) -> str:
-    """One line: the trim defaults the experiments use (run lengths from :class:`TrimSettings`, solver
-    options from :data:`SOLVER_DEFAULTS`)."""
+    """One line: the trim defaults the experiments use (run lengths in revolutions from ``settings``,
+    default :class:`TrimSettings`'s defaults; solver options from :data:`SOLVER_DEFAULTS`)."""
     s = settings or TrimSettings()
     solver = ", ".join(f"{k}={v}" for k, v in SOLVER_DEFAULTS.items())
     return (f"trim defaults: {s.cold_revolutions} cold / {s.warm_revolutions} warm revolutions, averaged over "
@@ -64,7 +66,8 @@ def settings_line(settings: TrimSettings | None = None) -> str:
 
 
 def summary_text(results: Sequence[PaperResult], header: str = "") -> str:
-    """The text summary: each result's lines, then the overall verdict."""
+    """The text summary of ``results``: ``header`` (if not empty), each result's
+    :meth:`~.claims.PaperResult.summary_lines`, then the overall verdict."""
     lines = [header] if header else []
     for r in results:
         lines += r.summary_lines()
@@ -83,7 +86,11 @@ def reproduce(
     """Run every experiment and write ``fig1.png``, ``fig2.png``, ``fig3.png``, ``fig4.png``, ``fig7.png``,
     ``robustness.txt``, ``summary.txt`` and ``summary.json`` into ``out_dir`` (each file atomically).
 
+    ``aircraft`` is what :func:`.experiments.resolve_aircraft` takes (``None``: bell206); ``progress``, if
+    given, is called with one line of text before and after each experiment.
+
     Returns the summary: ``paper``, ``aircraft``, ``passed`` (all results pass), ``elapsed_s``,
+
     ``trim_settings``, ``solver_defaults``, ``results`` (key -> :meth:`PaperResult.to_dict` without data),
     ``files`` and ``text`` (the text summary). ``summary.json`` holds the same with the data, less ``text``.
     """
