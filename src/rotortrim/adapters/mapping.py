@@ -1,0 +1,572 @@
+"""The mapping file: which of a foreign model's inputs are trim variables, which outputs are residuals.
+
+A mapping is a small TOML file (see docs/adapters.md and ``adapters/data/ah1s.toml``)::
+
+    [model]
+    kind = "jsbsim"                 # or "fmu"
+    aircraft = "ah1s"               # jsbsim: aircraft name; fmu: path = "model.fmu" (relative to this file)
+
+    [timing]
+    settle_s = 60.0                 # hold-mode run before averaging [s]
+    average_revolutions = 10        # average over this many whole rotor revolutions
+    rotor_speed = "propulsion/engine/rotor-rpm"   # property / variable of the rotor speed ...
+    rotor_speed_unit = "rpm"                      # ... in "rpm" or "rad/s"; or a fixed period_s = 0.185
+
+    [set]                           # fixed values applied before every run
+    "fcs/rpm-governor-active-norm" = 1.0
+
+    [[variables]]                   # one per trim variable, in the order of the solver's x
+    name = "collective"
+    property = "fcs/manual/collective-trim-cmd-norm"   # fmu: variable = "..."
+    unit = ""                       # unit of the property's value (the solver works in it)
+    lower = -1.0                    # range: required
+    upper = 1.0
+    perturbation = 1e-3             # finite-difference step [unit]
+    max_step = 0.1                  # limiter [unit per iteration]
+
+    [[residuals]]                   # jsbsim: default the six body accelerations in SI
+    name = "udot"
+    property = "accelerations/udot-ft_sec2"
+    unit = "m/s^2"                  # SI unit of the residual
+    factor = 0.3048                 # SI value = factor * model value
+
+Every problem in the file is reported as a :class:`MappingError` (a ``ValueError``) naming the file, the
+entry and what is allowed; unknown keys are errors (a typo must not be ignored silently). Whether the named
+properties or variables exist is checked by the adapter against the loaded model (:class:`ModelError`).
+This module needs nothing but the standard library.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from rotortrim.signals import UNIT_SUFFIX
+from rotortrim.solver import Residual, Variable
+
+__all__ = [
+    "AdapterUnavailable",
+    "Mapping",
+    "MappingError",
+    "ModelError",
+    "ResidualMap",
+    "Timing",
+    "VariableMap",
+    "builtin_mapping_path",
+    "load_mapping",
+    "parse_mapping",
+]
+
+KINDS = ("jsbsim", "fmu")
+EXTRAPOLATIONS = ("none", "aitken")
+ROTOR_SPEED_UNITS = {"rpm": 2.0 * math.pi / 60.0, "rad/s": 1.0, "Hz": 2.0 * math.pi}
+ATTITUDES = ("theta", "phi")
+
+
+class MappingError(ValueError):
+    """A mapping file (or dict) that is malformed: the message names the file, the entry and the problem."""
+
+
+class ModelError(ValueError):
+    """A model that cannot be used as mapped: it does not load, or it lacks a mapped property/variable, or
+    it is of a kind the adapter does not support (an FMU that is model-exchange only, FMI 1.0 or 3.0)."""
+
+
+class AdapterUnavailable(ImportError):
+    """The optional package an adapter needs is not installed; the message names the extra to install."""
+
+
+@dataclass(frozen=True)
+class VariableMap:
+    """One trim variable of a foreign model.
+
+    Attributes
+    ----------
+    name : str
+        Name in results (``"collective"``).
+    target : str
+        The model's property or variable the value is written to; empty for an ``attitude`` variable.
+    attitude : str
+        ``"theta"`` or ``"phi"`` (pitch or roll attitude of the held body, in rad) where the variable is an
+        attitude the adapter sets as an initial condition, else ``""``.
+    unit : str
+        Unit of the value (the model's own for a property; rad for an attitude).
+    lower, upper : float
+        Range [unit]; required and finite.
+    scale, perturbation, max_step : float
+        As :class:`rotortrim.solver.Variable` [unit].
+    initial : float
+        Starting value [unit] (default: 0 moved into the range).
+    """
+
+    name: str
+    target: str
+    attitude: str
+    unit: str
+    lower: float
+    upper: float
+    scale: float
+    perturbation: float
+    max_step: float
+    initial: float
+
+    def to_variable(self) -> Variable:
+        """The solver's :class:`~rotortrim.solver.Variable` for this entry."""
+        return Variable(self.name, self.unit, scale=self.scale, perturbation=self.perturbation,
+                        max_step=self.max_step, lower=self.lower, upper=self.upper)
+
+
+@dataclass(frozen=True)
+class ResidualMap:
+    """One residual of a foreign model: ``SI value = factor * model value``.
+
+    Attributes
+    ----------
+    name : str
+        Name in results (``"udot"``).
+    source : str
+        The model's property or output variable that is averaged.
+    unit : str
+        SI unit of the residual (``"m/s^2"``, ``"rad/s^2"``).
+    factor : float
+        Conversion from the model's unit to ``unit`` (0.3048 for ft/s^2 to m/s^2).
+    scale : float
+        Typical magnitude [unit] (:class:`rotortrim.solver.Residual`).
+    """
+
+    name: str
+    source: str
+    unit: str
+    factor: float
+    scale: float
+
+    def to_residual(self) -> Residual:
+        """The solver's :class:`~rotortrim.solver.Residual` for this entry."""
+        return Residual(self.name, self.unit, scale=self.scale)
+
+
+@dataclass(frozen=True)
+class Timing:
+    """How one hold-mode run is made: step, settling, averaging over whole rotor revolutions.
+
+    Attributes
+    ----------
+    dt_s : float or None
+        Integration / communication step [s]; ``None``: the model's own (JSBSim) or required (FMU).
+    settle_s : float
+        Hold-mode run before the averaging window [s].
+    average_revolutions : int
+        Length of the averaging window, in whole rotor revolutions.
+    period_s : float or None
+        Fixed revolution period [s] (a model without rotor speed output, or a non-rotor model: the window
+        is ``average_revolutions * period_s``).
+    rotor_speed : str
+        Property or output variable of the rotor speed; the period is measured from it at the end of the
+        settling (used when ``period_s`` is not given).
+    rotor_speed_unit : str
+        ``"rpm"``, ``"rad/s"`` or ``"Hz"``.
+    extrapolate : str
+        ``"none"``: the residual is the average over the last window. ``"aitken"``: windows ending at
+        ``settle_s - 2 spacing``, ``settle_s - spacing`` and ``settle_s`` give the limit of a slowly decaying
+        single mode (a governor's integrator, say) by vector Aitken extrapolation, where the three windows
+        show a geometric decay with ratio in (0, 0.95); otherwise the last window.
+    extrapolate_spacing_s : float
+        Spacing of the three windows [s] (``"aitken"`` only).
+    timeout_s : float
+        Wall-clock limit of one run [s]; a run past it raises (the trim ends with status ``error``).
+    """
+
+    dt_s: float | None = None
+    settle_s: float = 10.0
+    average_revolutions: int = 5
+    period_s: float | None = None
+    rotor_speed: str = ""
+    rotor_speed_unit: str = "rpm"
+    extrapolate: str = "none"
+    extrapolate_spacing_s: float = 0.0
+    timeout_s: float = 120.0
+
+
+@dataclass(frozen=True)
+class Mapping:
+    """A parsed mapping file (see the module docstring).
+
+    Attributes
+    ----------
+    kind : str
+        ``"jsbsim"`` or ``"fmu"``.
+    name : str
+        Model name for reports.
+    model : dict
+        Kind-specific settings: ``aircraft``, ``root`` (jsbsim); ``path`` (fmu, absolute).
+    variables : tuple of VariableMap
+    residuals : tuple of ResidualMap
+    timing : Timing
+    set_values : dict
+        ``{property or variable: value}`` applied before every run.
+    hold : dict
+        FMU: ``switch`` (the FMU's own hold switch) and ``value``; ``states`` (``{quantity: variable}``) the
+        inputs that hold the body states, set from the flight condition.
+    condition : dict
+        FMU: ``{flight-condition field: variable}`` (``speed_m_s``, ``climb_m_s``, ``altitude_m`` ...).
+    outputs : tuple of str
+        Further properties / output variables reported (averaged over the last window) with each run.
+    source : str
+        Where the mapping came from (file path or ``"<dict>"``).
+    """
+
+    kind: str
+    name: str
+    model: dict
+    variables: tuple[VariableMap, ...]
+    residuals: tuple[ResidualMap, ...]
+    timing: Timing
+    set_values: dict = field(default_factory=dict)
+    hold: dict = field(default_factory=dict)
+    condition: dict = field(default_factory=dict)
+    outputs: tuple[str, ...] = ()
+    source: str = "<dict>"
+
+    @property
+    def variable_names(self) -> tuple[str, ...]:
+        """Names of the trim variables, in order."""
+        return tuple(v.name for v in self.variables)
+
+    def initial_guess(self) -> list[float]:
+        """Starting point [each variable's unit]."""
+        return [v.initial for v in self.variables]
+
+
+# ----------------------------------------------------------------------------------------- parsing helpers
+
+_TOP_KEYS = {"model", "timing", "set", "variables", "residuals", "hold", "condition", "name", "outputs"}
+_MODEL_KEYS = {"jsbsim": {"kind", "aircraft", "root"}, "fmu": {"kind", "path"}}
+_VAR_KEYS = {"name", "property", "variable", "attitude", "unit", "lower", "upper", "scale", "perturbation",
+             "max_step", "initial"}
+_RES_KEYS = {"name", "property", "variable", "unit", "factor", "scale"}
+_TIMING_KEYS = {"dt_s", "settle_s", "average_revolutions", "period_s", "rotor_speed", "rotor_speed_unit",
+                "extrapolate", "extrapolate_spacing_s", "timeout_s"}
+_HOLD_KEYS = {"switch", "value", "states"}
+_CONDITION_FIELDS = ("speed_m_s", "lateral_speed_m_s", "climb_m_s", "sideslip_deg", "altitude_m")
+
+
+def _where(src: str, entry: str) -> str:
+    return f"{src}: {entry}"
+
+
+def _number(value: Any, src: str, entry: str, *, gt: float | None = None, ge: float | None = None,
+            allow_inf: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise MappingError(f"{_where(src, entry)} = {value!r}: must be a number")
+    v = float(value)
+    if math.isnan(v) or (math.isinf(v) and not allow_inf):
+        raise MappingError(f"{_where(src, entry)} = {value!r}: must be a finite number")
+    if gt is not None and not v > gt:
+        raise MappingError(f"{_where(src, entry)} = {value!r}: must be > {gt:g}")
+    if ge is not None and not v >= ge:
+        raise MappingError(f"{_where(src, entry)} = {value!r}: must be >= {ge:g}")
+    return v
+
+
+def _string(value: Any, src: str, entry: str, *, allow_empty: bool = False) -> str:
+    if not isinstance(value, str) or (not allow_empty and not value.strip()):
+        raise MappingError(f"{_where(src, entry)} = {value!r}: must be a non-empty string")
+    return value.strip()
+
+
+def _check_keys(table: Any, allowed: set[str], src: str, entry: str) -> dict:
+    if not isinstance(table, dict):
+        raise MappingError(f"{_where(src, entry)}: must be a table, got {type(table).__name__}")
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise MappingError(f"{_where(src, entry)}: unknown key(s) {', '.join(map(repr, unknown))}; "
+                           f"allowed: {', '.join(sorted(allowed))}")
+    return table
+
+
+def _target(entry: dict, kind: str, src: str, where: str, *, optional: bool = False) -> str:
+    key = "property" if kind == "jsbsim" else "variable"
+    other = "variable" if kind == "jsbsim" else "property"
+    if other in entry:
+        raise MappingError(f"{_where(src, where)}: a {kind} mapping names a '{key}', not a '{other}'")
+    if key not in entry:
+        if optional:
+            return ""
+        raise MappingError(f"{_where(src, where)}: missing '{key}' (the model's {key} to use)")
+    return _string(entry[key], src, f"{where}.{key}")
+
+
+def _variable(entry: Any, i: int, kind: str, src: str) -> VariableMap:
+    where = f"variables[{i}]"
+    entry = _check_keys(entry, _VAR_KEYS, src, where)
+    if "name" not in entry:
+        raise MappingError(f"{_where(src, where)}: missing 'name'")
+    name = _string(entry["name"], src, f"{where}.name")
+    where = f"variables[{i}] ({name!r})"
+    attitude = ""
+    if "attitude" in entry:
+        attitude = _string(entry["attitude"], src, f"{where}.attitude")
+        if kind != "jsbsim":
+            raise MappingError(f"{_where(src, where)}.attitude: only for jsbsim; an FMU's attitude is one of "
+                               "its own variables (name it with 'variable')")
+        if attitude not in ATTITUDES:
+            raise MappingError(f"{_where(src, where)}.attitude = {attitude!r}: must be one of "
+                               f"{', '.join(ATTITUDES)}")
+        if "property" in entry:
+            raise MappingError(f"{_where(src, where)}: give 'attitude' or 'property', not both")
+        target = ""
+    else:
+        target = _target(entry, kind, src, where)
+    unit = entry.get("unit", "rad" if attitude else "")
+    if not isinstance(unit, str):
+        raise MappingError(f"{_where(src, where)}.unit = {unit!r}: must be a string")
+    if attitude and unit != "rad":
+        raise MappingError(f"{_where(src, where)}.unit = {unit!r}: an attitude is in 'rad'")
+    for key in ("lower", "upper"):
+        if key not in entry:
+            raise MappingError(f"{_where(src, where)}: missing '{key}': every trim variable needs a range "
+                               "(lower and upper, in its unit)")
+    lower = _number(entry["lower"], src, f"{where}.lower")
+    upper = _number(entry["upper"], src, f"{where}.upper")
+    if not lower < upper:
+        raise MappingError(f"{_where(src, where)}: range [{lower:g}, {upper:g}] is empty; need lower < upper")
+    width = upper - lower
+    scale = _number(entry.get("scale", width / 4.0), src, f"{where}.scale", gt=0)
+    perturbation = _number(entry.get("perturbation", 1e-4 * width), src, f"{where}.perturbation", gt=0)
+    if perturbation >= width / 2.0:
+        raise MappingError(f"{_where(src, where)}.perturbation = {perturbation:g}: must be below half the "
+                           f"range ({width / 2.0:g})")
+    max_step = _number(entry.get("max_step", math.inf), src, f"{where}.max_step", gt=0, allow_inf=True)
+    initial = _number(entry.get("initial", min(max(0.0, lower), upper)), src, f"{where}.initial")
+    if not lower <= initial <= upper:
+        raise MappingError(f"{_where(src, where)}.initial = {initial:g}: outside the range "
+                           f"[{lower:g}, {upper:g}]")
+    return VariableMap(name, target, attitude, unit, lower, upper, scale, perturbation, max_step, initial)
+
+
+def _residual(entry: Any, i: int, kind: str, src: str) -> ResidualMap:
+    where = f"residuals[{i}]"
+    entry = _check_keys(entry, _RES_KEYS, src, where)
+    if "name" not in entry:
+        raise MappingError(f"{_where(src, where)}: missing 'name'")
+    name = _string(entry["name"], src, f"{where}.name")
+    where = f"residuals[{i}] ({name!r})"
+    source = _target(entry, kind, src, where)
+    unit = entry.get("unit", "")
+    if unit not in UNIT_SUFFIX:
+        raise MappingError(f"{_where(src, where)}.unit = {unit!r}: must be an SI unit of "
+                           f"rotortrim.signals ({', '.join(repr(u) for u in UNIT_SUFFIX)})")
+    factor = _number(entry.get("factor", 1.0), src, f"{where}.factor")
+    if factor == 0.0:
+        raise MappingError(f"{_where(src, where)}.factor: must not be 0")
+    scale = _number(entry.get("scale", 1.0), src, f"{where}.scale", gt=0)
+    return ResidualMap(name, source, unit, factor, scale)
+
+
+def _timing(table: Any, src: str) -> Timing:
+    t = _check_keys(table, _TIMING_KEYS, src, "timing")
+    kw: dict[str, Any] = {}
+    if "dt_s" in t:
+        kw["dt_s"] = _number(t["dt_s"], src, "timing.dt_s", gt=0)
+    if "settle_s" in t:
+        kw["settle_s"] = _number(t["settle_s"], src, "timing.settle_s", ge=0)
+    if "average_revolutions" in t:
+        n = t["average_revolutions"]
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise MappingError(f"{_where(src, 'timing.average_revolutions')} = {n!r}: must be an integer >= 1")
+        kw["average_revolutions"] = n
+    if "period_s" in t:
+        kw["period_s"] = _number(t["period_s"], src, "timing.period_s", gt=0)
+    if "rotor_speed" in t:
+        kw["rotor_speed"] = _string(t["rotor_speed"], src, "timing.rotor_speed")
+    if "rotor_speed_unit" in t:
+        u = t["rotor_speed_unit"]
+        if u not in ROTOR_SPEED_UNITS:
+            raise MappingError(f"{_where(src, 'timing.rotor_speed_unit')} = {u!r}: must be one of "
+                               f"{', '.join(ROTOR_SPEED_UNITS)}")
+        kw["rotor_speed_unit"] = u
+    if "extrapolate" in t:
+        e = t["extrapolate"]
+        if e not in EXTRAPOLATIONS:
+            raise MappingError(f"{_where(src, 'timing.extrapolate')} = {e!r}: must be one of "
+                               f"{', '.join(EXTRAPOLATIONS)}")
+        kw["extrapolate"] = e
+    if "extrapolate_spacing_s" in t:
+        kw["extrapolate_spacing_s"] = _number(t["extrapolate_spacing_s"], src, "timing.extrapolate_spacing_s", gt=0)
+    if "timeout_s" in t:
+        kw["timeout_s"] = _number(t["timeout_s"], src, "timing.timeout_s", gt=0)
+    timing = Timing(**kw)
+    if timing.period_s is None and not timing.rotor_speed:
+        raise MappingError(f"{src}: timing: give the revolution period (period_s) or the rotor speed to "
+                           "measure it from (rotor_speed)")
+    if timing.extrapolate == "aitken":
+        spacing = timing.extrapolate_spacing_s or timing.settle_s / 3.0
+        if not spacing > 0 or 2.0 * spacing >= timing.settle_s:
+            raise MappingError(f"{src}: timing: extrapolate = 'aitken' needs settle_s > 2 * "
+                               f"extrapolate_spacing_s (got settle_s {timing.settle_s:g}, spacing {spacing:g})")
+        timing = Timing(**{**timing.__dict__, "extrapolate_spacing_s": spacing})
+    return timing
+
+
+def _scalar_table(table: Any, src: str, entry: str) -> dict[str, float | bool]:
+    if not isinstance(table, dict):
+        raise MappingError(f"{_where(src, entry)}: must be a table of name = value")
+    out: dict[str, float | bool] = {}
+    for k, v in table.items():
+        if isinstance(v, bool):
+            out[k] = v
+        else:
+            out[k] = _number(v, src, f"{entry}.{k!r}")
+    return out
+
+
+def parse_mapping(data: dict, source: str = "<dict>", base_dir: Path | None = None) -> Mapping:
+    """Validate a mapping given as a dict (the parsed TOML).
+
+    Parameters
+    ----------
+    data : dict
+        The mapping's tables (see the module docstring).
+    source : str, optional
+        Name used in error messages.
+    base_dir : Path, optional
+        Folder that relative paths (``model.path``, ``model.root``) are relative to; default the current one.
+
+    Returns
+    -------
+    Mapping
+
+    Raises
+    ------
+    MappingError
+        Anything malformed, named.
+    """
+    src = source
+    data = _check_keys(data, _TOP_KEYS, src, "top level")
+    model = _check_keys(data.get("model"), set().union(*_MODEL_KEYS.values()), src, "model") \
+        if "model" in data else None
+    if model is None:
+        raise MappingError(f"{src}: missing [model] table (kind = 'jsbsim' or 'fmu')")
+    kind = model.get("kind")
+    if kind not in KINDS:
+        raise MappingError(f"{_where(src, 'model.kind')} = {kind!r}: must be one of {', '.join(KINDS)}")
+    _check_keys(model, _MODEL_KEYS[kind], src, "model")
+    base = Path(base_dir) if base_dir is not None else Path.cwd()
+    model_out: dict[str, Any] = {}
+    if kind == "jsbsim":
+        model_out["aircraft"] = _string(model.get("aircraft", ""), src, "model.aircraft")
+        if "root" in model:
+            model_out["root"] = str((base / _string(model["root"], src, "model.root")).resolve())
+    else:
+        if "path" in model:
+            model_out["path"] = str((base / _string(model["path"], src, "model.path")).resolve())
+    name = data.get("name", model_out.get("aircraft") or Path(model_out.get("path", "model")).stem)
+    name = _string(name, src, "name")
+
+    raw_vars = data.get("variables")
+    if not isinstance(raw_vars, list) or not raw_vars:
+        raise MappingError(f"{src}: needs at least one [[variables]] entry")
+    variables = tuple(_variable(v, i, kind, src) for i, v in enumerate(raw_vars))
+    raw_res = data.get("residuals")
+    if raw_res is None and kind == "jsbsim":
+        residuals = JSBSIM_BODY_ACCELERATIONS
+    else:
+        if not isinstance(raw_res, list) or not raw_res:
+            raise MappingError(f"{src}: needs at least one [[residuals]] entry")
+        residuals = tuple(_residual(r, i, kind, src) for i, r in enumerate(raw_res))
+    for what, items in (("variable", variables), ("residual", residuals)):
+        names = [x.name for x in items]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise MappingError(f"{src}: {what} name(s) used twice: {', '.join(dup)}")
+    targets = [v.target for v in variables if v.target]
+    dup = sorted({t for t in targets if targets.count(t) > 1})
+    if dup:
+        raise MappingError(f"{src}: two trim variables write the same {('property' if kind == 'jsbsim' else 'variable')}:"
+                           f" {', '.join(dup)}")
+    atts = [v.attitude for v in variables if v.attitude]
+    if len(set(atts)) != len(atts):
+        raise MappingError(f"{src}: an attitude is mapped twice")
+    timing = _timing(data.get("timing", {}), src)
+    set_values = _scalar_table(data.get("set", {}), src, "set")
+    hold = _check_keys(data.get("hold", {}), _HOLD_KEYS, src, "hold")
+    hold_out: dict[str, Any] = {}
+    if "switch" in hold:
+        hold_out["switch"] = _string(hold["switch"], src, "hold.switch")
+        value = hold.get("value", True)
+        hold_out["value"] = value if isinstance(value, bool) else _number(value, src, "hold.value")
+    if "states" in hold:
+        states = hold["states"]
+        if not isinstance(states, dict) or not states:
+            raise MappingError(f"{_where(src, 'hold.states')}: must be a table of quantity = variable")
+        hold_out["states"] = {k: _string(v, src, f"hold.states.{k}") for k, v in states.items()}
+    if kind == "fmu" and not hold_out:
+        raise MappingError(f"{src}: an FMU mapping needs [hold]: the FMU's own hold switch (switch = 'name') "
+                           "or the inputs that hold its body states (states = {{...}})")
+    cond = _check_keys(data.get("condition", {}), set(_CONDITION_FIELDS), src, "condition")
+    cond_out = {k: _string(v, src, f"condition.{k}") for k, v in cond.items()}
+    outputs = data.get("outputs", [])
+    if not isinstance(outputs, list):
+        raise MappingError(f"{_where(src, 'outputs')}: must be a list of names")
+    outputs = tuple(_string(o, src, f"outputs[{i}]") for i, o in enumerate(outputs))
+    return Mapping(kind, name, model_out, variables, residuals, timing, set_values, hold_out, cond_out,
+                   outputs, src)
+
+
+def load_mapping(path: str | Path) -> Mapping:
+    """Read and validate a mapping TOML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file; relative paths inside it are relative to its folder.
+
+    Returns
+    -------
+    Mapping
+
+    Raises
+    ------
+    MappingError
+        The file is missing, not TOML, or malformed (named).
+    """
+    p = Path(path).expanduser()
+    if not p.is_file():
+        raise MappingError(f"{path}: no such mapping file")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise MappingError(f"{path}: not valid TOML: {exc}") from None
+    return parse_mapping(data, str(path), p.resolve().parent)
+
+
+def builtin_mapping_path(name: str) -> Path:
+    """Path of a mapping shipped with rotortrim (``"ah1s"`` -> ``adapters/data/ah1s.toml``).
+
+    Raises
+    ------
+    MappingError
+        No such built-in mapping (the message lists the ones there are).
+    """
+    folder = resources.files("rotortrim.adapters") / "data"
+    names = sorted(p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml"))
+    if name not in names:
+        raise MappingError(f"no built-in mapping {name!r}; built-in: {', '.join(names) or 'none'}")
+    return Path(str(folder / f"{name}.toml"))
+
+
+FT_TO_M = 0.3048
+#: The six body accelerations of JSBSim (``accelerations/*``), converted to SI: the default residuals of a
+#: JSBSim mapping. Scales: 1 m/s^2 and 1 rad/s^2.
+JSBSIM_BODY_ACCELERATIONS = (
+    ResidualMap("udot", "accelerations/udot-ft_sec2", "m/s^2", FT_TO_M, 1.0),
+    ResidualMap("vdot", "accelerations/vdot-ft_sec2", "m/s^2", FT_TO_M, 1.0),
+    ResidualMap("wdot", "accelerations/wdot-ft_sec2", "m/s^2", FT_TO_M, 1.0),
+    ResidualMap("pdot", "accelerations/pdot-rad_sec2", "rad/s^2", 1.0, 1.0),
+    ResidualMap("qdot", "accelerations/qdot-rad_sec2", "rad/s^2", 1.0, 1.0),
+    ResidualMap("rdot", "accelerations/rdot-rad_sec2", "rad/s^2", 1.0, 1.0),
+)
