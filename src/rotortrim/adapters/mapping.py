@@ -92,7 +92,8 @@ class VariableMap:
         The model's property or variable the value is written to; empty for an ``attitude`` variable.
     attitude : str
         ``"theta"`` or ``"phi"`` (pitch or roll attitude of the held body, in rad) where the variable is an
-        attitude the adapter sets as an initial condition, else ``""``.
+        attitude: JSBSim sets it as an initial condition; for an FMU it is also written to ``target`` and
+        used for the body velocities of ``[hold.states]``. Else ``""``.
     unit : str
         Unit of the value (the model's own for a property; rad for an attitude).
     lower, upper : float
@@ -310,15 +311,15 @@ def _variable(entry: Any, i: int, kind: str, src: str) -> VariableMap:
     attitude = ""
     if "attitude" in entry:
         attitude = _string(entry["attitude"], src, f"{where}.attitude")
-        if kind != "jsbsim":
-            raise MappingError(f"{_where(src, where)}.attitude: only for jsbsim; an FMU's attitude is one of "
-                               "its own variables (name it with 'variable')")
         if attitude not in ATTITUDES:
             raise MappingError(f"{_where(src, where)}.attitude = {attitude!r}: must be one of "
                                f"{', '.join(ATTITUDES)}")
-        if "property" in entry:
-            raise MappingError(f"{_where(src, where)}: give 'attitude' or 'property', not both")
-        target = ""
+        if kind == "jsbsim":  # an initial condition the adapter sets
+            if "property" in entry:
+                raise MappingError(f"{_where(src, where)}: give 'attitude' or 'property', not both")
+            target = ""
+        else:  # an FMU variable, also used to resolve the body velocities held
+            target = _target(entry, kind, src, where)
     else:
         target = _target(entry, kind, src, where)
     unit = entry.get("unit", "rad" if attitude else "")
