@@ -103,12 +103,22 @@ def _captured_output() -> Iterator[list[str]]:
             os.dup2(tmp.fileno(), 2)
             yield out
         finally:
+            _flush_c_streams()  # JSBSim's std::cout goes through C stdio's buffer: empty it here
             os.dup2(saved[0], 1)
             os.dup2(saved[1], 2)
             os.close(saved[0])
             os.close(saved[1])
             tmp.seek(0)
             out.append(tmp.read().decode("utf-8", "replace"))
+
+
+def _flush_c_streams() -> None:
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError, TypeError):  # no C library to call: nothing buffered we can reach
+        pass
 
 
 def jsbsim_mapping(model: str | Mapping) -> Mapping:

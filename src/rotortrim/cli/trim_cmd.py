@@ -11,6 +11,7 @@ import sys
 
 from rotortrim import signals as S
 from rotortrim.cli import common as C
+from rotortrim.cli import export_cmd
 from rotortrim.problems.rotorcraft import DEFAULT_AXES, SOLVER_DEFAULTS, TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS
@@ -52,6 +53,7 @@ def add_parser(subparsers) -> None:
         "1: not converged, 2: bad input.",
     )
     C.add_aircraft_args(p)
+    export_cmd.add_model_args(p)  # --model jsbsim:... / fmu:... --mapping: dispatched in run()
     C.add_condition_args(p)
     s = p.add_argument_group("solver")
     s.add_argument("--epsilon", type=C.number("residual norm", gt=0), default=_TRIM_DEFAULTS["epsilon"],
@@ -116,6 +118,10 @@ def _settings(args) -> TrimSettings:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.model is not None or args.mapping is not None:
+        if args.model is None:
+            raise C.CliError("--mapping: needs --model (jsbsim:NAME or fmu:MODEL.fmu)")
+        return export_cmd.run_trim(args)
     settings = _settings(args)
     aircraft = C.aircraft_from_args(args)
     condition = C.condition_from_args(args)
