@@ -18,6 +18,7 @@ nav:
   - Conventions: conventions.md
   - Command line: cli.md
   - Aircraft definitions: aircraft.md
+  - Models we did not write (JSBSim, FMI): adapters.md
   - Sources of the built-in numbers:
       - sources/README.md
       - Bell 206-like: sources/bell206.md
