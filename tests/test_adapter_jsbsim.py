@@ -193,6 +193,9 @@ def test_bad_mappings_and_models_are_named_errors(tmp_path):
         parse_mapping({**base, "variables": [{"name": "c", "property": "x", "upper": 1}]})
     with pytest.raises(ValueError, match="own atmosphere"):
         JSBSimTrimProblem("ah1s", FlightCondition(density_kg_m3=1.0))
+    # at sea level the AH-1S stands on its skids: a flight trim there would balance the ground reaction
+    with pytest.raises(ValueError, match="altitude_m = 0: the ah1s stands on its gear"):
+        JSBSimTrimProblem("ah1s", FlightCondition(speed_m_s=30.0))
 
 
 def test_cli_trim_and_export(tmp_path, capsys):

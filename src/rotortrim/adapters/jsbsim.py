@@ -221,6 +221,22 @@ class JSBSimTrimProblem(TrimProblem):
         self._rpm_node = pm.get_node(m.timing.rotor_speed, False) if m.timing.rotor_speed else None
         self._integrator_defaults = {p: self.fdm.get_property_value(p) for p in INTEGRATORS}
         self.dt = float(self.fdm.get_delta_t())
+        self._check_airborne()
+
+    def _check_airborne(self) -> None:
+        """A flight trim of an aircraft standing on its gear is meaningless (the ground reaction balances it):
+        refuse an altitude at which JSBSim puts the gear on its terrain (elevation 0), before any run."""
+        pm = self.fdm.get_property_manager()
+        if not pm.hasNode("gear/wow"):
+            return
+        self.fdm.set_property_value("ic/h-sl-ft", self.condition.altitude_m / FT_TO_M)
+        self.fdm.run_ic()
+        if self.fdm.get_property_value("gear/wow") > 0.5:
+            raise ValueError(
+                f"FlightCondition.altitude_m = {self.condition.altitude_m:g}: the {self.mapping.model['aircraft']} "
+                "stands on its gear there (JSBSim's terrain is at 0 m); a flight trim needs it airborne: give an "
+                "altitude of a few metres or more, e.g. 300 m (1000 ft)"
+            )
 
     # ------------------------------------------------------------------------------------------ checks
     def _check_properties(self) -> None:
