@@ -430,7 +430,7 @@ def trim_jsbsim(model: str | Mapping = "ah1s", condition: FlightCondition | None
     model : str or Mapping, optional
         Built-in mapping name, mapping file or :class:`Mapping`. Default ``"ah1s"``.
     condition : FlightCondition, optional
-        Default hover at sea level.
+        Default hover at 1000 ft (304.8 m): at sea level JSBSim's aircraft stand on their gear.
     x0 : array_like, optional
         Starting point [variables' units]; default the mapping's initial values.
     epsilon : float, optional
@@ -445,7 +445,7 @@ def trim_jsbsim(model: str | Mapping = "ah1s", condition: FlightCondition | None
     TrimResult
         With ``result.problem`` (the :class:`JSBSimTrimProblem`) attached for :func:`free_flight`.
     """
-    problem = JSBSimTrimProblem(model, condition)
+    problem = JSBSimTrimProblem(model, condition if condition is not None else FlightCondition(altitude_m=304.8))
     result = solve(problem, x0, epsilon=epsilon, max_iterations=max_iterations, **solve_options)
     result.problem = problem
     return result
