@@ -6,6 +6,8 @@ from pathlib import Path
 
 import pytest
 
+# optional extras a notebook needs (skipped with the reason when missing)
+REQUIRES = {"02_jsbsim_ah1s": ["jsbsim"]}
 EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples").glob("*.ipynb"))
 
 
@@ -14,6 +16,8 @@ def test_notebook_runs(path, tmp_path, monkeypatch):
     nbformat = pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
     pytest.importorskip("ipykernel")
+    for module in REQUIRES.get(path.stem, []):
+        pytest.importorskip(module)
     monkeypatch.chdir(tmp_path)  # whatever a notebook writes lands here
     nb = nbformat.read(path, as_version=4)
     # a hang guard, not a speed test: each notebook runs in well under a minute
