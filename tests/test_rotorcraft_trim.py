@@ -141,7 +141,11 @@ def test_settled_state_starts_a_trimmed_free_flight(hover, bell):
     r = sim.run(hover.state, hover.controls_rad, FlightCondition(), revolutions=1, average_revolutions=1, hold=False)
     x0, x1 = hover.state, r.state
     assert np.max(np.abs(x1[0:3] - x0[0:3])) < 0.02  # m/s after 0.15 s
-    assert np.max(np.abs(x1[3:6] - x0[3:6])) < 0.01  # rad/s
+    # rad/s: the blades' flap equations see the body's own acceleration in free flight (model/rotor.py); the
+    # airframe's 2/rev vibration (pdot about 3 rad/s^2 at 2/rev in this hover) rectifies through it into a
+    # mean roll and pitch acceleration of about 0.1 rad/s^2, which the held trim does not see: measured
+    # 0.020 rad/s after the first revolution (0.004 without that coupling)
+    assert np.max(np.abs(x1[3:6] - x0[3:6])) < 0.03
     assert np.linalg.norm(r.accelerations) < 0.05
 
 

@@ -6,6 +6,8 @@ The front door (each name is imported on first use, so ``import rotortrim`` is c
     res = rotortrim.trim("bell206", speed_m_s=30)      # name, path or Aircraft; condition or its fields
     res.success, res.variables, res.operating_point
     run = rotortrim.simulate(from_trim=res, hold=False, revolutions=60)
+    flight = rotortrim.fly(res, duration_s=12, scas=(0.1, 1, 1))     # hold 1 s, release, SCAS
+    lin = rotortrim.linearize(res); lin.modes, lin.derivative("Xu")
     ac = rotortrim.load_aircraft("bell206")
 
 Layers (each imports only the ones below it): cli, api, analysis -> problems -> solver | sim -> model ->
@@ -23,6 +25,14 @@ __version__ = "0.1.0"
 _EXPORTS = {
     "trim": "rotortrim.api",
     "simulate": "rotortrim.api",
+    "fly": "rotortrim.api",
+    "linearize": "rotortrim.api",
+    "Scas": "rotortrim.flight.free",
+    "Step": "rotortrim.flight.free",
+    "Doublet": "rotortrim.flight.free",
+    "InputHistory": "rotortrim.flight.free",
+    "FlightResult": "rotortrim.flight.free",
+    "LinearModel": "rotortrim.flight.linear",
     "load_aircraft": "rotortrim.aircraft",
     "Aircraft": "rotortrim.aircraft",
     "DefinitionError": "rotortrim.aircraft",
@@ -40,7 +50,9 @@ __all__ = ["__version__", *sorted(_EXPORTS)]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
     from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft  # noqa: F401
-    from rotortrim.api import simulate, trim  # noqa: F401
+    from rotortrim.api import fly, linearize, simulate, trim  # noqa: F401
+    from rotortrim.flight.free import Doublet, FlightResult, InputHistory, Scas, Step  # noqa: F401
+    from rotortrim.flight.linear import LinearModel  # noqa: F401
     from rotortrim.problems.rotorcraft import (  # noqa: F401
         OperatingPoint,
         RotorcraftTrimResult,

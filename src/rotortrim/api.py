@@ -8,12 +8,16 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from rotortrim.aircraft import Aircraft, load_aircraft
+from rotortrim.flight.free import FlightResult, PilotInput, Scas
+from rotortrim.flight.free import fly as _fly
+from rotortrim.flight.linear import LinearModel
+from rotortrim.flight.linear import linearize as _linearize
 from rotortrim.problems.rotorcraft import (
     RotorcraftTrimResult,
     TrimFailure,
@@ -24,7 +28,7 @@ from rotortrim.problems.rotorcraft import (
 from rotortrim.sim.condition import FlightCondition, real_number
 from rotortrim.sim.simulator import SimulationResult, Simulator
 
-__all__ = ["Aircraft", "FlightCondition", "TrimFailure", "load_aircraft", "simulate", "trim"]
+__all__ = ["Aircraft", "FlightCondition", "TrimFailure", "fly", "linearize", "load_aircraft", "simulate", "trim"]
 
 
 def simulate(
@@ -104,3 +108,64 @@ def simulate(
     x0 = sim.initial_state(cond, pitch, roll, internal=internal)
     return sim.run(x0, u, cond, revolutions=revolutions, average_revolutions=average_revolutions,
                    hold=bool(hold), record=bool(record))
+
+
+def _from_trim(from_trim, what: str):
+    from rotortrim.problems.rotorcraft import RotorcraftTrimResult as _R
+
+    if not isinstance(from_trim, _R):
+        raise TypeError(f"{what}: expected the result of rotortrim.trim(), not {type(from_trim).__name__}")
+    return from_trim.problem
+
+
+def fly(
+    from_trim: RotorcraftTrimResult,
+    *,
+    duration_s: float = 12.0,
+    hold_s: float = 1.0,
+    scas: Scas | tuple[float, float, float] | None = None,
+    inputs: Sequence[PilotInput] = (),
+) -> FlightResult:
+    """Release a trim into free flight (:func:`rotortrim.flight.free.fly`): hold its settled state for
+    ``hold_s`` [s], then fly free for ``duration_s`` [s] with the trim's controls, the pilot ``inputs``
+    (:class:`~rotortrim.flight.free.Step`, :class:`~rotortrim.flight.free.Doublet`,
+    :class:`~rotortrim.flight.free.InputHistory`; times from the release) and the rate feedback ``scas``
+    (a :class:`~rotortrim.flight.free.Scas` or gains ``(kp, kq, kr)`` [s] with the default signs).
+
+    Parameters
+    ----------
+    from_trim : RotorcraftTrimResult
+        The trim (its aircraft, integrator, step, condition, settled state and controls).
+    duration_s, hold_s : float
+        Free flight and hold before it [s].
+    scas : Scas or (kp, kq, kr), optional
+        Rate feedback (default none).
+    inputs : sequence of PilotInput
+        Pilot inputs added to the trim's controls.
+    """
+    problem = _from_trim(from_trim, "fly(from_trim)")
+    if scas is not None and not isinstance(scas, Scas):
+        try:
+            kp, kq, kr = scas
+        except (TypeError, ValueError):
+            raise TypeError(f"scas = {scas!r}: expected a Scas or three gains (kp, kq, kr) [s]") from None
+        scas = Scas(kp, kq, kr)
+    return _fly(problem.simulator, from_trim.state, from_trim.controls_rad, problem.condition,
+                duration_s=duration_s, hold_s=hold_s, scas=scas, inputs=inputs)
+
+
+def linearize(from_trim: RotorcraftTrimResult, **options: Any) -> LinearModel:
+    """The linear model at a trim (:func:`rotortrim.flight.linear.linearize`): A, B of u, v, w, p, q, r, phi,
+    theta, psi and the four controls, the named modes and the normalised stability derivatives.
+
+    Parameters
+    ----------
+    from_trim : RotorcraftTrimResult
+        The trim (aircraft, integrator, condition, settled state, controls).
+    **options
+        ``settle_revolutions`` (default 8), ``average_revolutions`` (default 2) of the held runs.
+    """
+    problem = _from_trim(from_trim, "linearize(from_trim)")
+    model = _linearize(problem.simulator, from_trim.state, from_trim.controls_rad, problem.condition, **options)
+    model.meta["trim_converged"] = bool(from_trim.success)
+    return model

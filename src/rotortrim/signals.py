@@ -32,15 +32,18 @@ __all__ = [
     "COMPONENT_OUTPUTS",
     "CONDITION",
     "CONTROLS",
+    "DERIVATIVE_AXES",
     "DISPLAY_UNITS",
     "DRIVETRAIN_OUTPUTS",
     "DRIVETRAIN_STATES",
     "ROTOR_OUTPUTS",
     "ROTOR_STATES",
+    "SCAS_GAINS",
     "Signal",
     "UNIT_SUFFIX",
     "component_outputs",
     "find",
+    "stability_derivative",
     "rotor_outputs",
     "rotor_states",
     "unit_suffix",
@@ -65,6 +68,11 @@ UNIT_SUFFIX: dict[str, str] = {
     "rad/s^2": "rad_s2",
     "deg/s^2": "deg_s2",
     "kg/m^3": "kg_m3",
+    "1/s": "1_s",
+    "1/s^2": "1_s2",
+    "m/(s rad)": "m_s_rad",
+    "m/(s^2 rad)": "m_s2_rad",
+    "rad/(m s)": "rad_m_s",
 }
 
 #: SI unit -> (unit people read, factor from SI). Only angles differ.
@@ -233,6 +241,15 @@ def component_outputs(component: str, start: int) -> tuple[Signal, ...]:
 ROTOR_OUTPUTS = rotor_outputs("ROTOR", 0)
 COMPONENT_OUTPUTS = component_outputs("COMPONENT", 0)
 
+# --- stability augmentation (sim/flight.py Scas): rate feedback, control [rad] per rate [rad/s] ------------
+SCAS_GAINS = _table([
+    ("scas.kp", "s", "roll-rate feedback to the lateral cyclic (rad per rad/s)"),
+    ("scas.kq", "s", "pitch-rate feedback to the longitudinal cyclic (rad per rad/s)"),
+    ("scas.kr", "s", "yaw-rate feedback to the pedal (rad per rad/s)"),
+])
+#: Time from the release of a flight from trim (negative while held).
+FLIGHT_TIME = Signal("t", "s", "time from the release into free flight (negative while held)")
+
 # --- derived outputs of a trim or run ---------------------------------------------------------------------
 TOTAL_POWER = Signal("total_power", "W", "sum of the rotors' shaft power")
 
@@ -245,7 +262,34 @@ CONDITION = _table([
     ("altitude", "m", "ISA altitude"),
     ("density", "kg/m^3", "air density"),
     ("temperature", "K", "air temperature"),
+    ("turn_rate", "deg/s", "steady turn rate dpsi/dt about the vertical, right turn positive"),
+    ("bank", "deg", "bank angle of a coordinated turn; sets the turn rate g tan(bank) / V"),
+    ("flight_path", "deg", "flight-path angle above the horizontal (sets the climb rate V tan(angle))"),
 ])
+
+
+#: The axes of the normalised stability derivatives: force per unit mass X, Y, Z; angular acceleration L, M, N.
+DERIVATIVE_AXES = "XYZLMN"
+
+
+def stability_derivative(axis: str, wrt: Signal) -> Signal:
+    """The signal of a normalised stability derivative (Padfield's notation): ``axis`` one of X, Y, Z (body
+    force per unit mass [m/s^2]) or L, M, N (the angular acceleration I^-1 M of the moments [rad/s^2]),
+    ``wrt`` a body state u..r or a control. Named ``Xu``, ``Mq`` for a state and ``Z_collective`` for a
+    control; the unit is the axis's over ``wrt``'s (``Xu_1_s``, ``Xq_m_s_rad``, ``Lu_rad_m_s``,
+    ``Z_collective_m_s2_rad``, ``L_lateral_cyclic_1_s2``)."""
+    if axis not in DERIVATIVE_AXES or len(axis) != 1:
+        raise ValueError(f"axis {axis!r}: must be one of {', '.join(DERIVATIVE_AXES)}")
+    per = {"m/s": ("1/s", "rad/(m s)"), "rad/s": ("m/(s rad)", "1/s"), "rad": ("m/(s^2 rad)", "1/s^2")}
+    if wrt.unit not in per:
+        raise ValueError(f"stability derivative with respect to {wrt.name!r} [{wrt.unit}]: must be a velocity, "
+                         "a rate or a control")
+    force = axis in "XYZ"
+    unit = per[wrt.unit][0 if force else 1]
+    is_control = any(wrt.name == c.name for c in CONTROLS)
+    name = f"{axis}_{wrt.name}" if is_control else f"{axis}{wrt.name}"
+    what = "body force per unit mass" if force else "angular acceleration of the body moment"
+    return Signal(name, unit, f"d({axis}: {what})/d({wrt.name})")
 
 
 def find(signals: Sequence[Signal], name: str) -> Signal:

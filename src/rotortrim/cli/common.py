@@ -179,6 +179,9 @@ CONDITION_FLAGS = {
     "altitude_m": "--altitude",
     "density_kg_m3": "--density",
     "temperature_K": "--temperature",
+    "turn_rate_deg_s": "--turn-rate",
+    "bank_deg": "--bank",
+    "flight_path_deg": "--flight-path",
 }
 
 
@@ -215,6 +218,23 @@ def add_condition_args(p: argparse.ArgumentParser) -> None:
                    help="air density override [kg/m^3], in (0, 5) (default: ISA at --altitude)")
     g.add_argument("--temperature", type=number("K"), default=None, metavar="K",
                    help="air temperature override [K], in (100, 400) (default: ISA at --altitude)")
+    add_manoeuvre_args(p)
+
+
+def add_manoeuvre_args(p: argparse.ArgumentParser) -> None:
+    """Steady manoeuvres: ``--turn-rate DEG_S`` or ``--bank DEG``, and ``--flight-path DEG``."""
+    g = p.add_argument_group("steady manoeuvre")
+    turn = g.add_mutually_exclusive_group()
+    turn.add_argument("--turn-rate", dest="turn_rate", type=number("deg/s"), default=None, metavar="DEG_S",
+                      help="steady turn rate about the vertical [deg/s], right turn positive, within -180..180; "
+                      "the turn's body rates are held, the roll attitude is trimmed (coordinated at zero "
+                      "--sideslip)")
+    turn.add_argument("--bank", type=number("deg"), default=None, metavar="DEG",
+                      help="coordinated turn at this bank angle [deg], within -89..89: turn rate g tan(bank) / V "
+                      "(needs --speed > 0); the roll attitude is still trimmed")
+    g.add_argument("--flight-path", dest="flight_path", type=number("deg"), default=None, metavar="DEG",
+                   help="flight-path angle above the horizontal [deg], within -89..89, instead of --climb: "
+                   "climb rate V tan(angle) (needs --speed > 0)")
 
 
 def condition_from_args(args: argparse.Namespace) -> FlightCondition:
@@ -228,6 +248,9 @@ def condition_from_args(args: argparse.Namespace) -> FlightCondition:
             altitude_m=args.altitude,
             density_kg_m3=args.density,
             temperature_K=args.temperature,
+            turn_rate_deg_s=getattr(args, "turn_rate", None),
+            bank_deg=getattr(args, "bank", None),
+            flight_path_deg=getattr(args, "flight_path", None),
         )
     except ValueError as exc:
         raise CliError(flagify(str(exc), CONDITION_FLAGS)) from None
@@ -261,6 +284,11 @@ def describe_condition(c: FlightCondition) -> str:
         text += f", density {c.density_kg_m3:g} kg/m^3"
     if c.temperature_K is not None:
         text += f", temperature {c.temperature_K:g} K"
+    if c.is_manoeuvre:
+        text += (f"; turn rate {math.degrees(c.turn_rate_rad_s):.4g} deg/s"
+                 + (f" (bank {c.bank_deg:g} deg)" if c.bank_deg is not None else "")
+                 + f", load factor {c.load_factor:.4g}, climb {c.climb_rate_m_s:.4g} m/s"
+                 + (f" (flight path {c.flight_path_deg:g} deg)" if c.flight_path_deg is not None else ""))
     return text
 
 

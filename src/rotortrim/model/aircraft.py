@@ -5,6 +5,15 @@
 gravity). In hold mode the body-state derivatives are computed, reported in ``y[0:6]`` and then zeroed,
 so velocity, attitude and rates stay where they are while rotor azimuth, flapping, inflow and rotor
 speed evolve (Friedman & Rand 2008, section II).
+
+The blades' flap equations see the body's own linear and angular acceleration (the hub moves with the
+body; :func:`rotortrim.model.rotor.hub_acceleration`). Those accelerations depend on the rotor loads, which
+depend on the flap accelerations: an implicit coupling. It is made explicit by using the body accelerations
+of the previous right-hand-side evaluation, read from ``y[0:6]`` before this evaluation overwrites them (a
+lag of one Runge-Kutta stage, at most half a step: 5 deg of azimuth at 36 steps per revolution; the
+loosely coupled, one-evaluation-lagged exchange of partitioned multibody solvers, e.g. Felippa, Park &
+Farhat, Comput. Methods Appl. Mech. Engrg. 190, 2001). In hold mode the body does not accelerate, so they
+are zero there, and at a trim the held body's averaged accelerations vanish anyway.
 """
 
 from numba import njit
@@ -59,12 +68,18 @@ def aircraft_rhs(x, u_ctrl, en, hold, model, xdot, y, work):
     wb = (x[3], x[4], x[5])
     gb = gravity_body(x[6], x[7], en[E_G])
     omega_d = x[X_OMEGA]
+    # the body's acceleration the blades see: the previous evaluation's (module docstring); none when held
+    if hold:
+        acc_b = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    else:
+        acc_b = (y[0], y[1], y[2], y[3], y[4], y[5])
     total = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     shaft_torque = 0.0
     n_rotors = rp.shape[0]
     for i in range(n_rotors):
         lx, ly, lz, lmx, lmy, lmz, q = rotor_loads(
-            i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, x[X_AZ], rp, bp, st, dp, af_data, af_grid, work
+            i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, x[X_AZ], rp, bp, st, dp, af_data, af_grid, work,
+            acc_b,
         )
         total = (total[0] + lx, total[1] + ly, total[2] + lz, total[3] + lmx, total[4] + lmy, total[5] + lmz)
         shaft_torque += rp[i, R_GEAR] * q

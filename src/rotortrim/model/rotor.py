@@ -25,10 +25,13 @@ per unit span, from the section lift L and drag D in the (e_t, w) plane with U_T
     F_t = (-L U_P - D U_T)/|U|,   F_n = (L U_T - D U_P)/|U|        (any quadrant: reverse flow included)
 
 Inertial loads follow from the exact rigid-blade kinematics in a shaft frame rotating with the body rates
-omega (angular acceleration and hub linear acceleration other than omega x V are neglected):
-a(s) = a0 + s a1 with a0 = -e Om^2 e_r + 2 omega x (e Om e_t) + omega x (omega x e e_r) + a_hub and
-a1 = beta'' w - beta'^2 u - 2 Om beta' sin(beta) e_t - Om^2 cos(beta) e_r + 2 omega x V1 + omega x (omega x u),
-V1 = beta' w + Om cos(beta) e_t. Integrating over the blade with M (mass), S (first moment) and I (second
+omega and accelerating with the body (angular acceleration alpha = omega', hub acceleration
+a_hub = V' + omega x V + alpha x r_h + omega x (omega x r_h), r_h the hub's position from the CG):
+a(s) = a0 + s a1 with a0 = -e Om^2 e_r + 2 omega x (e Om e_t) + omega x (omega x e e_r) + alpha x e e_r + a_hub
+and a1 = beta'' w - beta'^2 u - 2 Om beta' sin(beta) e_t - Om^2 cos(beta) e_r + 2 omega x V1
++ omega x (omega x u) + alpha x u, V1 = beta' w + Om cos(beta) e_t. The body accelerations V' and alpha
+are those of the previous right-hand-side evaluation (:func:`rotortrim.model.aircraft.aircraft_rhs`),
+zero in hold mode (the body does not accelerate there). Integrating over the blade with M (mass), S (first moment) and I (second
 moment) about the hinge gives the flap equation, about h,
 
     I beta'' = M_aero,h - [S u x (a0 - g) + I u x a1_rest] . h - K (beta - beta_p),    M_aero,h = sum s F_n
@@ -111,7 +114,8 @@ from rotortrim.model.vec import add, cross, dot, mat_t_vec, mat_vec, scale, sub
 @njit(cache=True, inline="always")
 def hub_kinematics(rpi, vb, wb, gb):
     """Hub position (body axes) and, in the shaft frame, the hub velocity, body rates, gravity and the hub's
-    transport acceleration omega x V_hub (the only hub acceleration kept)."""
+    transport acceleration omega x V_hub (the body's own acceleration is added in step 4,
+    :func:`hub_acceleration`)."""
     r_h = (rpi[R_POS], rpi[R_POS + 1], rpi[R_POS + 2])
     v_hub_b = add(vb, cross(wb, r_h))
     vs = mat_t_vec(rpi, R_C, v_hub_b)
@@ -221,18 +225,29 @@ def blade_aero_loads(sft, sfn, ssft, ssfn, smp, e, e_r, e_t, u, w, dirn):
 
 
 @njit(cache=True, inline="always")
-def blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb):
+def hub_acceleration(rpi, acc_b, r_h):
+    """The body's own acceleration at the hub, in the shaft frame: V' + alpha x r_h, and the angular
+    acceleration alpha, from ``acc_b`` = (u', v', w' [m/s^2], p', q', r' [rad/s^2]) in body axes (the
+    transport terms omega x V and omega x (omega x r_h) are in :func:`hub_kinematics`' a_hub)."""
+    al_b = (acc_b[3], acc_b[4], acc_b[5])
+    a_b = add((acc_b[0], acc_b[1], acc_b[2]), cross(al_b, r_h))
+    return mat_t_vec(rpi, R_C, a_b), mat_t_vec(rpi, R_C, al_b)
+
+
+@njit(cache=True, inline="always")
+def blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb, ahub_acc, als):
     """a(s) = a0 + t0 + s (a1 + t1) + s beta'' w: the relative parts a0, a1 (rotation, flap, Coriolis) and
-    the transport parts t0, t1 (body motion) of a blade point's acceleration; beta'' w comes later."""
+    the transport parts t0, t1 (body motion: rates, and the hub's acceleration ``ahub_acc`` and angular
+    acceleration ``als`` of :func:`hub_acceleration`) of a blade point's acceleration; beta'' w comes later."""
     er_e = scale(e, e_r)
     a0 = add(scale(-e * om * om, e_r), cross(ws, scale(2.0 * e * om, e_t)))
-    t0 = add(cross(ws, cross(ws, er_e)), ahub)
+    t0 = add(add(cross(ws, cross(ws, er_e)), ahub), add(ahub_acc, cross(als, er_e)))
     v1 = add(scale(beta_dot, w), scale(om * cb, e_t))
     a1 = add(
         add(scale(-beta_dot * beta_dot, u), scale(-2.0 * om * beta_dot * sb, e_t)),
         add(scale(-om * om * cb, e_r), cross(ws, scale(2.0, v1))),
     )
-    t1 = cross(ws, wxu)
+    t1 = add(cross(ws, wxu), cross(als, u))
     return a0, t0, a1, t1
 
 
@@ -331,7 +346,8 @@ def hub_loads_on_body(rpi, f_hub, m_hub, r_h):
 
 
 @njit(cache=True, error_model="numpy")
-def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp, bp, st, dp, af_data, af_grid, work):
+def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp, bp, st, dp, af_data, af_grid, work,
+                acc_b):
     """Loads of rotor ``i`` on the body and the derivatives of its states.
 
     Parameters
@@ -343,6 +359,8 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
     rho, a_snd : air density [kg/m^3], speed of sound [m/s]
     omega_d, az_d : drivetrain speed [rad/s] and azimuth [rad]
     work : scratch, at least ``W_BLADE * n_blades + 2 * n_blades`` floats
+    acc_b : the body's acceleration (u', v', w' [m/s^2], p', q', r' [rad/s^2], body axes) that the blades
+        see (:func:`hub_acceleration`; zeros in hold mode)
 
     Returns
     -------
@@ -413,7 +431,8 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
             bm = bpk[B_M]
             bs = bpk[B_S]
             bi = bpk[B_I]
-            a0, t0, a1, t1 = blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb)
+            ahub_acc, als = hub_acceleration(rpi, acc_b, r_h)
+            a0, t0, a1, t1 = blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb, ahub_acc, als)
             gen = flap_moment(bs, bi, bpk[B_K], beta, bpk[B_PRECONE], u, h, a0, t0, a1, t1, gs, ssfn)
             work[gen_off + dof] += sign * gen
             work[gen_off + nq + dof] += bi

@@ -69,7 +69,8 @@ class TrimAxis:
         allowed = {
             "control": [s.name for s in S.CONTROLS],
             "attitude": ["theta", "phi"],
-            "condition": [f for f in FlightCondition.fields() if f not in ("density_kg_m3", "temperature_K")],
+            "condition": [f for f in FlightCondition.fields()
+                          if f not in ("density_kg_m3", "temperature_K", *FlightCondition.manoeuvre_fields())],
         }
         if self.drives not in allowed:
             raise ValueError(f"TrimAxis {self.variable!r}: drives = {self.drives!r}; allowed: {', '.join(allowed)}")

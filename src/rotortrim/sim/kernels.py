@@ -129,3 +129,83 @@ def batch_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, 
             x[i], u_ctrl[i], en[i], hold, method, dt, n_steps, n_avg, model,
             y_avg[i, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y_avg[i, ny:], work[i],
         )
+
+
+@njit(cache=True, error_model="numpy")
+def feedback_controls(rates, u_pilot, gains, rates_ref, u):
+    """Write the controls [rad] into ``u``: the pilot's ``u_pilot`` plus the rate feedback
+    ``gains @ (rates - rates_ref)`` (``gains`` (N_U, 3) [rad per rad/s], ``rates`` and ``rates_ref`` (p, q, r)
+    [rad/s], the latter the trim's)."""
+    dp = rates[0] - rates_ref[0]
+    dq = rates[1] - rates_ref[1]
+    dr = rates[2] - rates_ref[2]
+    for c in range(u.shape[0]):
+        u[c] = u_pilot[c] + gains[c, 0] * dp + gains[c, 1] * dq + gains[c, 2] * dr
+
+
+@njit(cache=True, error_model="numpy")
+def flight_kernel(x, u_sched, gains, rates_ref, en, n_hold, method, dt, model, rec, u_rec, k, xt, y, work, u,
+                  rate_buf, rates):
+    """Hold for ``n_hold`` steps, then fly free, for ``u_sched.shape[0]`` steps of ``dt`` seconds in all.
+
+    The same explicit Runge-Kutta loop as :func:`run_kernel`, with controls that change within the run:
+    step ``n`` applies the pilot controls ``u_sched[n]`` (rad; held over the step) plus the rate feedback of
+    :func:`feedback_controls`. The feedback samples the body rates once per step, at its start (a digital
+    controller at the step rate), and feeds back their mean over the last ``rate_buf.shape[0]`` samples: with
+    one revolution of samples, a moving average that is a notch at every rotor harmonic, so the rotor's
+    n/rev vibration of the rates does not reach the cyclic (the buffer starts filled with the trim's rates,
+    ``rates_ref``). ``rates`` is scratch (3). ``rec`` (``(n_steps + 1, n_x + n_y)``) receives the state and
+    outputs at the start of every step and the final state, ``u_rec`` (``(n_steps + 1, N_U)``) the controls
+    applied there. ``u`` is scratch for the controls. Returns the number of right-hand-side evaluations,
+    negated if the state became non-finite (the run then stops; the rows of ``rec`` not reached are left as
+    they were).
+    """
+    nx = x.shape[0]
+    ny = y.shape[0]
+    n_steps = u_sched.shape[0]
+    n_filt = rate_buf.shape[0]
+    for i in range(n_filt):
+        for c in range(3):
+            rate_buf[i, c] = rates_ref[c]
+    n_rhs = 0
+    n_stages = RK_STAGES[method]
+    for step in range(n_steps + 1):
+        # the controller's sample: this step's rates into the moving average
+        slot = step % n_filt
+        for c in range(3):
+            rate_buf[slot, c] = x[3 + c]
+        for c in range(3):
+            acc = 0.0
+            for i in range(n_filt):
+                acc += rate_buf[i, c]
+            rates[c] = acc / n_filt
+        up = u_sched[min(step, n_steps - 1)]
+        feedback_controls(rates, up, gains, rates_ref, u)
+        for c in range(u.shape[0]):
+            u_rec[step, c] = u[c]
+        hold = step < n_hold
+        aircraft_rhs(x, u, en, hold, model, k[0], y, work)
+        for j in range(nx):
+            rec[step, j] = x[j]
+        for j in range(ny):
+            rec[step, nx + j] = y[j]
+        if step == n_steps:
+            break
+        n_rhs += 1
+        for i in range(1, n_stages):
+            for j in range(nx):
+                dx = 0.0
+                for m in range(i):
+                    dx += (dt * RK_A[method, i, m]) * k[m, j]
+                xt[j] = x[j] + dx
+            aircraft_rhs(xt, u, en, hold, model, k[i], y, work)
+            n_rhs += 1
+        for j in range(nx):
+            dx = 0.0
+            for m in range(n_stages):
+                dx += RK_B[method, m] * k[m, j]
+            x[j] += dt * dx
+        for j in range(nx):
+            if not math.isfinite(x[j]):
+                return -n_rhs
+    return n_rhs

@@ -195,14 +195,18 @@ class Simulator:
         condition: FlightCondition,
         pitch_rad: float = 0.0,
         roll_rad: float = 0.0,
-        rates_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        rates_rad_s: tuple[float, float, float] | None = None,
         internal: np.ndarray | None = None,
     ) -> np.ndarray:
-        """State vector for a flight condition and attitude.
+        """State vector for a flight condition and attitude ``pitch_rad``, ``roll_rad`` [rad].
 
-        Rotor states start at rest (zero flap, zero inflow) unless ``internal`` (a previous state vector,
-        for instance a settled one) supplies everything after the body states.
+        The body rates are ``rates_rad_s`` [rad/s], by default those of the condition's steady turn
+        (:meth:`FlightCondition.body_rates`; zero in straight flight). Rotor states start at rest (zero
+        flap, zero inflow) unless ``internal`` (a previous state vector, for instance a settled one)
+        supplies everything after the body states.
         """
+        if rates_rad_s is None:
+            rates_rad_s = condition.body_rates(pitch_rad, roll_rad)
         x = np.zeros(self.n_states)
         if internal is not None:
             x[L.N_BODY_STATES :] = internal[L.N_BODY_STATES :]
