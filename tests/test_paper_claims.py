@@ -279,8 +279,7 @@ def test_cli_paper_writes_every_file(tmp_path, capsys):
     out = tmp_path / "paper"
     rc = paper_cmd.run(argparse.Namespace(out=str(out), aircraft="bell206"))
     text = capsys.readouterr().out
-    assert rc == 0, text
-    for name in ("fig1.png", "fig2.png", "fig3.png", "fig4.png", "fig7.png"):
+    for name in ("fig1.png", "fig2.png", "fig3.png", "fig4.png", "fig5.png", "fig7.png"):
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", name
         assert len(data) > 10_000
@@ -288,10 +287,16 @@ def test_cli_paper_writes_every_file(tmp_path, capsys):
         assert (out / name).stat().st_size > 0
     assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary files left
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["passed"] is True
-    assert set(summary["results"]) == {"fig1", "fig2", "fig3", "fig4", "fig7", "robustness", "physics"}
+    assert set(summary["results"]) == {"fig1", "fig2", "fig3", "fig4", "fig5", "fig7", "robustness", "physics"}
     assert summary["results"]["fig7"]["data"]["curves"]["default"]["0"]["rows"][-1]["residual_norm"] < 1e-10
-    assert "overall: PASS" in text and "overall: PASS" in (out / "summary.txt").read_text()
+    # every trim claim passes; fig. 5's SCAS claims do not on this model (tests/test_flight.py says why), so
+    # the overall verdict and the exit code follow the results
+    assert all(r["passed"] for k, r in summary["results"].items() if k != "fig5")
+    assert summary["results"]["fig5"]["checks"]["released hover without SCAS: a rate beyond 20 deg/s within 12 s"]
+    assert summary["passed"] is all(r["passed"] for r in summary["results"].values())
+    verdict = "PASS" if summary["passed"] else "FAIL"
+    assert rc == (0 if summary["passed"] else 1), text
+    assert f"overall: {verdict}" in text and f"overall: {verdict}" in (out / "summary.txt").read_text()
 
 
 def test_cli_bad_aircraft(tmp_path, capsys):

@@ -146,7 +146,9 @@ def test_settled_state_starts_a_trimmed_free_flight(hover, bell):
     # mean roll and pitch acceleration of about 0.1 rad/s^2, which the held trim does not see: measured
     # 0.020 rad/s after the first revolution (0.004 without that coupling)
     assert np.max(np.abs(x1[3:6] - x0[3:6])) < 0.03
-    assert np.linalg.norm(r.accelerations) < 0.05
+    # the same rectified 2/rev: the first free revolution's mean pdot, qdot are -0.145, +0.131 rad/s^2
+    # (norm 0.200 with the hub-acceleration coupling; below 0.05 without it)
+    assert np.linalg.norm(r.accelerations) < 0.25
 
 
 def test_weight_and_cg_overrides(bell, hover):

@@ -161,3 +161,55 @@ def plot_convergence(result: Any, path: str | os.PathLike, title: str | None = N
 
 
 __all__ = ["describe_condition", "plot_convergence"]
+
+
+def _rate_key(sig: S.Signal) -> str:
+    """``p_deg_s``: a body rate's key in deg/s."""
+    return f"{sig.name}_{S.unit_suffix('deg/s')}"
+
+
+def rate_series(flight, label: str) -> dict:
+    """The body rates of a flight from trim (:class:`rotortrim.flight.free.FlightResult`) as plain data for
+    :func:`draw_body_rates`: ``{"label", "t_s", "p_deg_s", "q_deg_s", "r_deg_s"}`` (lists; the hold
+    included, at negative times)."""
+    rates = flight.rates_deg_s
+    keys = [_rate_key(s) for s in S.BODY_STATES[3:6]]
+    return {"label": label, S.FLIGHT_TIME.key: flight.time_s.tolist(),
+            **{k: rates[:, j].tolist() for j, k in enumerate(keys)}}
+
+
+def draw_body_rates(series: list[dict], title: str | None = None, threshold_deg_s: float | None = None):
+    """A figure like Friedman & Rand's figure 5: roll, pitch and yaw rate [deg/s] against the time from the
+    release [s], one panel per rate, one line per series of :func:`rate_series`; ``threshold_deg_s`` draws
+    +-that rate as dotted lines. Returns the matplotlib ``Figure`` (Agg canvas)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8.0, 7.0))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(3, 1, sharex=True)
+    rate_sigs = S.BODY_STATES[3:6]
+    for ax, sig in zip(axes, rate_sigs, strict=True):
+        for s in series:
+            ax.plot(s[S.FLIGHT_TIME.key], s[_rate_key(sig)], lw=0.9, label=s["label"])
+        if threshold_deg_s is not None:
+            for v in (threshold_deg_s, -threshold_deg_s):
+                ax.axhline(v, color="0.5", ls=":", lw=0.8)
+        ax.axvline(0.0, color="0.7", lw=0.8)
+        ax.set_ylabel(f"{sig.name} [deg/s]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="best")
+    axes[-1].set_xlabel(f"time from release [{S.FLIGHT_TIME.unit}]")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_body_rates(series: list[dict], path: str | os.PathLike, title: str | None = None,
+                    threshold_deg_s: float | None = None) -> Path:
+    """Write :func:`draw_body_rates` of ``series`` to ``path`` (PNG, PDF or SVG by its suffix), atomically;
+    ``title`` and ``threshold_deg_s`` [deg/s] as there."""
+    path = Path(path)
+    _atomic_savefig(draw_body_rates(series, title, threshold_deg_s), path)
+    return path

@@ -14,6 +14,7 @@ import sys
 from rotortrim import __version__
 from rotortrim import signals as S
 from rotortrim.cli import common as C
+from rotortrim.cli import flight_cmd
 from rotortrim.problems.rotorcraft import TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS, Simulator
@@ -38,10 +39,14 @@ def add_parser(subparsers) -> None:
         "the accelerations averaged over the last whole revolutions. Angles in degrees.",
     )
     mode = p.add_mutually_exclusive_group()
-    mode.add_argument("--hold", dest="hold", action="store_true", default=True,
-                      help="hold mode: velocity and attitude held (default)")
+    mode.add_argument("--hold", dest="hold_s", nargs="?", const=flight_cmd.HOLD_MODE, default=None,
+                      type=flight_cmd.hold_seconds, metavar="S",
+                      help="hold mode: velocity and attitude held (default); with --duration, the seconds the "
+                      f"trim is held before the release (0..{flight_cmd.MAX_HOLD_S:g}, default "
+                      f"{flight_cmd.DEFAULT_HOLD_S:g})")
     mode.add_argument("--free", dest="hold", action="store_false",
                       help="free flight: the 6-DOF equations are integrated from the same start")
+    p.set_defaults(hold=True)
     p.add_argument("--from-trim", action="store_true",
                    help="trim first (zero guess) and start from the trim's settled state, controls and attitude "
                    "(the control and attitude flags must then be left out); with --free this releases the "
@@ -67,6 +72,7 @@ def add_parser(subparsers) -> None:
                    "spelling)")
     r.add_argument("--steps-per-rev", type=C.number("steps", ge=4, le=3600, integer=True), default=36,
                    metavar="N", help="integration steps per main-rotor revolution (default 36: 10 deg of azimuth)")
+    flight_cmd.add_flight_args(p)
     o = p.add_argument_group("output")
     o.add_argument("--csv", type=C.output_path(), metavar="PATH",
                    help="write the time history (SI units, angles in rad) as CSV")
@@ -76,6 +82,12 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    flight_cmd.check_flight_args(args)
+    if flight_cmd.flight_requested(args):
+        given = [f for n, f in (*CONTROL_FLAGS.items(), ("pitch", "--pitch"), ("roll", "--roll")) if getattr(args, n)]
+        if given:
+            raise C.CliError(f"{', '.join(given)}: not allowed with --from-trim (the trim sets the controls and attitude)")
+        return flight_cmd.run(args)
     if args.average_revolutions > args.revolutions:
         raise C.CliError(f"--average-revolutions {args.average_revolutions}: must not exceed --revolutions "
                          f"({args.revolutions})")

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import inspect
+import math
 import sys
 
 from rotortrim import signals as S
@@ -140,6 +141,10 @@ def run(args: argparse.Namespace) -> int:
         print(report(data, args))
     elif not data["converged"]:
         print(f"rotortrim trim: not converged: {data['message']}", file=sys.stderr)
+    if not data["converged"] and condition.is_manoeuvre:
+        print(f"rotortrim trim: the manoeuvre asks a load factor of {condition.load_factor:.3g} (turn rate "
+              f"{math.degrees(condition.turn_rate_rad_s):.3g} deg/s); beyond what the aircraft can hold if no "
+              "trim exists", file=sys.stderr)
     return C.EXIT_OK if data["converged"] else C.EXIT_FAILED
 
 

@@ -202,7 +202,7 @@ class InputHistory(PilotInput):
         bad = np.flatnonzero(np.diff(t) <= 0)
         if bad.size:
             j = int(bad[0])
-            raise ValueError(f"{self.source}: {_TIME_KEY} must increase from row to row; row {j + 2} has "
+            raise ValueError(f"{self.source}: {_TIME_KEY} must increase from row to row; row {j + 3} has "
                              f"{t[j + 1]:g} s after {t[j]:g} s")
         object.__setattr__(self, "time_s", t)
         object.__setattr__(self, "deltas_deg", d)

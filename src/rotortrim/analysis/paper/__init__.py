@@ -20,6 +20,8 @@ Four modules, each using only the ones before it:
 ``fig3``        :func:`convergence` at 50 m/s from a zero guess
 ``fig4``        :func:`swapped_guesses`: 50 m/s started from the trimmed solution with the values of
                 pitch and roll exchanged, of lateral and longitudinal cyclic exchanged, and both
+``fig5``        :func:`free_flight`: the hover trim released into free flight without and with the paper's
+                SCAS; the trim holding with the SCAS at 0 and 30 m/s; eigenvalues at hover
 ``fig7``        :func:`epsilon_sweep`: iterations versus epsilon = 1 .. 1e-10 at hover and 50 m/s
 ``robustness``  :func:`robustness`: climb, descent, sideslip, sideways and combined velocities and
                 every speed 0..50 m/s, all from a zero guess, no continuation
@@ -44,12 +46,14 @@ from .claims import (
     PaperResult,
     assess_convergence,
     assess_epsilon_sweep,
+    assess_free_flight,
     assess_hover_physics,
     assess_robustness,
     assess_speed_sweep,
     assess_swapped_guesses,
     convergence,
     epsilon_sweep,
+    free_flight,
     hover_physics,
     robustness,
     speed_sweep,
@@ -65,6 +69,7 @@ from .experiments import (
     SWEEP_SPEEDS,
     run_convergence,
     run_epsilon_sweep,
+    run_free_flight,
     run_hover_physics,
     run_robustness,
     run_speed_sweep,
@@ -88,18 +93,21 @@ __all__ = [
     "PaperResult",
     "assess_convergence",
     "assess_epsilon_sweep",
+    "assess_free_flight",
     "assess_hover_physics",
     "assess_robustness",
     "assess_speed_sweep",
     "assess_swapped_guesses",
     "convergence",
     "epsilon_sweep",
+    "free_flight",
     "hover_physics",
     "reproduce",
     "robustness",
     "robustness_table",
     "run_convergence",
     "run_epsilon_sweep",
+    "run_free_flight",
     "run_hover_physics",
     "run_robustness",
     "run_speed_sweep",

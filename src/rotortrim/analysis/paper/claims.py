@@ -520,3 +520,57 @@ def hover_physics(
     """Hover physics: :func:`.experiments.run_hover_physics` assessed by :func:`assess_hover_physics`."""
     return _timed(lambda: E.run_hover_physics(aircraft=aircraft, epsilon=epsilon, **trim_options),
                   lambda d: assess_hover_physics(d, thrust_tolerance=thrust_tolerance, fm_range=fm_range))
+
+
+# ------------------------------------------------------------------------------------- fig. 5: free flight
+
+#: Fig. 5's thresholds: divergence without SCAS, rates with it [deg/s]; trim holding: speed [m/s], attitude [deg].
+DIVERGED_DEG_S = 20.0
+SCAS_RATE_DEG_S = 1.0
+HOLD_SPEED_M_S = 0.5
+HOLD_ATTITUDE_DEG = 0.5
+
+
+def assess_free_flight(data: dict) -> PaperResult:
+    """Fig. 5 from :func:`.experiments.run_free_flight`'s data. Checks: without SCAS some rate exceeds
+    :data:`DIVERGED_DEG_S` within the run and the linear model has an unstable eigenvalue; with the paper's
+    SCAS every revolution-mean rate stays below :data:`SCAS_RATE_DEG_S` (the rotor's n/rev vibration of the
+    rates left out); with the SCAS, velocity within :data:`HOLD_SPEED_M_S` and roll and pitch within
+    :data:`HOLD_ATTITUDE_DEG` of the trim over the window, at each speed."""
+    d = data
+    free, on = "no SCAS at 0 m/s", "SCAS 0.1, 1, 1 at 0 m/s"
+    t20 = d["first_above_20_deg_s_at_s"][free]
+    checks = {
+        f"released hover without SCAS: a rate beyond {DIVERGED_DEG_S:g} deg/s within {d['duration_s']:g} s":
+            t20 is not None and t20 <= d["duration_s"],
+        "the linear model at hover has an unstable eigenvalue": max(e[0] for e in d["open_loop"]) > 0,
+        f"with the paper's SCAS every rate (revolution mean) below {SCAS_RATE_DEG_S:g} deg/s":
+            d["peak_mean_rate_deg_s"][on] < SCAS_RATE_DEG_S,
+    }
+    for v, dev in d["deviations"].items():
+        checks[f"with the SCAS at {v} m/s: speed within {HOLD_SPEED_M_S:g} m/s and attitude within "
+               f"{HOLD_ATTITUDE_DEG:g} deg for {d['hold_window_s']:g} s"] = (
+            dev["velocity_m_s"] <= HOLD_SPEED_M_S and max(dev["phi_deg"], dev["theta_deg"]) <= HOLD_ATTITUDE_DEG)
+    checks = {k: bool(d["converged"]) and v for k, v in checks.items()}
+    dev_text = "; ".join(f"{v} m/s: {x['velocity_m_s']:.2f} m/s, roll {x['phi_deg']:.2f}, pitch {x['theta_deg']:.2f} deg"
+                         for v, x in d["deviations"].items())
+    measured = (f"no SCAS: 20 deg/s at {t20:.1f} s (peak {d['peak_rate_deg_s'][free]:.1f} deg/s); SCAS: peak "
+                f"{d['peak_rate_deg_s'][on]:.2f} deg/s, revolution mean {d['peak_mean_rate_deg_s'][on]:.2f} deg/s; "
+                f"departures with the SCAS: {dev_text}; largest Re(lambda) open loop "
+                f"{max(e[0] for e in d['open_loop']):.3f} 1/s, closed loop {max(e[0] for e in d['closed_loop']):.3f} 1/s")
+    return PaperResult(
+        key="fig5", experiment="free_flight", title="trimmed hover released into free flight, without and with SCAS",
+        paper="the released hover diverges (about -150 deg/s within 12 s); with kp, kq, kr = 0.1, 1, 1 the rates "
+        "stay within 0.5 deg/s",
+        target=f"no SCAS: a rate > {DIVERGED_DEG_S:g} deg/s within 12 s; SCAS: rates < {SCAS_RATE_DEG_S:g} deg/s "
+        f"for 12 s; the trim holds to {HOLD_SPEED_M_S:g} m/s and {HOLD_ATTITUDE_DEG:g} deg for 10 s at 0 and 30 m/s",
+        measured=measured, checks=checks,
+        notes=["held 1 s, then released; the blades see the body's own acceleration in free flight; the SCAS "
+               "feeds back the rates' mean over the last revolution"],
+        data=d, criteria={"diverged_deg_s": DIVERGED_DEG_S, "scas_rate_deg_s": SCAS_RATE_DEG_S,
+                          "hold_speed_m_s": HOLD_SPEED_M_S, "hold_attitude_deg": HOLD_ATTITUDE_DEG})
+
+
+def free_flight(*, aircraft: Aircraft | str | None = None, epsilon: float = CLAIM_EPSILON) -> PaperResult:
+    """Fig. 5: :func:`.experiments.run_free_flight` assessed by :func:`assess_free_flight`."""
+    return _timed(lambda: E.run_free_flight(aircraft=aircraft, epsilon=epsilon), assess_free_flight)

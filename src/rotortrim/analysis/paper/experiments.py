@@ -18,6 +18,8 @@ import os
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
 from rotortrim import signals as S
 from rotortrim.aircraft import Aircraft, load_aircraft
 from rotortrim.model import layout as L
@@ -388,3 +390,66 @@ def run_hover_physics(
             "disc_area_m2": area, "radius_m": rotor.radius_m, "mass_kg": ac.mass.mass_kg,
             "converged": d["converged"], "variables_deg": _deg(d), "outputs": o,
             "trim_options": {k: repr(v) for k, v in trim_options.items()}}
+
+
+# ------------------------------------------------------------------------------------- fig. 5: free flight
+
+#: Fig. 5: the release's length [s], the SCAS trim-holding window [s] and the speeds it is checked at [m/s].
+FREE_FLIGHT_S = 12.0
+HOLD_WINDOW_S = 10.0
+HOLD_SPEEDS = (0.0, 30.0)
+
+
+def _rev_mean_rates(f) -> list[float]:
+    """Largest |p|, |q|, |r| [deg/s] after the release of the one-revolution moving mean (the rigid-body
+    motion without the rotor's n/rev)."""
+    n = int(f.meta["steps_per_rev"])
+    r = f.rates_deg_s[f.released]
+    c = np.cumsum(np.vstack([np.zeros((1, 3)), r]), axis=0)
+    m = (c[n:] - c[:-n]) / n
+    return [float(v) for v in np.max(np.abs(m), axis=0)] if np.all(np.isfinite(m)) else [math.inf] * 3
+
+
+def run_free_flight(*, aircraft: Aircraft | str | None = None, epsilon: float = CLAIM_EPSILON,
+                    every: int = 6) -> dict[str, Any]:
+    """Fig. 5: the hover trim released into free flight for :data:`FREE_FLIGHT_S` without and with the
+    paper's SCAS (kp, kq, kr = 0.1, 1, 1 s); and with the SCAS, the departures from the trim over
+    :data:`HOLD_WINDOW_S` at each of :data:`HOLD_SPEEDS`; the linear model's eigenvalues at hover, open and
+    closed loop. ``every``: keep every so many samples of the rate series. ``epsilon``: the trims'.
+
+    Returns ``series`` (the body-rate series of :func:`rotortrim.analysis.plots.rate_series`),
+    ``peak_rate_deg_s`` and ``peak_mean_rate_deg_s`` (instantaneous, and of the revolution means, per run),
+    ``first_above_20_deg_s_at_s``, ``deviations`` (per speed), ``open_loop`` and ``closed_loop`` eigenvalues
+    ([re, im] each) and ``converged``.
+    """
+    from rotortrim.analysis.plots import rate_series
+    from rotortrim.flight.free import Scas, fly
+    from rotortrim.flight.linear import linearize
+
+    ac = resolve_aircraft(aircraft)
+    scas = Scas.paper()
+    out: dict[str, Any] = {"series": [], "peak_rate_deg_s": {}, "peak_mean_rate_deg_s": {},
+                           "first_above_20_deg_s_at_s": {}, "deviations": {}, "converged": True,
+                           "scas_gains_s": list(scas.gains), "duration_s": FREE_FLIGHT_S,
+                           "hold_window_s": HOLD_WINDOW_S}
+    for v in HOLD_SPEEDS:
+        res = trim(ac, FlightCondition(speed_m_s=v), epsilon=epsilon)
+        out["converged"] &= bool(res.success)
+        p = res.problem
+        runs = ((None, "no SCAS"), (scas, "SCAS 0.1, 1, 1")) if v == 0.0 else ((scas, "SCAS 0.1, 1, 1"),)
+        for s, label in runs:
+            f = fly(p.simulator, res.state, res.controls_rad, p.condition, duration_s=FREE_FLIGHT_S, scas=s)
+            key = f"{label} at {v:g} m/s"
+            if v == 0.0:
+                series = rate_series(f, label)
+                out["series"].append({k: (val[::every] if isinstance(val, list) else val) for k, val in series.items()})
+                out["peak_rate_deg_s"][key] = f.peak_rate_deg_s(FREE_FLIGHT_S)
+                out["peak_mean_rate_deg_s"][key] = max(_rev_mean_rates(f))
+                out["first_above_20_deg_s_at_s"][key] = f.first_exceeds_s(20.0)
+            if s is not None:
+                out["deviations"][f"{v:g}"] = f.deviations(HOLD_WINDOW_S)
+        if v == 0.0:
+            lm = linearize(p.simulator, res.state, res.controls_rad, p.condition)
+            out["open_loop"] = [[float(e.real), float(e.imag)] for e in lm.eigenvalues]
+            out["closed_loop"] = [[float(e.real), float(e.imag)] for e in np.linalg.eigvals(lm.feedback(scas))]
+    return out

@@ -214,7 +214,16 @@ def draw_speed_sweep(data: dict, title: str | None = None):
 # ----------------------------------------------------------------------------------------------- by result
 
 #: Experiment (:attr:`PaperResult.experiment`) -> (draw function, what the title adds to the result's title).
+def draw_free_flight(data: dict, title: str | None = None):
+    """Fig. 5 from :func:`.experiments.run_free_flight`'s data: the body rates of the released hover,
+    without and with the SCAS (:func:`rotortrim.analysis.plots.draw_body_rates`)."""
+    from rotortrim.analysis.plots import draw_body_rates
+
+    return draw_body_rates(data["series"], title=title, threshold_deg_s=20.0)
+
+
 FIGURES: dict[str, tuple[Callable[..., object], str]] = {
+    "free_flight": (draw_free_flight, ", dotted: 20 deg/s"),
     "speed_sweep": (draw_speed_sweep, ", zero initial guess at every speed"),
     "convergence": (draw_convergence, ""),
     "swapped_guesses": (draw_swapped_guesses, ", dotted: zero-guess solution"),

@@ -80,7 +80,7 @@ def reproduce(
     aircraft: Aircraft | str | None = None,
     progress: Callable[[str], Any] | None = None,
 ) -> dict:
-    """Run every experiment and write ``fig1.png``, ``fig2.png``, ``fig3.png``, ``fig4.png``, ``fig7.png``,
+    """Run every experiment and write ``fig1.png`` ... ``fig5.png``, ``fig7.png``,
     ``robustness.txt``, ``summary.txt`` and ``summary.json`` into ``out_dir`` (each file atomically).
 
     Returns the summary: ``paper``, ``aircraft``, ``passed`` (all results pass), ``elapsed_s``,
@@ -99,6 +99,7 @@ def reproduce(
         ("fig2: hover from zero", lambda: C.convergence(0.0, aircraft=ac)),
         ("fig3: 50 m/s from zero", lambda: C.convergence(50.0, aircraft=ac)),
         ("fig4: 50 m/s from swapped guesses", lambda: C.swapped_guesses(50.0, aircraft=ac)),
+        ("fig5: hover released into free flight", lambda: C.free_flight(aircraft=ac)),
         ("fig7: iterations versus epsilon", lambda: C.epsilon_sweep(aircraft=ac)),
         ("robustness", lambda: C.robustness(aircraft=ac)),
         ("physics: trimmed hover", lambda: C.hover_physics(aircraft=ac)),
