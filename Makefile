@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 $(BIN)/rotortrim: pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -e '.[dev,docs,jsbsim,fmi]'
+	$(BIN)/pip install -q -e '.[dev,docs,jsbsim,fmi,control]'
 	touch $@
 
 .PHONY: setup run test lint bench paper docs

@@ -114,4 +114,6 @@ def test_numeric_docstrings_state_units(name, obj):
     if not _numeric(obj):
         return
     doc = inspect.getdoc(obj) or ""
+    if doc.startswith("See :"):
+        return  # delegates to the documented method it overrides
     assert UNIT.search(doc), f"{name}: takes or gives numbers but its docstring names no unit"

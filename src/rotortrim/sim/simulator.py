@@ -246,13 +246,15 @@ class Simulator:
         condition: FlightCondition,
         pitch_rad: float = 0.0,
         roll_rad: float = 0.0,
-        rates_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        rates_rad_s: tuple[float, float, float] | None = None,
         internal: np.ndarray | None = None,
     ) -> np.ndarray:
-        """State vector for a flight condition and attitude.
+        """State vector for a flight condition and attitude ``pitch_rad``, ``roll_rad`` [rad].
 
-        Rotor states start at rest (zero flap, zero inflow) unless ``internal`` (a previous state vector,
-        for instance a settled one) supplies everything after the body states.
+        The body rates are ``rates_rad_s`` [rad/s], by default those of the condition's steady turn
+        (:meth:`FlightCondition.body_rates`; zero in straight flight). Rotor states start at rest (zero
+        flap, zero inflow) unless ``internal`` (a previous state vector, for instance a settled one)
+        supplies everything after the body states.
 
         Parameters
         ----------
@@ -262,7 +264,7 @@ class Simulator:
         pitch_rad, roll_rad : float, optional
             Attitude theta and phi [rad]. Default 0.
         rates_rad_s : (float, float, float), optional
-            Body rates p, q, r [rad/s]. Default 0.
+            Body rates p, q, r [rad/s]. Default: the condition's steady-turn rates (zero in straight flight).
         internal : ndarray, shape (n_x,), optional
             State vector whose entries after the 12 body states (drivetrain, rotors) are copied; without
             it the drivetrain turns at the reference speed [rad/s] and the rotors start at rest.
@@ -272,6 +274,8 @@ class Simulator:
         ndarray, shape (n_x,)
             In the order and SI units of :attr:`state_signals` (angles in rad).
         """
+        if rates_rad_s is None:
+            rates_rad_s = condition.body_rates(pitch_rad, roll_rad)
         x = np.zeros(self.n_states)
         if internal is not None:
             x[L.N_BODY_STATES :] = internal[L.N_BODY_STATES :]
