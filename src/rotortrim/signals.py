@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "ACCELERATIONS",
+    "AIRCRAFT_PARAMETERS",
     "BODY_STATES",
     "COMPONENT_OUTPUTS",
     "CONDITION",
@@ -35,12 +36,15 @@ __all__ = [
     "DISPLAY_UNITS",
     "DRIVETRAIN_OUTPUTS",
     "DRIVETRAIN_STATES",
+    "INPUT_UNITS",
     "ROTOR_OUTPUTS",
     "ROTOR_STATES",
+    "SWEEP_POINT",
     "Signal",
     "UNIT_SUFFIX",
     "component_outputs",
     "find",
+    "parse_quantity",
     "rotor_outputs",
     "rotor_states",
     "unit_suffix",
@@ -254,3 +258,72 @@ def find(signals: Sequence[Signal], name: str) -> Signal:
         if name in (s.name, s.key, s.display_key):
             return s
     raise KeyError(f"{name!r}: no such signal; known: {', '.join(s.name for s in signals)}")
+
+
+# --- aircraft parameters a sweep may vary ------------------------------------------------------------------
+AIRCRAFT_PARAMETERS = _table([
+    ("mass", "kg", "gross mass"),
+    ("cg_x", "m", "centre of gravity, body x (forward positive)"),
+])
+
+# --- per-point fields of a sweep's results ------------------------------------------------------------------
+SWEEP_POINT = _table([
+    ("status", "", "how the point's trim ended: converged, max_iterations, limiter_active, singular_jacobian, "
+                   "nan, error ...; missing: not run (interrupted or its worker lost)"),
+    ("converged", "", "1 where the residual norm fell below epsilon, else 0"),
+    ("message", "", "why the point's trim stopped, in words"),
+    ("start", "", "how the point started: zero (zero guess), continued (from its solved neighbour), "
+                  "zero_after_failure (the continued trim failed and was repeated from a zero guess)"),
+    ("iterations", "", "Newton iterations"),
+    ("simulations", "", "hold-mode runs"),
+    ("rhs_evaluations", "", "right-hand-side evaluations of the model"),
+    ("residual_norm", "", "Euclidean norm of the six residual accelerations (mixed m/s^2 and rad/s^2, as in "
+                          "the paper)"),
+    ("elapsed", "s", "wall time of the point's trim"),
+])
+
+# --- units people write on the command line ------------------------------------------------------------------
+_FT = 0.3048  # m, exact (international foot)
+#: SI unit -> {unit written after a number: factor to the SI unit}. The one table of input units: the
+#: command line's values (``60kt``, ``1000ft``, ``500fpm``, ``3deg``) are read through it; SI is the default
+#: and what is written to files.
+INPUT_UNITS: dict[str, dict[str, float]] = {
+    "m/s": {"m/s": 1.0, "kt": 1852.0 / 3600.0, "kn": 1852.0 / 3600.0, "km/h": 1.0 / 3.6, "mph": 1609.344 / 3600.0,
+            "ft/s": _FT, "fpm": _FT / 60.0, "ft/min": _FT / 60.0},
+    "m": {"m": 1.0, "km": 1000.0, "ft": _FT},
+    "deg": {"deg": 1.0, "rad": 180.0 / math.pi},
+    "rad": {"rad": 1.0, "deg": math.pi / 180.0},
+    "kg": {"kg": 1.0, "t": 1000.0, "lb": 0.45359237},
+    "K": {"K": 1.0},
+}
+
+_QUANTITY = None
+
+
+def parse_quantity(text: str, unit: str) -> float:
+    """The number in ``text`` (``"60kt"``, ``"1000 ft"``, ``"-3.5"``) in the SI ``unit`` (a key of
+    :data:`INPUT_UNITS`: ``"m/s"``, ``"m"``, ``"deg"``, ``"rad"``, ``"kg"``, ``"K"``); a number without a
+    unit is taken in ``unit`` itself.
+
+    Raises ``ValueError`` naming the text and the units allowed for ``unit`` (an unknown unit, no number,
+    a non-finite value).
+    """
+    global _QUANTITY
+    if _QUANTITY is None:
+        import re
+
+        _QUANTITY = re.compile(r"^\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*([^\s\d.+-][^\s]*)?\s*$")
+    table = INPUT_UNITS.get(unit, {unit: 1.0})
+    allowed = ", ".join(table)
+    m = _QUANTITY.match(text)
+    if m is None:
+        raise ValueError(f"{text!r}: expected a number, optionally with a unit ({allowed})")
+    value = float(m.group(1))
+    suffix = m.group(2)
+    if suffix is not None:
+        if suffix not in table:
+            raise ValueError(f"{text!r}: unknown unit {suffix!r}; allowed: {allowed} (default {unit})")
+        value *= table[suffix]
+    if not math.isfinite(value):
+        raise ValueError(f"{text!r}: not a finite number")
+    return value

@@ -232,6 +232,9 @@ class RotorcraftTrim(TrimProblem):
         The residuals, names of averaged outputs (default :data:`DEFAULT_RESIDUALS`).
     controls_rad : dict, optional
         Values [rad] of the controls that no axis drives (default 0), e.g. a collective held fixed.
+    simulator : Simulator, optional
+        A simulator of this same ``aircraft`` with the settings' integrator and steps per revolution, to
+        reuse (a sweep packs each aircraft once); default: a new one.
     """
 
     def __init__(
@@ -243,11 +246,18 @@ class RotorcraftTrim(TrimProblem):
         axes: Sequence[TrimAxis] = DEFAULT_AXES,
         residuals: Sequence[str] = DEFAULT_RESIDUALS,
         controls_rad: Mapping[str, float] | None = None,
+        simulator: Simulator | None = None,
     ):
         self.aircraft = aircraft
         self.condition = condition
         self.settings = settings or TrimSettings()
-        self.simulator = Simulator(aircraft, method=self.settings.integrator, steps_per_rev=self.settings.steps_per_rev)
+        if simulator is None:
+            simulator = Simulator(aircraft, method=self.settings.integrator, steps_per_rev=self.settings.steps_per_rev)
+        elif (simulator.aircraft is not aircraft or simulator.method != self.settings.integrator
+              or simulator.steps_per_rev != self.settings.steps_per_rev):
+            raise ValueError("simulator: must be a Simulator of this aircraft with the settings' integrator "
+                             f"({self.settings.integrator}) and steps_per_rev ({self.settings.steps_per_rev})")
+        self.simulator = simulator
         self.axes = tuple(axes)
         names = [a.variable for a in self.axes]
         if len(set(names)) != len(names):

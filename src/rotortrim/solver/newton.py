@@ -50,8 +50,8 @@ from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import numpy as np
-from scipy.optimize import lsq_linear
 
+from .bvls import bvls
 from .jacobian import (
     JACOBIAN_UPDATES,
     JacobianStrategy,
@@ -264,8 +264,8 @@ def _limit_box(dx, max_step, J=None, r=None, x_scale=None, r_scale=None):
     Js = np.asarray(J, dtype=float) * xs[None, :] / rs[:, None]
     b = -np.asarray(r, dtype=float) / rs
     lim = max_step / xs
-    res = lsq_linear(Js, b, bounds=(-lim, lim), method="bvls", tol=1e-12)
-    dz = np.clip(res.x, -lim, lim)
+    # bounded least squares (scipy's lsq_linear "bvls" arithmetic, without importing scipy.optimize)
+    dz = np.clip(bvls(Js, b, -lim, lim, tol=1e-12), -lim, lim)
     out = dz * xs
     return out, np.abs(out) >= max_step * (1.0 - 1e-9)
 
@@ -594,16 +594,37 @@ class _Solver:
         self.jac = _Jacobian()
         self.cur: Point | None = None
         self.best: tuple[int, Point] | None = None
+        self.initial_jacobian: np.ndarray | None = None
+
+    def set_initial_jacobian(self, J: Any) -> None:
+        """Start from the Jacobian ``J`` (shape (m, n), finite; see ``solve(initial_jacobian=...)``)."""
+        try:
+            arr = np.array(J, dtype=float)
+        except (TypeError, ValueError):
+            raise TypeError(f"initial_jacobian must be an array of numbers; got {_type_name(J)}") from None
+        if arr.shape != (self.m, self.n):
+            raise ValueError(
+                f"initial_jacobian must have shape ({self.m}, {self.n}) (residuals, variables); got {arr.shape}"
+            )
+        if not np.all(np.isfinite(arr)):
+            raise ValueError("initial_jacobian must be finite")
+        self.initial_jacobian = arr
 
     # ------------------------------------------------------------------ the procedure
     def run(self, callback) -> TrimResult:
         """Iterate until a stop; the paper's procedure, one call per stage."""
         k = 0
         try:
-            # evaluate the starting point with its stencil: the first Jacobian comes in the same batch
-            self.cur, J, nan_msg = self.evaluate(self.x0, stencil=self.o["max_iterations"] > 0)
-            if J is not None or nan_msg is not None:
-                self.jac.fresh(J, nan_msg)
+            if self.initial_jacobian is not None:
+                # a given Jacobian: the starting point alone, the Jacobian carried (age 1)
+                self.cur, _, _ = self.evaluate(self.x0, stencil=False)
+                self.jac.J, self.jac.age, self.jac.source = self.initial_jacobian, 1, "initial"
+                self.last_jac = self.initial_jacobian.copy()
+            else:
+                # evaluate the starting point with its stencil: the first Jacobian comes in the same batch
+                self.cur, J, nan_msg = self.evaluate(self.x0, stencil=self.o["max_iterations"] > 0)
+                if J is not None or nan_msg is not None:
+                    self.jac.fresh(J, nan_msg)
             while True:
                 rec = self.record(k, self.cur)
                 self.test_convergence(k, rec, callback)
@@ -1077,6 +1098,7 @@ def solve(
     max_backtracks: int = 4,
     initial_state: Any = None,
     probe_convergence: bool = False,
+    initial_jacobian=None,
 ) -> TrimResult:
     """Trim a problem with the limited Newton method of Friedman & Rand.
 
@@ -1152,6 +1174,13 @@ def solve(
         When the linearised model predicts that a step lands inside ``epsilon``, evaluate the
         new base point alone first and skip its perturbation runs if it has converged (saves
         the last iteration's n perturbed runs). Default False (the paper's procedure).
+    initial_jacobian : array_like, shape (n_residuals, n_variables), optional
+        A Jacobian to start from (residual units per variable unit), e.g. that of a neighbouring
+        solution in a continuation: the starting point is then evaluated alone (no stencil) and the
+        first step taken with this Jacobian, which counts as carried (age 1): a step from it that fails
+        is retried from a fresh finite-difference Jacobian (:meth:`JacobianUpdate.retry`), and the
+        Jacobian update decides as usual whether the next iterate is differenced. Default None: the
+        first Jacobian is differenced with the starting point.
 
     Returns
     -------
@@ -1203,4 +1232,7 @@ def solve(
         "probe_convergence": _check_bool("probe_convergence", probe_convergence),
         "jacobian": strategy.name or type(strategy).__name__,
     }
-    return _Solver(problem, x0, opts, strategy, initial_state).run(callback)
+    solver = _Solver(problem, x0, opts, strategy, initial_state)
+    if initial_jacobian is not None:
+        solver.set_initial_jacobian(initial_jacobian)
+    return solver.run(callback)
