@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 $(BIN)/rotortrim: pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -e '.[dev]'
+	$(BIN)/pip install -q -e '.[dev,sweep,dask]'
 	touch $@
 
 .PHONY: setup run test lint bench paper

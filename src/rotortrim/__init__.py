@@ -22,6 +22,7 @@ __version__ = "0.1.0"
 # public name -> module that defines it
 _EXPORTS = {
     "trim": "rotortrim.api",
+    "sweep": "rotortrim.problems.sweep",
     "simulate": "rotortrim.api",
     "load_aircraft": "rotortrim.aircraft",
     "Aircraft": "rotortrim.aircraft",

@@ -63,7 +63,10 @@ def number(
     le: float | None = None,
     integer: bool = False,
 ) -> Callable[[str], float]:
-    """An argparse ``type`` for a finite number (``integer``: a whole number) within optional bounds."""
+    """An argparse ``type`` for a finite number (``integer``: a whole number) within optional bounds, in
+    ``unit``; where ``unit`` has input units (:data:`rotortrim.signals.INPUT_UNITS`: m/s, m, deg, kg) the
+    number may carry one (``60kt``, ``1000ft``, ``500fpm``, ``3deg``) and is converted to ``unit``."""
+    units = S.INPUT_UNITS.get(unit) if not integer else None
     parts = ["an integer" if integer else "a finite number"]
     if gt is not None:
         parts.append(f"> {gt:g}")
@@ -74,12 +77,19 @@ def number(
     elif le is not None:
         parts.append(f"<= {le:g}")
     allowed = " ".join(parts) + (f" ({unit})" if unit else "")
+    if units:
+        allowed += f"; a unit may follow: {', '.join(units)}"
 
     def parse(text: str):
         try:
             v = int(text) if integer else float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"invalid value {text!r}: expected {allowed}") from None
+            if not units:
+                raise argparse.ArgumentTypeError(f"invalid value {text!r}: expected {allowed}") from None
+            try:
+                v = S.parse_quantity(text, unit)
+            except ValueError as exc:
+                raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
         if not math.isfinite(v):
             raise argparse.ArgumentTypeError(f"invalid value {text!r}: expected {allowed}")
         if (gt is not None and not v > gt) or (ge is not None and not v >= ge) or (le is not None and not v <= le):

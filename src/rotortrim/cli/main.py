@@ -1,4 +1,4 @@
-"""The ``rotortrim`` command: ``aircraft``, ``simulate``, ``trim``, ``paper``.
+"""The ``rotortrim`` command: ``aircraft``, ``simulate``, ``trim``, ``sweep``, ``paper``.
 
 Exit codes: 0 success (trim converged), 1 failure (trim not converged, simulation non-finite, paper checks
 failed), 2 bad input (a flag or value, an aircraft or airfoil definition, an output that cannot be
@@ -14,7 +14,7 @@ import sys
 from rotortrim import __version__
 from rotortrim.aircraft import DefinitionError
 from rotortrim.airfoils import AirfoilError
-from rotortrim.cli import aircraft_cmd, simulate_cmd, trim_cmd
+from rotortrim.cli import aircraft_cmd, simulate_cmd, sweep_cmd, trim_cmd
 from rotortrim.cli.common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, CliError, CliParser
 
 
@@ -46,11 +46,12 @@ def build_parser() -> argparse.ArgumentParser:
         "2 bad input, 130 interrupted.",
     )
     parser.add_argument("--version", action="version", version=f"rotortrim {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="{aircraft,simulate,trim,paper}")
+    sub = parser.add_subparsers(dest="command", metavar="{aircraft,simulate,trim,sweep,paper}")
     sub.required = True
     aircraft_cmd.add_parser(sub)
     simulate_cmd.add_parser(sub)
     trim_cmd.add_parser(sub)
+    sweep_cmd.add_parser(sub)
     _add_paper(sub)
     return parser
 

@@ -168,7 +168,10 @@ def parse_values(text: str, unit: str) -> tuple[float, ...]:
         parts = [p.strip() for p in text.split(":")]
         if len(parts) != 3 or not all(parts):
             raise ValueError(f"{text!r}: a range is A:B:S (start, end inclusive, step), e.g. 0:60:5")
-        a, b, step = _numbers(parts, unit)
+        (a, b, step), factors = zip(*_numbers(parts, unit), strict=True)
+        factor = factors[0] if len(set(factors)) == 1 else 1.0
+        if factor != 1.0:  # one unit: the range in the unit written, converted at the end
+            a, b, step = a / factor, b / factor, step / factor
         if step == 0:
             raise ValueError(f"{text!r}: the step is zero")
         if (b - a) * step < 0:
@@ -178,19 +181,20 @@ def parse_values(text: str, unit: str) -> tuple[float, ...]:
         if n > 1_000_000:
             raise ValueError(f"{text!r}: {n} values; at most 1,000,000")
         # rounded to 12 significant digits so that 0.1-steps land on 0.3, not 0.30000000000000004
-        values = tuple(float(f"{a + k * step:.12g}") for k in range(n))
+        values = tuple(float(f"{a + k * step:.12g}") * factor for k in range(n))
     else:
         parts = [p.strip() for p in text.split(",")]
         if not all(parts):
             raise ValueError(f"{text!r}: an empty entry in the list")
-        values = tuple(_numbers(parts, unit))
+        values = tuple(v for v, _ in _numbers(parts, unit))
     if len(set(values)) != len(values):
         raise ValueError(f"{text!r}: repeated value(s)")
     return values
 
 
-def _numbers(parts: list[str], unit: str) -> list[float]:
-    """Numbers of ``parts`` in ``unit``; a unit on the last part alone applies to every bare number."""
+def _numbers(parts: list[str], unit: str) -> list[tuple[float, float]]:
+    """(number in ``unit``, factor of the unit it was written in) of each of ``parts``; a unit on the last
+    part alone applies to every bare number."""
     table = S.INPUT_UNITS.get(unit, {unit: 1.0})
     last = parts[-1]
     shared = None
@@ -200,8 +204,9 @@ def _numbers(parts: list[str], unit: str) -> list[float]:
             break
     out = []
     for p in parts:
-        bare = _is_number(p)
-        out.append(S.parse_quantity(p + shared if (bare and shared) else p, unit))
+        text = p + shared if (_is_number(p) and shared) else p
+        written = next((sfx for sfx in sorted(table, key=len, reverse=True) if text.endswith(sfx)), None)
+        out.append((S.parse_quantity(text, unit), table[written] if written else 1.0))
     return out
 
 

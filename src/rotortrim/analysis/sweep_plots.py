@@ -1,0 +1,196 @@
+"""Figures of a sweep (:func:`rotortrim.problems.sweep.to_dataset`): the paper's figure 1, power required,
+flapping and inflow against the continuation axis, and a contour map for two-axis sweeps.
+
+Matplotlib's object API on the Agg canvas (no pyplot); labels and units from :mod:`rotortrim.signals`
+(values converted from the Dataset's SI to the display units: deg for angles, kW for power). A sweep with
+more axes than the one plotted draws one line per combination of the others (at most :data:`MAX_LINES`,
+evenly chosen). Points that did not converge are drawn hollow.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+from pathlib import Path
+
+import numpy as np
+
+from rotortrim import signals as S
+from rotortrim._io import atomic_write
+from rotortrim.problems.rotorcraft import DEFAULT_AXES
+
+__all__ = ["MAX_LINES", "draw_contour", "draw_figure1", "draw_flapping", "draw_power", "plot_sweep"]
+
+#: Most lines per panel (one per combination of the axes not plotted).
+MAX_LINES = 8
+_VARIABLES = tuple(a.signal for a in DEFAULT_AXES)
+_AXIS_SIGNALS = {s.key: s for s in (*S.CONDITION, *S.AIRCRAFT_PARAMETERS)}
+
+
+def _figure(width: float, height: float):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _axis_label(key: str) -> str:
+    sig = _AXIS_SIGNALS.get(key)
+    return sig.label.replace("_", " ") if sig else key
+
+
+def _lines(ds, x: str):
+    """(label, selection) per combination of the dimensions other than ``x`` (at most MAX_LINES)."""
+    others = [d for d in ds.dims if d != x]
+    combos = list(itertools.product(*(range(ds.sizes[d]) for d in others)))
+    if len(combos) > MAX_LINES:
+        keep = np.unique(np.linspace(0, len(combos) - 1, MAX_LINES).round().astype(int))
+        combos = [combos[k] for k in keep]
+    out = []
+    for c in combos:
+        sel = dict(zip(others, c, strict=True))
+        label = ", ".join(f"{_AXIS_SIGNALS[d].name if d in _AXIS_SIGNALS else d} {float(ds[d].values[i]):g} "
+                          f"{_AXIS_SIGNALS[d].unit if d in _AXIS_SIGNALS else ''}".strip() for d, i in sel.items())
+        out.append((label, sel))
+    return out
+
+
+def _plot(ax, ds, x: str, key: str, factor: float = 1.0, label: str = "", style: str = "-", **kw):
+    """One variable against ``x`` for every line; hollow markers where the point did not converge."""
+    handles = []
+    for line_label, sel in _lines(ds, x):
+        sub = ds.isel(sel)
+        xs = np.asarray(sub[x].values, dtype=float)
+        ys = np.asarray(sub[key].values, dtype=float) * factor
+        conv = np.asarray(sub["converged"].values).astype(bool)
+        lab = ", ".join(t for t in (label, line_label) if t)
+        (h,) = ax.plot(xs, ys, style, label=lab or None, **kw)
+        if (~conv).any():
+            ax.plot(xs[~conv], ys[~conv], "o", mfc="none", color=h.get_color(), ms=7)
+        handles.append(h)
+    return handles
+
+
+def _title(ds, what: str) -> str:
+    n = int(np.prod([ds.sizes[d] for d in ds.dims]))
+    return (f"{ds.attrs.get('aircraft', '')}: {what} ({int(ds['converged'].sum())}/{n} points converged, "
+            f"epsilon {float(ds.attrs.get('epsilon', np.nan)):g})")
+
+
+def draw_figure1(ds, x: str | None = None):
+    """The paper's figure 1: the six trim variables [deg] and the six residual accelerations (absolute,
+    log scale) against the continuation axis ``x`` (default the first dimension)."""
+    x = x or list(ds.dims)[0]
+    fig = _figure(13.0, 8.5)
+    axes = fig.subplots(2, 2)
+    controls, attitude = _VARIABLES[:4], _VARIABLES[4:]
+    for ax, group, title in ((axes[0, 0], controls, "controls"), (axes[0, 1], attitude, "fuselage attitude")):
+        for sig in group:
+            _plot(ax, ds, x, sig.key, sig.display_factor, sig.name.replace("_", " "), "-", marker=".")
+        ax.set(xlabel=_axis_label(x), ylabel=f"[{group[0].display_unit}]", title=title)
+    for ax, group in ((axes[1, 0], S.ACCELERATIONS[:3]), (axes[1, 1], S.ACCELERATIONS[3:])):
+        for sig in group:
+            for label, sel in _lines(ds, x):
+                sub = ds.isel(sel)
+                ys = np.abs(np.asarray(sub[sig.key].values, dtype=float))
+                ax.semilogy(sub[x].values, np.where(ys > 0, ys, np.nan), ".-",
+                            label=", ".join(t for t in (f"|{sig.name}|", label) if t))
+        ax.axhline(float(ds.attrs.get("epsilon", 1e-3)), color="k", ls="--", lw=1, label="epsilon")
+        ax.set(xlabel=_axis_label(x), ylabel=f"|residual| [{group[0].unit}]",
+               title="residual accelerations at the trim")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    fig.suptitle(_title(ds, "trim variables and residuals (Friedman & Rand figure 1)"))
+    return fig
+
+
+def _rotors(ds) -> list[str]:
+    return [k.removesuffix(".power_W") for k in ds.data_vars if k.endswith(".power_W")]
+
+
+def draw_power(ds, x: str | None = None):
+    """Power required [kW] against ``x``: each rotor's shaft power and the total."""
+    x = x or list(ds.dims)[0]
+    fig = _figure(8.0, 5.5)
+    ax = fig.subplots()
+    for r in _rotors(ds):
+        _plot(ax, ds, x, f"{r}.power_W", 1e-3, f"{r} rotor", "-", marker=".")
+    _plot(ax, ds, x, S.TOTAL_POWER.key, 1e-3, "total", "k-", lw=2)
+    ax.set(xlabel=_axis_label(x), ylabel=f"power required [k{S.TOTAL_POWER.unit}]", title="rotor shaft power")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.suptitle(_title(ds, "power required"))
+    return fig
+
+
+def draw_flapping(ds, x: str | None = None):
+    """Flapping (coning, cos and sin harmonics) [deg] and inflow [m/s] of each rotor against ``x``."""
+    x = x or list(ds.dims)[0]
+    rotors = _rotors(ds)
+    fig = _figure(13.0, 4.5 * max(1, len(rotors)))
+    axes = fig.subplots(max(1, len(rotors)), 2, squeeze=False)
+    flap = {s.name.removeprefix("ROTOR."): s for s in S.ROTOR_OUTPUTS}
+    for i, r in enumerate(rotors):
+        for name in ("beta0", "beta1c", "beta1s"):
+            sig = flap[name]
+            _plot(axes[i, 0], ds, x, f"{r}.{sig.key.removeprefix('ROTOR.')}", sig.display_factor, name, "-",
+                  marker=".")
+        axes[i, 0].set(xlabel=_axis_label(x), ylabel=f"flapping [{flap['beta0'].display_unit}]",
+                       title=f"{r} rotor flapping")
+        sig = flap["inflow"]
+        _plot(axes[i, 1], ds, x, f"{r}.{sig.key.removeprefix('ROTOR.')}", 1.0, "inflow", "-", marker=".")
+        axes[i, 1].set(xlabel=_axis_label(x), ylabel=f"induced velocity [{sig.unit}]", title=f"{r} rotor inflow")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(_title(ds, "flapping and inflow"))
+    return fig
+
+
+def draw_contour(ds, key: str = S.TOTAL_POWER.key, x: str | None = None, y: str | None = None):
+    """A contour map of ``key`` (default the total power, in display units) over two dimensions ``x`` and
+    ``y`` (default the first two; any others at their first value). Points that did not converge are
+    blank and marked with a cross."""
+    dims = list(ds.dims)
+    if len(dims) < 2:
+        raise ValueError("a contour map needs a sweep of two axes or more")
+    x, y = x or dims[0], y or dims[1]
+    sub = ds.isel({d: 0 for d in dims if d not in (x, y)})
+    z = np.asarray(sub[key].transpose(y, x).values, dtype=float)
+    conv = np.asarray(sub["converged"].transpose(y, x).values).astype(bool)
+    unit = str(ds[key].attrs.get("units", ""))
+    factor, shown = (1e-3, f"k{unit}") if unit == "W" else (S.DISPLAY_UNITS.get(unit, (unit, 1.0))[1],
+                                                         S.DISPLAY_UNITS.get(unit, (unit, 1.0))[0])
+    z = np.where(conv, z * factor, np.nan)
+    fig = _figure(8.0, 6.0)
+    ax = fig.subplots()
+    X, Y = np.meshgrid(sub[x].values, sub[y].values)
+    cs = ax.contourf(X, Y, z, levels=14, cmap="viridis")
+    ax.contour(X, Y, z, levels=cs.levels, colors="k", linewidths=0.4)
+    if (~conv).any():
+        ax.plot(X[~conv], Y[~conv], "rx", label="not converged")
+        ax.legend(fontsize=7)
+    fig.colorbar(cs, ax=ax, label=f"{key.rsplit('_', 1)[0]} [{shown}]")
+    ax.set(xlabel=_axis_label(x), ylabel=_axis_label(y))
+    fig.suptitle(_title(ds, f"{key.rsplit('_', 1)[0]} map"))
+    return fig
+
+
+def _save(fig, path: Path) -> str:
+    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110), binary=True)
+    return str(path)
+
+
+def plot_sweep(ds, folder: str | os.PathLike) -> list[str]:
+    """Write the figures of a sweep into ``folder`` (created): ``fig1.png`` (:func:`draw_figure1`),
+    ``power.png``, ``flapping.png`` and, for two axes or more, ``contour.png``. Returns the paths."""
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    files = [_save(draw_figure1(ds), out / "fig1.png"), _save(draw_power(ds), out / "power.png"),
+             _save(draw_flapping(ds), out / "flapping.png")]
+    if len(ds.dims) >= 2 and all(ds.sizes[d] >= 2 for d in list(ds.dims)[:2]):
+        files.append(_save(draw_contour(ds), out / "contour.png"))
+    return files

@@ -1,0 +1,334 @@
+"""``rotortrim sweep``: trim the Cartesian product of flight-condition and aircraft axes (an envelope).
+
+``rotortrim sweep --speed 0:60:1 --altitude 0,1000,2000 --out envelope.nc --plot figures/``. The first axis
+given is the continuation axis: along it each point starts from its solved neighbour (``--from-zero``: every
+point from a zero guess, as the paper). Values may carry a unit (``60kt``, ``1000ft``, ``500fpm``, ``3deg``);
+files are SI. Exit codes: 0 every point converged, 1 some did not (each is marked with its reason) or a
+worker was lost, 2 bad input (before any work), 130 interrupted (the finished points are written; finish
+them with ``--resume FILE``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+from rotortrim import signals as S
+from rotortrim.cli import common as C
+
+#: Axis flags: flag -> (axis name, SI unit, help).
+AXIS_FLAGS = {
+    "--speed": ("speed", "m/s", "horizontal airspeed [m/s; kt, km/h, mph, ft/s, fpm]"),
+    "--climb": ("climb", "m/s", "rate of climb, negative for descent [m/s; fpm, ft/s, kt]"),
+    "--sideslip": ("sideslip", "deg", "sideslip, air from the right of the nose positive [deg; rad]"),
+    "--lateral-speed": ("lateral_speed", "m/s", "airspeed to the right of the flight path [m/s; kt ...]"),
+    "--altitude": ("altitude", "m", "ISA altitude [m; ft, km]"),
+    "--mass": ("mass", "kg", "gross mass [kg; lb, t]"),
+    "--cg-x": ("cg_x", "m", "centre of gravity, body x forward [m; ft]"),
+}
+FLAGS = {"epsilon": "--epsilon", "max_iterations": "--max-iterations", "jacobian_update": "--jacobian-update",
+         "limiter": "--limiter", "chain_length": "--chain-length", "workers": "--workers",
+         "density_kg_m3": "--density", "temperature_K": "--temperature"}
+FLAGS |= {f"sweep axis {name}": flag for flag, (name, _, _) in AXIS_FLAGS.items()}
+
+
+def _values(unit: str):
+    """argparse type: the values of an axis (:func:`rotortrim.problems.sweep.parse_values`)."""
+
+    def parse(text: str):
+        from rotortrim.problems.sweep import parse_values
+
+        try:
+            return parse_values(text, unit)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
+
+    parse.__name__ = "values"
+    return parse
+
+
+class _Axis(argparse.Action):
+    """Store an axis's values and remember the order in which the axes were given."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        order = list(getattr(namespace, "axis_order", None) or [])
+        if self.dest in order:
+            parser.error(f"{option_string} given twice")
+        order.append(self.dest)
+        namespace.axis_order = order
+        setattr(namespace, self.dest, values)
+
+
+def _results_path(text: str) -> str:
+    path = C.output_path()(text)
+    from rotortrim.problems.sweep_files import file_format
+
+    try:
+        file_format(path)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
+    return path
+
+
+def _existing_results(text: str) -> str:
+    from rotortrim.problems.sweep_files import file_format
+
+    try:
+        file_format(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
+    if not Path(text).expanduser().is_file():
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: no such file")
+    return str(Path(text).expanduser())
+
+
+def _plot_dir(text: str) -> str:
+    p = Path(text).expanduser()
+    if p.exists() and not p.is_dir():
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: not a folder")
+    parent = p if p.exists() else p.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: folder {str(parent)!r} missing or not writable")
+    return str(p)
+
+
+def add_parser(subparsers) -> None:
+    """Add ``sweep`` to the subcommands."""
+    p = subparsers.add_parser(
+        "sweep",
+        help="trim an envelope: the Cartesian product of speed, climb, sideslip, altitude, mass ... axes",
+        description="Trim every point of the Cartesian product of the axes given (V, V1,V2,... or A:B:S, "
+        "values with an optional unit: 60kt, 1000ft, 500fpm, 3deg; a unit on the last number applies to all: "
+        "0:120:10kt). The first axis given is the continuation axis. Exit code 0: every point converged, "
+        "1: some did not, 2: bad input, 130: interrupted (finished points written; --resume FILE).",
+    )
+    a = p.add_argument_group("axes (each a value, a list or a range; the first given is continued along)")
+    for flag, (name, unit, text) in AXIS_FLAGS.items():
+        a.add_argument(flag, dest=f"axis_{name}", type=_values(unit), action=_Axis, metavar="VALUES", help=text)
+    c = p.add_argument_group("aircraft and fixed condition")
+    c.add_argument("--aircraft", default=C.DEFAULT_AIRCRAFT, metavar="NAME|PATH",
+                   help=f"built-in aircraft name or .toml definition (default {C.DEFAULT_AIRCRAFT})")
+    c.add_argument("--cg", type=C.vector3("m"), metavar="X,Y,Z", help="centre-of-gravity override [m]")
+    c.add_argument("--density", type=C.number("kg/m^3"), default=None, metavar="RHO",
+                   help="air density override [kg/m^3] (default ISA at the altitude)")
+    c.add_argument("--temperature", type=C.number("K"), default=None, metavar="K",
+                   help="air temperature override [K] (default ISA at the altitude)")
+    s = p.add_argument_group("trim")
+    s.add_argument("--from-zero", action="store_true",
+                   help="trim every point from a zero guess (the paper), no continuation")
+    s.add_argument("--no-carry-jacobian", dest="carry_jacobian", action="store_false", default=True,
+                   help="with continuation: difference a fresh Jacobian at every point")
+    s.add_argument("--epsilon", type=C.number("residual norm", gt=0), default=1e-3, metavar="E",
+                   help="convergence: residual norm below E (default 0.001)")
+    s.add_argument("--max-iterations", type=C.number("iterations", ge=1, integer=True), default=20, metavar="N",
+                   help="most Newton iterations per point (default 20)")
+    s.add_argument("--jacobian-update", choices=("none", "reuse", "broyden"), default=None,
+                   help="between finite-difference Jacobians (default none: a new one every iteration)")
+    s.add_argument("--chain-length", type=C.number("points", ge=1, integer=True), default=None, metavar="N",
+                   help="split the continuation chains into pieces of at most N points (more parallel work)")
+    e = p.add_argument_group("execution")
+    e.add_argument("--executor", choices=("processes", "serial"), default="processes",
+                   help="processes: all local cores (default); serial: this process")
+    e.add_argument("--workers", type=C.number("processes", ge=1, integer=True), default=None, metavar="N",
+                   help="local worker processes (default: one per core, at most one per chain)")
+    e.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the chains on a Dask distributed cluster (tcp://host:8786; needs rotortrim[dask])")
+    o = p.add_argument_group("output")
+    o.add_argument("--out", type=_results_path, metavar="FILE",
+                   help="results file, format by extension: .nc (NetCDF), .parquet, .csv (SI units)")
+    o.add_argument("--resume", type=_existing_results, metavar="FILE",
+                   help="finish the points missing from FILE (an earlier --out of this same sweep); "
+                   "written back to --out, default FILE itself")
+    o.add_argument("--plot", type=_plot_dir, metavar="DIR",
+                   help="write the figures (fig1, power, flapping; contour for two axes) into DIR as PNG")
+    o.add_argument("--checkpoint", type=C.number("s", gt=0), default=60.0, metavar="S",
+                   help="write the finished points to the results file every S seconds (default 60)")
+    o.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="show a progress bar (default: only on a terminal)")
+    o.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    p.set_defaults(func=run, axis_order=[])
+
+
+class _Progress:
+    """A one-line progress bar on stderr."""
+
+    def __init__(self, enabled: bool):
+        self.enabled = enabled
+        self.t0 = time.perf_counter()
+        self.failed = 0
+        self.last = 0.0
+
+    def __call__(self, done: int, total: int, point) -> None:
+        if point is not None and not point.converged:
+            self.failed += 1
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if done < total and now - self.last < 0.1:
+            return
+        self.last = now
+        width = 30
+        k = int(width * done / max(total, 1))
+        el = now - self.t0
+        eta = el / done * (total - done) if done else math.nan
+        sys.stderr.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{total} points, {self.failed} not converged, "
+                         f"{el:.1f} s" + (f", {eta:.0f} s left" if done < total and math.isfinite(eta) else "")
+                         + "   ")
+        if done >= total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def _executor(args):
+    if args.scheduler is None:
+        return "serial" if args.executor == "serial" else "processes", None
+    try:
+        from distributed import Client
+    except ImportError:
+        raise C.CliError("--scheduler needs Dask distributed: pip install 'rotortrim[dask]'") from None
+    try:
+        client = Client(args.scheduler, timeout=5, set_as_default=False)
+    except Exception as exc:  # OSError, TimeoutError, ValueError (a bad address) ...
+        raise C.CliError(f"--scheduler {args.scheduler}: cannot reach the scheduler ({type(exc).__name__}: "
+                         f"{exc})") from None
+    return client.get_executor(), client
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``sweep``; returns the exit code."""
+    from rotortrim.problems import sweep as SW
+    from rotortrim.problems.sweep_files import check_resume, read_results, write_results
+    from rotortrim.sim.condition import FlightCondition
+
+    if not args.axis_order:
+        raise C.CliError("give at least one axis, e.g. --speed 0:60:5 (see 'rotortrim sweep --help')")
+    flags = {v[0]: k for k, v in AXIS_FLAGS.items()}
+    axes = [SW.SweepAxis(dest.removeprefix("axis_"), getattr(args, dest)) for dest in args.axis_order]
+    aircraft = C.aircraft_from_args(args)
+    try:
+        condition = FlightCondition(density_kg_m3=args.density, temperature_K=args.temperature)
+        options = {} if args.jacobian_update is None else {"jacobian_update": args.jacobian_update}
+        ctx = SW.make_context(aircraft, axes, condition=condition, continuation=not args.from_zero,
+                              carry_jacobian=args.carry_jacobian, chain_length=args.chain_length,
+                              epsilon=args.epsilon, max_iterations=args.max_iterations, **options)
+    except (ValueError, TypeError) as exc:
+        msg = str(exc)
+        for name, flag in flags.items():
+            msg = msg.replace(f"sweep axis {name}", flag)
+        raise C.CliError(C.flagify(msg, FLAGS)) from None
+    out = args.out or args.resume
+    skip = None
+    if args.resume is not None:
+        try:
+            old = read_results(args.resume)
+            check_resume(old, ctx, source=f"--resume {args.resume}")
+        except (ValueError, FileNotFoundError) as exc:
+            text = str(exc)
+            raise C.CliError(text if text.startswith("--resume") else f"--resume {text}") from None
+        skip = SW.points_from_dataset(old, ctx)
+    executor, client = _executor(args)
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    bar = _Progress(show)
+    finished: dict[int, object] = dict(skip or {})
+    last_write = [time.perf_counter()]
+    out_signals = SW.output_signals(ctx.aircraft, ctx.settings)
+
+    def snapshot(reason: str | None = None):
+        return SW.SweepResults(ctx=ctx, points=dict(finished), out_signals=out_signals, interrupted=reason)
+
+    def progress(done, total, point):
+        if point is not None:
+            finished[point.index] = point
+        bar(done, total, point)
+        if out is not None and time.perf_counter() - last_write[0] > args.checkpoint and done < total:
+            write_results(SW.to_dataset(snapshot("in progress")), out)
+            last_write[0] = time.perf_counter()
+
+    t0 = time.perf_counter()
+    try:
+        results = SW.run_sweep(ctx, executor, workers=args.workers, skip=skip, progress=progress)
+    except SW.SweepInterrupted as exc:
+        results = exc.results
+        results.elapsed_s = time.perf_counter() - t0
+        if show:
+            sys.stderr.write("\n")
+        n = len(results.points)
+        if out is not None:
+            write_results(SW.to_dataset(results), out)
+            print(f"rotortrim sweep: interrupted: {n} of {ctx.plan.size} points finished, written to {out}; "
+                  f"finish them with --resume {out}", file=sys.stderr)
+        else:
+            print(f"rotortrim sweep: interrupted: {n} of {ctx.plan.size} points finished (no --out: not kept)",
+                  file=sys.stderr)
+        return C.EXIT_INTERRUPTED
+    finally:
+        if client is not None:
+            client.close()
+    ds = SW.to_dataset(results)
+    if out is not None:
+        write_results(ds, out)
+    if args.plot is not None:
+        from rotortrim.analysis.sweep_plots import plot_sweep
+
+        files = plot_sweep(ds, args.plot)
+    else:
+        files = []
+    print(report(ds, results.elapsed_s, out, files))
+    if results.interrupted:
+        print(f"rotortrim sweep: {results.interrupted}; the points it held are marked missing"
+              + (f"; finish them with --resume {out}" if out else ""), file=sys.stderr)
+        return C.EXIT_FAILED
+    return C.EXIT_OK if int(ds["converged"].sum()) == ctx.plan.size else C.EXIT_FAILED
+
+
+def report(ds, elapsed_s: float, out: str | None, files) -> str:
+    """The readable summary of a sweep Dataset: counts, the points that did not converge, the files."""
+    import numpy as np
+
+    n = int(np.prod([ds.sizes[d] for d in ds.dims]))
+    conv = int(ds["converged"].sum())
+    status = ds["status"].values.reshape(-1)
+    rhs = ds["rhs_evaluations"].values.reshape(-1)
+    its = ds["iterations"].values.reshape(-1)
+    ran = rhs >= 0
+    dims = ", ".join(f"{d} {ds[d].values.min():g}..{ds[d].values.max():g} ({ds.sizes[d]})" for d in ds.dims)
+    lines = [f"rotortrim sweep: {ds.attrs.get('aircraft')}, {dims}: {n} points"]
+    lines.append(f"  converged {conv}/{n}; {ds.attrs.get('executor')}; {elapsed_s:.2f} s")
+    if ran.any():
+        lines.append(f"  per point: {its[ran].mean():.2f} iterations, {rhs[ran].mean():.0f} rhs evaluations "
+                     "(averages)")
+    bad = [i for i in range(n) if status[i] != "converged"]
+    if bad:
+        lines.append("  not converged:")
+        flat = {d: np.asarray(ds[d].values) for d in ds.dims}
+        shape = tuple(ds.sizes[d] for d in ds.dims)
+        msgs = ds["message"].values.reshape(-1)
+        for i in bad[:20]:
+            idx = np.unravel_index(i, shape)
+            where = ", ".join(f"{d} {flat[d][j]:g}" for d, j in zip(ds.dims, idx, strict=True))
+            lines.append(f"    {where}: {status[i]}: {msgs[i]}")
+        if len(bad) > 20:
+            lines.append(f"    ... and {len(bad) - 20} more")
+    if n <= 100 and len(ds.dims) == 1:
+        d = ds.dims[0] if isinstance(ds.dims, tuple) else list(ds.dims)[0]
+        sig = {s.key: s for s in (*S.CONDITION, *S.AIRCRAFT_PARAMETERS)}.get(d)
+        names = ("collective", "lateral_cyclic", "longitudinal_cyclic", "pedal", "pitch", "roll")
+        head = [sig.key if sig else d, *(f"{k}_deg" for k in names), "power_kW", "status"]
+        rows = []
+        for j in range(n):
+            rows.append([f"{ds[d].values[j]:g}",
+                         *(C.fmt(math.degrees(float(ds[f'{k}_rad'].values[j])), ".3f") for k in names),
+                         C.fmt(float(ds[S.TOTAL_POWER.key].values[j]) / 1e3, ".1f"), str(status[j])])
+        lines.append(C.table(head, rows))
+    if out:
+        lines.append(f"results: {out}")
+    for f in files:
+        lines.append(f"plot: {f}")
+    return "\n".join(lines)
+
+
+__all__ = ["add_parser", "report", "run"]
