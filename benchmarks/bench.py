@@ -19,6 +19,12 @@ def main() -> None:
         return
     print("\n== trim (bell206, zero initial guess)")
     bench_trim.main()
+    try:
+        import bench_sweep
+    except ImportError:  # pragma: no cover - without the sweep extra
+        return
+    print("\n== sweeps (bell206)")
+    bench_sweep.main()
 
 
 if __name__ == "__main__":

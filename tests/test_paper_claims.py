@@ -280,7 +280,7 @@ def test_cli_paper_writes_every_file(tmp_path, capsys):
     rc = paper_cmd.run(argparse.Namespace(out=str(out), aircraft="bell206"))
     text = capsys.readouterr().out
     assert rc == 0, text
-    for name in ("fig1.png", "fig2.png", "fig3.png", "fig4.png", "fig7.png"):
+    for name in ("fig1.png", "fig1_sweep.png", "fig2.png", "fig3.png", "fig4.png", "fig7.png"):
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", name
         assert len(data) > 10_000

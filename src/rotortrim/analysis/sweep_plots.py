@@ -80,8 +80,8 @@ def _title(ds, what: str) -> str:
 
 
 def draw_figure1(ds, x: str | None = None):
-    """The paper's figure 1: the six trim variables [deg] and the six residual accelerations (absolute,
-    log scale) against the continuation axis ``x`` (default the first dimension)."""
+    """The paper's figure 1 from a sweep Dataset ``ds``: the six trim variables [deg] and the six residual
+    accelerations (absolute, log scale; m/s^2, rad/s^2) against the dimension ``x`` (default the first)."""
     x = x or list(ds.dims)[0]
     fig = _figure(13.0, 8.5)
     axes = fig.subplots(2, 2)
@@ -112,7 +112,8 @@ def _rotors(ds) -> list[str]:
 
 
 def draw_power(ds, x: str | None = None):
-    """Power required [kW] against ``x``: each rotor's shaft power and the total."""
+    """Power required [kW] of the sweep Dataset ``ds`` against the dimension ``x`` (default the first):
+    each rotor's shaft power and the total."""
     x = x or list(ds.dims)[0]
     fig = _figure(8.0, 5.5)
     ax = fig.subplots()
@@ -127,7 +128,8 @@ def draw_power(ds, x: str | None = None):
 
 
 def draw_flapping(ds, x: str | None = None):
-    """Flapping (coning, cos and sin harmonics) [deg] and inflow [m/s] of each rotor against ``x``."""
+    """Flapping (coning, cos and sin harmonics) [deg] and inflow [m/s] of each rotor of the sweep Dataset
+    ``ds`` against the dimension ``x`` (default the first)."""
     x = x or list(ds.dims)[0]
     rotors = _rotors(ds)
     fig = _figure(13.0, 4.5 * max(1, len(rotors)))
@@ -151,7 +153,8 @@ def draw_flapping(ds, x: str | None = None):
 
 
 def draw_contour(ds, key: str = S.TOTAL_POWER.key, x: str | None = None, y: str | None = None):
-    """A contour map of ``key`` (default the total power, in display units) over two dimensions ``x`` and
+    """A contour map of the variable ``key`` of the sweep Dataset ``ds`` (default the total power; shown in
+    display units, kW for W, deg for rad) over two dimensions ``x`` and
     ``y`` (default the first two; any others at their first value). Points that did not converge are
     blank and marked with a cross."""
     dims = list(ds.dims)
@@ -185,7 +188,8 @@ def _save(fig, path: Path) -> str:
 
 
 def plot_sweep(ds, folder: str | os.PathLike) -> list[str]:
-    """Write the figures of a sweep into ``folder`` (created): ``fig1.png`` (:func:`draw_figure1`),
+    """Write the figures of the sweep Dataset ``ds`` (SI units) into ``folder`` (created): ``fig1.png``
+    (:func:`draw_figure1`),
     ``power.png``, ``flapping.png`` and, for two axes or more, ``contour.png``. Returns the paths."""
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)

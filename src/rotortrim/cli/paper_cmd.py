@@ -1,7 +1,7 @@
 """``rotortrim paper [--out DIR] [--aircraft NAME|PATH]``: reproduce Friedman & Rand (AIAA 2008-6361) on the
 built-in model.
 
-Writes fig1.png, fig2.png, fig3.png, fig4.png, fig7.png, robustness.txt, summary.txt and summary.json into
+Writes fig1.png, fig1_sweep.png (figure 1 as `rotortrim sweep --plot` draws it), fig2.png, fig3.png, fig4.png, fig7.png, robustness.txt, summary.txt and summary.json into
 DIR (default ``out/paper``) and prints the text summary. Exit codes: 0 every claim passes, 1 at least one
 fails, 2 bad input (an aircraft that cannot be loaded, an output folder that cannot be written).
 """

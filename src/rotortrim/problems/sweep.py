@@ -154,7 +154,7 @@ def _axis_name(name: str) -> str:
 
 
 def parse_values(text: str, unit: str) -> tuple[float, ...]:
-    """The values of an axis written as a range ``A:B:S`` (A to B inclusive in steps of S), a list
+    """The values of an axis written in ``text`` as a range ``A:B:S`` (A to B inclusive in steps of S), a list
     ``V1,V2,...`` or a single value, each number optionally with a unit of
     :data:`rotortrim.signals.INPUT_UNITS` (``60kt``, ``1000ft``, ``500fpm``, ``3deg``); a unit on the last
     number alone applies to all (``0:120:10kt``). Returns the values in the SI ``unit``.
@@ -648,7 +648,7 @@ def _attrs(sig: S.Signal, **extra) -> dict:
 
 
 def to_dataset(results: SweepResults):
-    """The :class:`xarray.Dataset` of a sweep: dimensions the axes (SI keys), coordinates their values;
+    """The :class:`xarray.Dataset` of a sweep's ``results`` (:class:`SweepResults`): dimensions the axes (SI keys), coordinates their values;
     per point the trim variables (rad), the residuals (SI), the averaged outputs (SI), ``status``,
     ``converged``, ``message``, ``start``, ``iterations``, ``simulations``, ``rhs_evaluations``,
     ``residual_norm`` and ``elapsed_s``. Points not run have ``status = "missing"`` and NaN values.

@@ -123,7 +123,7 @@ def write_results(ds, path: str | os.PathLike) -> Path:
 
 
 def read_results(path: str | os.PathLike):
-    """Read a results file written by :func:`write_results` back into the sweep's Dataset.
+    """Read the results file ``path`` written by :func:`write_results` back into the sweep's Dataset (SI units).
 
     Raises ``ValueError`` naming the file for one that is not a rotortrim sweep (or cannot be parsed),
     ``FileNotFoundError`` for a missing one.

@@ -19,7 +19,7 @@ from rotortrim.solver.result import to_jsonable
 
 from . import claims as C
 from .claims import PAPER, PaperResult
-from .experiments import resolve_aircraft
+from .experiments import SWEEP_SPEEDS, resolve_aircraft
 
 __all__ = ["reproduce", "robustness_table", "settings_line", "summary_text", "write_figure"]
 
@@ -74,14 +74,31 @@ def summary_text(results: Sequence[PaperResult], header: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
+def _figure1_sweep(ac: Aircraft, path: Path, say: Callable[[str], Any]) -> str | None:
+    """Figure 1 as the sweep draws it (:func:`rotortrim.analysis.sweep_plots.draw_figure1`: the six trim
+    variables and the six residual accelerations against speed), every speed of :data:`SWEEP_SPEEDS` [m/s]
+    from a zero guess as in the paper; written to ``path``. None (and nothing written) without xarray."""
+    try:
+        from rotortrim.analysis.sweep_plots import draw_figure1
+        from rotortrim.problems.sweep import sweep
+    except ImportError:  # pragma: no cover - without the sweep extra
+        return None
+    say("fig1: trim variables and residuals versus speed (sweep) ...")
+    ds = sweep(ac, speed=list(SWEEP_SPEEDS), continuation=False, executor="serial")
+    fig = draw_figure1(ds)
+    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110), binary=True)
+    return str(path)
+
+
 def reproduce(
     out_dir: str | os.PathLike = "out/paper",
     *,
     aircraft: Aircraft | str | None = None,
     progress: Callable[[str], Any] | None = None,
 ) -> dict:
-    """Run every experiment and write ``fig1.png``, ``fig2.png``, ``fig3.png``, ``fig4.png``, ``fig7.png``,
-    ``robustness.txt``, ``summary.txt`` and ``summary.json`` into ``out_dir`` (each file atomically).
+    """Run every experiment and write ``fig1.png``, ``fig1_sweep.png`` (figure 1 as ``rotortrim sweep
+    --plot`` draws it), ``fig2.png``, ``fig3.png``, ``fig4.png``, ``fig7.png``, ``robustness.txt``,
+    ``summary.txt`` and ``summary.json`` into ``out_dir`` (each file atomically).
 
     Returns the summary: ``paper``, ``aircraft``, ``passed`` (all results pass), ``elapsed_s``,
     ``trim_settings``, ``solver_defaults``, ``results`` (key -> :meth:`PaperResult.to_dict` without data),
@@ -112,6 +129,9 @@ def reproduce(
         if has_figure(r):
             files.append(str(write_figure(r, out / f"{r.key}.png")))
         say(f"{label}: {'PASS' if r.passed else 'FAIL'} ({r.elapsed_s:.1f} s)")
+    fig1 = _figure1_sweep(ac, out / "fig1_sweep.png", say)
+    if fig1 is not None:
+        files.append(fig1)
     rob = next(r for r in results if r.key == "robustness")
     _write_text(out / "robustness.txt", f"{rob.title} ({ac.name})\n\n" + robustness_table(rob))
     files.append(str(out / "robustness.txt"))
