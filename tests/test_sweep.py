@@ -139,7 +139,7 @@ class _Scripted(cf.Executor):
 
     def submit(self, fn, *args):
         fut = cf.Future()
-        if args[-1][0] in self.lose:
+        if args[1][0] in self.lose:  # run_chain(ctx, segment, carry)
             fut.set_exception(BrokenProcessPool("a worker process died"))
         else:
             fut.set_result(fn(*args))
@@ -222,3 +222,11 @@ def _with_mass():
 
     ac = with_overrides(load_aircraft("bell206"), mass_kg=1200.0)
     return SW.make_context(ac, {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
+
+
+def test_segments_carry_the_continuation_exactly(small, monkeypatch):
+    # chains handed out 1 point at a time, the continuation carried between tasks: the same results
+    monkeypatch.setattr(SW, "SEGMENT", 1)
+    ctx = SW.make_context("bell206", {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
+    with cf.ThreadPoolExecutor(2) as ex:
+        _same(SW.to_dataset(SW.run_sweep(ctx, ex)), small)

@@ -364,11 +364,17 @@ class _ChainRunner:
         res = solve(problem, np.zeros(len(problem.variables)) if x0 is None else x0, **opts)
         return RotorcraftTrimResult(result=res, problem=problem)
 
-    def run_chain(self, chain: Sequence[int]) -> list[PointResult]:
+    def run_chain(self, chain: Sequence[int], carry: dict | None = None) -> tuple[list[PointResult], dict]:
+        """Trim the points ``chain`` (flat indices, in order) continuing from ``carry`` (what the previous
+        segment of the same chain handed on, None at its start); returns the points and the carry for the
+        next segment: the last two solutions ``(axis-0 value, x, settled state)``, the last measured state
+        sensitivity and the last solution's Jacobian (plain arrays: a chain split into segments run in
+        different processes gives bit-for-bit the results of the whole chain run at once)."""
         ctx = self.ctx
         axis0 = ctx.plan.axes[0].name
-        done: list[tuple[float, RotorcraftTrimResult]] = []  # solved points of this chain: (axis-0 value, result)
-        sensitivity = None
+        carry = carry or {"done": [], "sensitivity": None, "jac": None}
+        done = list(carry["done"])  # solved points of this chain: (axis-0 value, x, SettledState or None)
+        sensitivity, last_jac = carry["sensitivity"], carry["jac"]
         out = []
         for flat in chain:
             values = ctx.plan.values(flat)
@@ -377,25 +383,23 @@ class _ChainRunner:
             start = "zero"
             if ctx.continuation and done:
                 start = "continued"
-                s1, r1 = done[-1]
-                x0 = r1.x
-                st = r1.result.state
-                internal = st.state if isinstance(st, SettledState) else None
+                s1, x1, st = done[-1]
+                x0 = x1
+                internal = None if st is None else st.state
                 if ctx.predictor == "secant" and len(done) >= 2 and done[-2][0] != s1:
                     # first-order predictor: extrapolate the variables and the settled rotor state through
                     # the last two solutions along the continuation axis
-                    s0, r0 = done[-2]
+                    s0, xa, st0 = done[-2]
                     ratio = (values[axis0] - s1) / (s1 - s0)
-                    x0 = r1.x + (r1.x - r0.x) * ratio
-                    st0 = r0.result.state
-                    if internal is not None and isinstance(st0, SettledState):
+                    x0 = x1 + (x1 - xa) * ratio
+                    if internal is not None and st0 is not None:
                         internal = st.state + (st.state - st0.state) * ratio
                 if internal is not None:
                     # a converged probe run carries no sensitivity: keep the last one measured on this chain
                     sens = st.sensitivity if st.sensitivity is not None else sensitivity
                     state = SettledState(x=x0.copy(), state=internal, sensitivity=sens)
-                if ctx.carry_jacobian and r1.jac is not None:
-                    jac = r1.jac
+                if ctx.carry_jacobian and last_jac is not None:
+                    jac = last_jac
             try:
                 res = self.trim(values, x0, state, jac)
                 if not res.success and start == "continued" and ctx.retry_from_zero:
@@ -408,9 +412,10 @@ class _ChainRunner:
             if isinstance(st, SettledState) and st.sensitivity is not None:
                 sensitivity = st.sensitivity
             if res.success:
-                done.append((values[axis0], res))
+                done = [*done[-1:], (values[axis0], res.x.copy(), st if isinstance(st, SettledState) else None)]
+                last_jac = None if res.jac is None else np.array(res.jac)
             out.append(self._point(flat, res, start, time.perf_counter() - t0))
-        return out
+        return out, {"done": done, "sensitivity": sensitivity, "jac": last_jac}
 
     def _point(self, flat: int, res: RotorcraftTrimResult, start: str, elapsed: float) -> PointResult:
         o = res.outputs
@@ -449,15 +454,21 @@ def _init_worker(ctx: _Context) -> None:
     _WORKER = _ChainRunner(ctx)
 
 
-def _worker_chain(chain: tuple[int, ...]) -> list[PointResult]:
-    """Trim one chain in a process-pool worker (its context set by :func:`_init_worker`)."""
-    return _WORKER.run_chain(chain)
+def _worker_chain(chain: tuple[int, ...], carry: dict | None) -> tuple[list[PointResult], dict]:
+    """Trim one segment of a chain in a process-pool worker (its context set by :func:`_init_worker`)."""
+    return _WORKER.run_chain(chain, carry)
 
 
-def run_chain(ctx: _Context, chain: tuple[int, ...]) -> list[PointResult]:
-    """Trim one chain with the context sent along (for executors without an initializer, e.g. Dask)."""
+def run_chain(ctx: _Context, chain: tuple[int, ...], carry: dict | None = None) -> tuple[list[PointResult], dict]:
+    """Trim one segment ``chain`` of a chain of the sweep ``ctx`` from ``carry`` (see
+    :meth:`_ChainRunner.run_chain`) with the context sent along (executors without an initializer: Dask)."""
     _set_threads(ctx.threads)
-    return _ChainRunner(ctx).run_chain(chain)
+    return _ChainRunner(ctx).run_chain(chain, carry)
+
+
+#: Points per task: a chain is handed to the executor in segments of this many points (the continuation
+#: carried from one to the next), so that an interrupt loses at most a segment per worker.
+SEGMENT = 8
 
 
 # ----------------------------------------------------------------------------------------------- running
@@ -563,7 +574,10 @@ def run_sweep(
         runner = _ChainRunner(ctx)
         try:
             for ch in chains:
-                add(runner.run_chain(ch))
+                carry = None
+                for k in range(0, len(ch), SEGMENT):
+                    pts, carry = runner.run_chain(ch[k: k + SEGMENT], carry)
+                    add(pts)
         except KeyboardInterrupt:
             results.interrupted = "interrupted"
             results.elapsed_s = time.perf_counter() - t0
@@ -583,28 +597,41 @@ def run_sweep(
         pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
                                       initializer=_init_worker, initargs=(ctx_w,))
         results.executor = f"processes ({n} x {threads} threads)"
-        submit = lambda ch: pool.submit(_worker_chain, ch)  # noqa: E731
+        submit = lambda seg, carry: pool.submit(_worker_chain, seg, carry)  # noqa: E731
     else:
         pool = executor
         results.executor = type(executor).__name__
-        submit = lambda ch: pool.submit(run_chain, ctx, ch)  # noqa: E731
-    futures = {}
+        submit = lambda seg, carry: pool.submit(run_chain, ctx, seg, carry)  # noqa: E731
+    futures: dict = {}
     try:
-        futures = {submit(ch): ch for ch in chains}
-        for fut in cf.as_completed(futures):
-            try:
-                add(fut.result())
-            except cf.CancelledError:
-                continue
-            except Exception as exc:  # a killed worker (BrokenProcessPool), a lost Dask worker, ...
-                results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
+        # each chain's first segment now; its next one when the previous comes back (with the carry)
+        for ch in chains:
+            futures[submit(ch[:SEGMENT], None)] = (ch, SEGMENT)
+        while futures:
+            finished, _ = cf.wait(futures, return_when=cf.FIRST_COMPLETED)
+            for fut in finished:
+                ch, k = futures.pop(fut)
+                try:
+                    pts, carry = fut.result()
+                except cf.CancelledError:
+                    continue
+                except Exception as exc:  # a killed worker (BrokenProcessPool), a lost Dask worker, ...
+                    results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
+                    continue
+                add(pts)
+                if k < len(ch):
+                    try:
+                        futures[submit(ch[k: k + SEGMENT], carry)] = (ch, k + SEGMENT)
+                    except Exception as exc:  # the pool broke meanwhile
+                        results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
     except KeyboardInterrupt:
         results.interrupted = "interrupted"
         for f in futures:
             f.cancel()
         if own_pool:
-            pool.shutdown(wait=False, cancel_futures=True)
             _terminate(pool)
+            pool.shutdown(wait=False, cancel_futures=True)
+            own_pool = False  # shut already
         results.elapsed_s = time.perf_counter() - t0
         raise _Interrupted(results) from None
     finally:
@@ -616,7 +643,7 @@ def run_sweep(
 
 def _terminate(pool: cf.ProcessPoolExecutor) -> None:
     """Stop the pool's worker processes now (after Ctrl-C; they would finish their chains otherwise)."""
-    for proc in list(getattr(pool, "_processes", {}).values()):
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
         try:
             proc.terminate()
         except Exception:  # pragma: no cover - already gone
