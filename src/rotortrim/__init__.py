@@ -24,6 +24,7 @@ __version__ = "0.1.0"
 # public name -> module that defines it
 _EXPORTS = {
     "trim": "rotortrim.api",
+    "sweep": "rotortrim.problems.sweep",
     "simulate": "rotortrim.api",
     "fly": "rotortrim.api",
     "linearize": "rotortrim.api",
