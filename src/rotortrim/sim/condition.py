@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotortrim import limits
 from rotortrim.model import layout as L
 from rotortrim.model.atmosphere import G0_M_S2, isa, speed_of_sound
 
@@ -52,7 +53,11 @@ class FlightCondition:
     altitude_m : float
         ISA altitude [m], -500..20000; ignored for density when ``density_kg_m3`` is given.
     density_kg_m3, temperature_K : float, optional
-        Overrides of the ISA density [kg/m^3] (in (0, 5)) and temperature [K] (in (100, 400)).
+        Overrides of the ISA density [kg/m^3] and temperature [K].
+
+    Every field has a physical range (:data:`rotortrim.limits.CONDITION`: speeds within -150..150 m/s,
+    climb within -50..50 m/s, density 0.05..2 kg/m^3, temperature 150..350 K ...); a value outside it is a
+    ``ValueError`` naming the field, the range and why.
     """
 
     speed_m_s: float = 0.0
@@ -70,12 +75,17 @@ class FlightCondition:
             v = getattr(self, name)
             if v is not None:
                 object.__setattr__(self, name, real_number(v, f"FlightCondition.{name}"))
-        if abs(self.sideslip_deg) > 90.0:
-            raise ValueError(f"FlightCondition.sideslip_deg = {self.sideslip_deg}: must be within -90..90 deg")
-        if self.density_kg_m3 is not None and not (0.0 < self.density_kg_m3 < 5.0):
-            raise ValueError(f"FlightCondition.density_kg_m3 = {self.density_kg_m3}: must be in (0, 5) kg/m^3")
-        if self.temperature_K is not None and not (100.0 < self.temperature_K < 400.0):
-            raise ValueError(f"FlightCondition.temperature_K = {self.temperature_K}: must be in (100, 400) K")
+        for name in self.fields():  # the physical ranges (rotortrim.limits.CONDITION)
+            v, lim = getattr(self, name), limits.CONDITION.get(name)
+            if v is not None and lim is not None:
+                lim.check(v, f"FlightCondition.{name}")
+        airspeed = math.sqrt(self.speed_m_s**2 + self.lateral_speed_m_s**2 + self.climb_m_s**2)
+        if airspeed > limits.CONDITION["speed_m_s"].hi:
+            raise ValueError(
+                f"FlightCondition: the airspeed sqrt(speed_m_s^2 + lateral_speed_m_s^2 + climb_m_s^2) = "
+                f"{airspeed:g} m/s is outside the physical range 0..{limits.CONDITION['speed_m_s'].hi:g} m/s "
+                f"({limits.CONDITION['speed_m_s'].why})"
+            )
         try:
             isa(self.altitude_m)  # range check
         except ValueError as exc:

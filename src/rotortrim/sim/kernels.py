@@ -50,24 +50,25 @@ RK_A, RK_B, RK_STAGES = _stack_tableaux()
 
 
 @njit(cache=True, error_model="numpy")
-def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, rec, k, xt, y, work):
-    """Integrate ``x`` in place for ``n_steps`` steps of ``dt`` seconds with method code ``method``.
+def run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_end, model, y_sum, rec, k, xt, y,
+              work):
+    """Integrate ``x`` in place over steps ``step_begin`` to ``step_end - 1`` of a run of ``n_steps`` steps of
+    ``dt`` seconds with method code ``method`` (a run cut in chunks gives the same bits as one call).
 
-    ``k`` (``(N_STAGES_MAX, n_x)``) holds the stage derivatives and ``xt`` the trial state. ``y_avg``
-    receives the mean output over the last ``n_avg`` steps. ``rec`` (shape ``(n_steps + 1, n_x + n_y)`` or
-    ``(0, 0)``) receives the state and outputs at the start of every step, and the final state. Returns the
-    number of right-hand-side evaluations, negated if the state became non-finite (the run then stops and
-    ``y_avg`` is NaN).
+    ``k`` (``(N_STAGES_MAX, n_x)``) holds the stage derivatives and ``xt`` the trial state. ``y_sum`` (zeroed
+    by the caller before the first chunk) accumulates the outputs of the last ``n_avg`` steps of the run.
+    ``rec`` (shape ``(n_steps + 1, n_x + n_y)`` or ``(0, 0)``) receives the state and outputs at the start of
+    every step, and, in the chunk that ends the run, the final state. Returns the number of right-hand-side
+    evaluations of the chunk, negated if the state became non-finite (the run then stops and ``y_sum`` is
+    NaN).
     """
     nx = x.shape[0]
     ny = y.shape[0]
-    for j in range(ny):
-        y_avg[j] = 0.0
     record = rec.shape[0] > 0
     n_rhs = 0
     first_avg = n_steps - n_avg
     n_stages = RK_STAGES[method]
-    for step in range(n_steps):
+    for step in range(step_begin, step_end):
         aircraft_rhs(x, u_ctrl, en, hold, model, k[0], y, work)
         n_rhs += 1
         if record:
@@ -77,7 +78,7 @@ def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, re
                 rec[step, nx + j] = y[j]
         if step >= first_avg:
             for j in range(ny):
-                y_avg[j] += y[j]
+                y_sum[j] += y[j]
         for i in range(1, n_stages):
             for j in range(nx):
                 dx = 0.0
@@ -98,16 +99,34 @@ def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, re
                 break
         if not finite:
             for j in range(ny):
-                y_avg[j] = np.nan
+                y_sum[j] = np.nan
             return -n_rhs
-    if record:
+    if record and step_end == n_steps:
         aircraft_rhs(x, u_ctrl, en, hold, model, k[0], y, work)
         for j in range(nx):
             rec[n_steps, j] = x[j]
         for j in range(ny):
             rec[n_steps, nx + j] = y[j]
-    if n_avg > 0:
-        for j in range(ny):
+    return n_rhs
+
+
+@njit(cache=True, error_model="numpy")
+def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, rec, k, xt, y, work):
+    """Integrate ``x`` in place for ``n_steps`` steps of ``dt`` seconds with method code ``method``: one
+    :func:`run_chunk` over the whole run.
+
+    ``k`` (``(N_STAGES_MAX, n_x)``) holds the stage derivatives and ``xt`` the trial state. ``y_avg``
+    receives the mean output over the last ``n_avg`` steps. ``rec`` (shape ``(n_steps + 1, n_x + n_y)`` or
+    ``(0, 0)``) receives the state and outputs at the start of every step, and the final state. Returns the
+    number of right-hand-side evaluations, negated if the state became non-finite (the run then stops and
+    ``y_avg`` is NaN).
+    """
+    for j in range(y_avg.shape[0]):
+        y_avg[j] = 0.0
+    n_rhs = run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, 0, n_steps, model, y_avg, rec, k, xt, y,
+                      work)
+    if n_rhs >= 0 and n_avg > 0:
+        for j in range(y_avg.shape[0]):
             y_avg[j] /= n_avg
     return n_rhs
 
@@ -129,3 +148,28 @@ def batch_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, 
             x[i], u_ctrl[i], en[i], hold, method, dt, n_steps, n_avg, model,
             y_avg[i, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y_avg[i, ny:], work[i],
         )
+
+
+@njit(cache=True, parallel=True)
+def batch_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_end, model, y_sum, n_rhs,
+                scratch, work):
+    """Steps ``step_begin`` to ``step_end - 1`` of ``x.shape[0]`` independent runs (rows of every per-run
+    array) in parallel over the cores: :func:`run_chunk` per run, the runs cut in the same chunks.
+
+    ``n_rhs`` (zeroed before the first chunk) accumulates each run's right-hand-side evaluations, negated
+    once the run became non-finite (it is then skipped); ``y_sum`` ``(n_runs, n_y + n_y)`` accumulates the
+    outputs of the last ``n_avg`` steps in columns ``:n_y`` (zeroed before the first chunk; columns
+    ``n_y:`` are scratch). ``scratch`` ``(n_runs, N_STAGES_MAX + 1, n_x)`` and ``work`` ``(n_runs, n_w)``.
+    """
+    n_runs = x.shape[0]
+    ny = y_sum.shape[1] // 2
+    rec = np.zeros((0, 0))
+    for i in prange(n_runs):
+        if n_rhs[i] < 0:
+            continue
+        s = scratch[i]
+        n = run_chunk(
+            x[i], u_ctrl[i], en[i], hold, method, dt, n_steps, n_avg, step_begin, step_end, model,
+            y_sum[i, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y_sum[i, ny:], work[i],
+        )
+        n_rhs[i] = n_rhs[i] + n if n >= 0 else -(n_rhs[i] - n)

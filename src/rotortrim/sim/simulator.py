@@ -17,13 +17,15 @@ from pathlib import Path
 
 import numpy as np
 
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._io import atomic_write
+from rotortrim._longrun import run_in_chunks
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.model import layout as L
 from rotortrim.model.pack import PackedModel, pack
 from rotortrim.sim.condition import FlightCondition, real_number
-from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, batch_kernel, run_kernel
+from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, batch_chunk, run_chunk
 
 _announced: set = set()
 
@@ -53,13 +55,41 @@ def controls_array(controls: Mapping[str, float] | np.ndarray | None) -> np.ndar
             name = str(k).removesuffix("_deg")
             if name not in names:
                 raise ValueError(f"control {k!r}: unknown; allowed: {', '.join(names)} (degrees)")
-            u[names.index(name)] = math.radians(real_number(v, f"control {k}"))
+            u[names.index(name)] = math.radians(_CONTROL.check(real_number(v, f"control {k}"), name))
         return u
     arr = np.asarray(controls, dtype=float).reshape(-1)
     if arr.size != L.N_U or not np.all(np.isfinite(arr)):
         raise ValueError(f"controls = {arr.tolist()}: must be {L.N_U} finite values in rad ({', '.join(names)})")
+    for name, v in zip(names, arr, strict=True):
+        _CONTROL.check(math.degrees(v), name)
     u[:] = arr
     return u
+
+
+_CONTROL = limits.INPUTS["control_deg"]
+
+
+def history_bytes(n_steps: int, n_columns: int) -> int:
+    """Memory [bytes] of a recorded time history of ``n_steps`` steps and ``n_columns`` columns (float64)."""
+    return (int(n_steps) + 1) * int(n_columns) * 8
+
+
+def check_history(n_steps: int, n_columns: int, steps_per_rev: int) -> None:
+    """``ValueError`` when a recorded history of ``n_steps`` steps (``steps_per_rev`` per revolution) and
+    ``n_columns`` columns would take more memory than :func:`rotortrim.limits.history_limit_bytes`; the
+    message says how to shorten it."""
+    need = history_bytes(n_steps, n_columns)
+    cap = limits.history_limit_bytes()
+    if need <= cap:
+        return
+    most = max(0, cap // (8 * n_columns) - 1) // steps_per_rev
+    raise ValueError(
+        f"revolutions = {n_steps / steps_per_rev:g}: the recorded time history would take "
+        f"{limits.format_bytes(need)} of memory ({n_steps + 1:,} rows x {n_columns} columns x 8 bytes), more "
+        f"than the {limits.format_bytes(cap)} allowed (half this machine's memory, at most "
+        f"{limits.format_bytes(limits.HISTORY_LIMIT_BYTES)}); shorten it: at most {most:,} revolutions at "
+        f"{steps_per_rev} steps_per_rev, fewer steps_per_rev, or no time history (record=False)"
+    )
 
 
 @dataclass
@@ -232,9 +262,13 @@ class Simulator:
 
     def steps(self, revolutions: float, name: str = "revolutions") -> int:
         """Whole integration steps in ``revolutions`` main-rotor revolutions (``name`` is for the message)."""
-        n = revolutions * self.steps_per_rev
+        if isinstance(revolutions, bool) or not isinstance(revolutions, numbers.Real):
+            raise TypeError(f"{name} = {revolutions!r}: must be a number of revolutions, not "
+                            f"{type(revolutions).__name__}")
+        n = float(revolutions) * self.steps_per_rev
         if not math.isfinite(n) or abs(n - round(n)) > 1e-9 or n < 1:
             raise ValueError(f"{name} = {revolutions}: must be a positive multiple of 1/{self.steps_per_rev}")
+        limits.INPUTS["revolutions"].check(float(revolutions), name)
         return int(round(n))
 
     def run(
@@ -251,17 +285,24 @@ class Simulator:
         n_steps, n_avg = self._windows(revolutions, average_revolutions)
         x = np.array(x0, dtype=float)
         self._check_states(x)
-        announce_compile(run_kernel)
+        announce_compile(run_chunk)
         u = controls_array(controls)
         en = condition.environment()
         nx, ny = self.n_states, self.n_outputs
+        if record:
+            check_history(n_steps, nx + ny, self.steps_per_rev)
         rec = np.zeros((n_steps + 1, nx + ny)) if record else np.zeros((0, 0))
         s = np.zeros((N_STAGES_MAX + 1, nx))
         y_avg = np.zeros(ny)
-        n = run_kernel(
-            x, u, en, hold, METHODS[self.method], self.dt_s, n_steps, n_avg, self.model,
-            y_avg, rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], np.zeros(ny), np.zeros(self.n_work),
-        )
+        y, work, method, model = np.zeros(ny), np.zeros(self.n_work), METHODS[self.method], self.model
+
+        def chunk(begin: int, end: int) -> int:  # steps begin..end-1 (Ctrl-C between chunks)
+            return run_chunk(x, u, en, hold, method, self.dt_s, n_steps, n_avg, begin, end, model,
+                             y_avg, rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work)
+
+        n = run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")
+        if n >= 0:
+            y_avg /= n_avg
         return SimulationResult(
             state=x, averages=y_avg, rhs_evaluations=abs(n), dt_s=self.dt_s,
             state_signals=self.state_signals, output_signals=self.output_signals,
@@ -283,7 +324,7 @@ class Simulator:
         n_steps, n_avg = self._windows(revolutions, average_revolutions)
         x = np.array(x0, dtype=float, order="C", ndmin=2)
         self._check_states(x)
-        announce_compile(batch_kernel if x.shape[0] > 1 else run_kernel)
+        announce_compile(batch_chunk if x.shape[0] > 1 else run_chunk)
         n = x.shape[0]
         try:
             u = np.ascontiguousarray(np.broadcast_to(np.asarray(controls, dtype=float), (n, L.N_U)))
@@ -299,15 +340,24 @@ class Simulator:
         n_rhs = np.zeros(n, dtype=np.int64)
         scratch = np.zeros((n, N_STAGES_MAX + 1, self.n_states))
         work = np.zeros((n, self.n_work))
+        method, model, rec = METHODS[self.method], self.model, np.zeros((0, 0))
         if n == 1:
             # one run: no thread pool (its start-up costs more than the run on a loaded machine)
             s = scratch[0]
-            n_rhs[0] = run_kernel(
-                x[0], u[0], en[0], hold, METHODS[self.method], self.dt_s, n_steps, n_avg, self.model,
-                y[0, :ny], np.zeros((0, 0)), s[:N_STAGES_MAX], s[N_STAGES_MAX], y[0, ny:], work[0],
-            )
+
+            def chunk(begin: int, end: int) -> int:  # steps begin..end-1 (Ctrl-C between chunks)
+                return run_chunk(x[0], u[0], en[0], hold, method, self.dt_s, n_steps, n_avg, begin, end, model,
+                                 y[0, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y[0, ny:], work[0])
+
+            n_rhs[0] = run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")
         else:
-            batch_kernel(
-                x, u, en, hold, METHODS[self.method], self.dt_s, n_steps, n_avg, self.model, y, n_rhs, scratch, work
-            )
+            def chunk(begin: int, end: int) -> int:
+                before = np.abs(n_rhs).sum()
+                batch_chunk(x, u, en, hold, method, self.dt_s, n_steps, n_avg, begin, end, model, y, n_rhs,
+                            scratch, work)
+                return int(np.abs(n_rhs).sum() - before)  # never negative: each run stops on its own
+
+            run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")
+        ok = n_rhs >= 0
+        y[ok, :ny] /= n_avg
         return BatchResult(states=x, averages=y[:, :ny].copy(), rhs_evaluations=np.abs(n_rhs), finite=n_rhs >= 0)
