@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import shutil
 import tomllib
 
@@ -16,6 +17,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from rotortrim import limits
 from rotortrim.aircraft import (
     ROTATIONS,
     ROTOR_MODELS,
@@ -75,10 +77,18 @@ def test_non_finite_numbers_cannot_be_written():
 
 # ------------------------------------------------------------------------------------------- perturbed
 
-FINITE = st.floats(allow_nan=False, allow_infinity=False)  # any float64: repr must round-trip it exactly
 POSITIVE = st.floats(1e-6, 1e6, allow_nan=False)
 NAME = st.from_regex(r"\A[A-Za-z0-9_\-]{1,12}\Z")
-TEXT = st.text(max_size=40)  # quotes, backslashes, control characters, any Unicode: all must be escaped
+# quotes, backslashes, tabs, newlines, any Unicode: all must be escaped; the loader refuses the other control
+# characters (terminal escape sequences), so they are left out
+TEXT = st.text(max_size=40).filter(lambda s: not re.search("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]", s))
+
+
+def within(name: str):
+    """Any float64 in the physical range of definition key ``name`` (rotortrim.limits.DEFINITION): repr must
+    round-trip it exactly."""
+    lim = limits.DEFINITION[name]
+    return st.floats(lim.lo, lim.hi, exclude_min=lim.open_lo, allow_nan=False)
 
 
 def angle(limit: float):
@@ -112,11 +122,11 @@ def rotors(draw, base, name):
     return dataclasses.replace(
         base,
         name=name,
-        position_m=(draw(FINITE), draw(FINITE), draw(FINITE)),
+        position_m=tuple(draw(within("rotor.position_m")) for _ in range(3)),
         tilt_fwd_deg=draw(angle(180)),
         cant_right_deg=draw(angle(180)),
         rotation=draw(st.sampled_from(ROTATIONS)),
-        gear_ratio=draw(POSITIVE),
+        gear_ratio=draw(within("rotor.gear_ratio")),
         phase_deg=draw(angle(360)),
         hub=hub,
         hinge_offset_m=hinge,
@@ -142,31 +152,32 @@ def aircraft(draw):
     k = draw(st.floats(-0.3, 0.3))
     mass = dataclasses.replace(
         BELL.mass,
-        mass_kg=draw(POSITIVE),
-        cg_m=(draw(FINITE), draw(FINITE), draw(FINITE)),
+        mass_kg=draw(within("mass.mass_kg")),
+        cg_m=tuple(draw(within("mass.cg_m")) for _ in range(3)),
         ixx_kgm2=ixx, iyy_kgm2=iyy, izz_kgm2=izz,
         ixz_kgm2=k * math.sqrt(ixx * izz),
         ixy_kgm2=k * math.sqrt(ixx * iyy),
         iyz_kgm2=-k * math.sqrt(iyy * izz),
     )
-    drivetrain = dataclasses.replace(BELL.drivetrain, rpm=draw(POSITIVE), polar_inertia_kgm2=draw(POSITIVE),
+    drivetrain = dataclasses.replace(BELL.drivetrain, rpm=draw(within("drivetrain.rpm")),
+                                     polar_inertia_kgm2=draw(POSITIVE),
                                      mode=draw(st.sampled_from(["governed", "free"])),
-                                     engine_torque_Nm=draw(FINITE))
+                                     engine_torque_Nm=draw(within("drivetrain.engine_torque_Nm")))
     main, tail = draw(rotors(BELL.rotors[0], main_name)), draw(rotors(BELL.rotors[1], tail_name))
     fuselage = None
     if draw(st.booleans()):
         wash = draw(st.sampled_from(["", main_name, tail_name]))
         fuselage = dataclasses.replace(
             BELL.fuselage,
-            position_m=(draw(FINITE), draw(FINITE), draw(FINITE)),
+            position_m=tuple(draw(within("fuselage.position_m")) for _ in range(3)),
             drag_area_x_m2=draw(st.floats(0.0, 100.0)),
-            pitch_moment_volume_m3=draw(FINITE),
+            pitch_moment_volume_m3=draw(within("fuselage.pitch_moment_volume_m3")),
             wash_rotor=wash,
             wash_factor=draw(st.floats(0.0, 2.0)) if wash else 0.0,
         )
     surfaces = tuple(
-        dataclasses.replace(s, incidence_deg=draw(angle(90)), dihedral_deg=draw(angle(180)), area_m2=draw(POSITIVE),
-                            span_m=draw(POSITIVE), oswald_efficiency=draw(st.floats(1e-3, 1.0)))
+        dataclasses.replace(s, incidence_deg=draw(angle(90)), dihedral_deg=draw(angle(180)), area_m2=draw(within("surface.area_m2")),
+                            span_m=draw(within("surface.span_m")), oswald_efficiency=draw(st.floats(1e-3, 1.0)))
         for s in BELL.surfaces[: draw(st.integers(0, len(BELL.surfaces)))]
     )
     return dataclasses.replace(
@@ -187,7 +198,8 @@ def test_any_definition_round_trips(ac):
     _round_trip(ac)
 
 
-@given(mass_kg=POSITIVE, cg=st.tuples(FINITE, FINITE, FINITE), radius=st.floats(0.6, 50.0), rpm=POSITIVE)
+@given(mass_kg=within("mass.mass_kg"), cg=st.tuples(*(within("mass.cg_m"),) * 3), radius=st.floats(0.6, 50.0),
+       rpm=within("drivetrain.rpm"))
 def test_perturbed_bell206_round_trips(mass_kg, cg, radius, rpm):
     main = dataclasses.replace(BELL.rotors[0], radius_m=radius)
     ac = dataclasses.replace(

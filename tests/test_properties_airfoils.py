@@ -17,10 +17,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from rotortrim import limits
 from rotortrim.airfoils import AirfoilError, AirfoilTable, pack_tables, read_c81, read_csv, wrap_alpha_rad
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
 
-COEFFICIENT = st.floats(-50.0, 50.0, allow_nan=False, allow_infinity=False)
+# every coefficient within its physical range (rotortrim.limits.AIRFOIL; a table beyond it is refused)
+COEFFICIENTS = {c: st.floats(limits.AIRFOIL[f"airfoil.{c}"].lo, limits.AIRFOIL[f"airfoil.{c}"].hi,
+                             allow_nan=False, allow_infinity=False) for c in ("cl", "cd", "cm")}
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +68,8 @@ def _periodic(values: np.ndarray) -> np.ndarray:
 def csv_tables(draw):
     alpha = draw(alphas())
     n = alpha.size
-    coefs = {c: _periodic(np.array(draw(st.lists(COEFFICIENT, min_size=n, max_size=n)))) for c in ("cl", "cd", "cm")}
+    coefs = {c: _periodic(np.array(draw(st.lists(COEFFICIENTS[c], min_size=n, max_size=n))))
+             for c in ("cl", "cd", "cm")}
     order = draw(st.permutations(["alpha_deg", "cl", "cd", "cm", "note"]))
     return alpha, coefs, order
 
@@ -96,10 +100,10 @@ def test_csv_round_trip(folder, table, header_case, comments):
 @st.composite
 def c81_tables(draw):
     blocks = []
-    for _ in range(3):
+    for coef in ("cl", "cd", "cm"):
         alpha, mach = draw(alphas(max_inner=5)), draw(machs())
         values = np.array(
-            draw(st.lists(st.lists(COEFFICIENT, min_size=mach.size, max_size=mach.size),
+            draw(st.lists(st.lists(COEFFICIENTS[coef], min_size=mach.size, max_size=mach.size),
                           min_size=alpha.size, max_size=alpha.size))
         )
         blocks.append((alpha, mach, _periodic(values)))

@@ -98,7 +98,7 @@ def _table(*limits: Limit) -> dict[str, Limit]:
     return {lim.name: lim for lim in limits}
 
 
-_FASTEST = "the fastest rotorcraft flew 130 m/s (Eurocopter X3)"
+_FASTEST = "the fastest rotorcraft, the Eurocopter X3, flew 130 m/s"
 
 #: Flight condition (:class:`rotortrim.sim.condition.FlightCondition` fields).
 CONDITION: dict[str, Limit] = _table(
@@ -107,8 +107,8 @@ CONDITION: dict[str, Limit] = _table(
     Limit("climb_m_s", "m/s", -50.0, 50.0, "autorotative descent is about 10-15 m/s, the best climb about 20 m/s"),
     Limit("sideslip_deg", "deg", -90.0, 90.0, "beyond 90 deg the air comes from behind: use a negative speed"),
     Limit("altitude_m", "m", -500.0, 20000.0, "the ISA model used spans -500 m to 20 km"),
-    Limit("density_kg_m3", "kg/m^3", 1e-6, 2.0, "from near-vacuum (tests of the rotor's dynamics without air) "
-          "to sea-level air at -50 C (about 1.6 kg/m^3); below 0.05 kg/m^3 a run warns"),
+    Limit("density_kg_m3", "kg/m^3", 1e-6, 2.0, "from near-vacuum, for tests of the rotor's dynamics without "
+          "air, to sea-level air at -50 C, about 1.6 kg/m^3; below 0.05 kg/m^3 a run warns"),
     Limit("temperature_K", "K", 150.0, 350.0, "the coldest and hottest air ever measured were 184 K and 330 K"),
 )
 
@@ -116,35 +116,35 @@ CONDITION: dict[str, Limit] = _table(
 #: :data:`DEFINITION` (SI units: no rotorcraft has a mass, inertia, stiffness or torque beyond it).
 DEFINITION_MAGNITUDE = 1e9
 
-_SIZE = "no rotorcraft is larger than 50 m (Mi-26: 40 m long, 32 m rotor)"
+_SIZE = "no rotorcraft is larger than 50 m; the Mi-26 is 40 m long"
 
 #: Aircraft-definition values (and the ``--mass`` / ``--cg`` overrides): ``TABLE.KEY``, blade keys as
 #: ``rotor.blade.KEY`` (overrides of single blades included). A vector's range applies to each element.
 DEFINITION: dict[str, Limit] = _table(
-    Limit("mass.mass_kg", "kg", 0.01, 200000.0, "from a 10 g model to beyond the heaviest rotorcraft "
-          "(Mi-12, 105 t)"),
+    Limit("mass.mass_kg", "kg", 0.01, 200000.0, "from a 10 g model to beyond the heaviest rotorcraft, "
+          "the 105 t Mi-12"),
     Limit("mass.cg_m", "m", -50.0, 50.0, _SIZE),
-    Limit("mass.ixx_kgm2", "kg m^2", 0.0, 1e8, "beyond the heaviest rotorcraft's (about 1e6 kg m^2)", open_lo=True),
-    Limit("mass.iyy_kgm2", "kg m^2", 0.0, 1e8, "beyond the heaviest rotorcraft's (about 1e6 kg m^2)", open_lo=True),
-    Limit("mass.izz_kgm2", "kg m^2", 0.0, 1e8, "beyond the heaviest rotorcraft's (about 1e6 kg m^2)", open_lo=True),
+    Limit("mass.ixx_kgm2", "kg m^2", 0.0, 1e8, "beyond the heaviest rotorcraft's, about 1e6 kg m^2", open_lo=True),
+    Limit("mass.iyy_kgm2", "kg m^2", 0.0, 1e8, "beyond the heaviest rotorcraft's, about 1e6 kg m^2", open_lo=True),
+    Limit("mass.izz_kgm2", "kg m^2", 0.0, 1e8, "beyond the heaviest rotorcraft's, about 1e6 kg m^2", open_lo=True),
     Limit("mass.ixz_kgm2", "kg m^2", -1e8, 1e8, "as the moments of inertia"),
     Limit("mass.ixy_kgm2", "kg m^2", -1e8, 1e8, "as the moments of inertia"),
     Limit("mass.iyz_kgm2", "kg m^2", -1e8, 1e8, "as the moments of inertia"),
-    Limit("drivetrain.rpm", "rpm", 10.0, 50000.0, "from the slowest large rotor (about 100 rpm) to small "
-          "drone propellers (about 30000 rpm)"),
+    Limit("drivetrain.rpm", "rpm", 10.0, 50000.0, "from the slowest large rotor, about 100 rpm, to small "
+          "drone propellers, about 30000 rpm"),
     Limit("drivetrain.polar_inertia_kgm2", "kg m^2", 0.0, 1e8, "as the airframe's inertia"),
-    Limit("drivetrain.engine_torque_Nm", "N m", -1e8, 1e8, "beyond the largest rotor's torque (Mi-26: "
-          "about 1e6 N m)"),
+    Limit("drivetrain.engine_torque_Nm", "N m", -1e8, 1e8, "beyond the largest rotor's torque, about 1e6 N m "
+          "on the Mi-26"),
     Limit("rotor.position_m", "m", -50.0, 50.0, _SIZE),
-    Limit("rotor.radius_m", "m", 0.01, 50.0, "from a 1 cm propeller to beyond the largest rotor (Mi-12: 17.5 m)"),
+    Limit("rotor.radius_m", "m", 0.01, 50.0, "from a 1 cm propeller to beyond the largest rotor, the Mi-12's 17.5 m"),
     Limit("rotor.gear_ratio", "", 0.01, 100.0, "a tail rotor turns up to about 10 times the main rotor's speed"),
     Limit("rotor.hinge_offset_m", "m", 0.0, 50.0, _SIZE),
     Limit("rotor.root_cutout_m", "m", 0.0, 50.0, _SIZE),
     Limit("rotor.flap_spring_Nm_per_rad", "N m/rad", 0.0, 1e9, "beyond the stiffest hingeless hub"),
-    Limit("rotor.blade.chord_m", "m", 0.001, 5.0, "beyond the widest blade (about 1 m)"),
-    Limit("rotor.blade.mass_kg", "kg", 0.0, 10000.0, "beyond the heaviest blade (Mi-26: about 1 t)"),
-    Limit("rotor.blade.flap_inertia_kgm2", "kg m^2", 0.0, 1e7, "beyond the heaviest blade's (about 1e5 kg m^2)"),
-    Limit("rotor.blade.flap_moment_kgm", "kg m", 0.0, 1e6, "beyond the heaviest blade's (about 1e4 kg m)"),
+    Limit("rotor.blade.chord_m", "m", 0.001, 5.0, "beyond the widest blade, about 1 m"),
+    Limit("rotor.blade.mass_kg", "kg", 0.0, 10000.0, "beyond the heaviest blade, about 1 t on the Mi-26"),
+    Limit("rotor.blade.flap_inertia_kgm2", "kg m^2", 0.0, 1e7, "beyond the heaviest blade's, about 1e5 kg m^2"),
+    Limit("rotor.blade.flap_moment_kgm", "kg m", 0.0, 1e6, "beyond the heaviest blade's, about 1e4 kg m"),
     Limit("fuselage.position_m", "m", -50.0, 50.0, _SIZE),
     Limit("fuselage.drag_area_x_m2", "m^2", 0.0, 1000.0, "beyond the largest airframe's frontal area"),
     Limit("fuselage.drag_area_y_m2", "m^2", 0.0, 1000.0, "beyond the largest airframe's side area"),
@@ -162,8 +162,8 @@ AIRFOIL: dict[str, Limit] = _table(
           "table's grid alone would not fit in memory"),
     Limit("airfoil.alpha_deg", "deg", -360.0, 360.0, "a table spans one turn, -180..180 deg"),
     Limit("airfoil.cl", "", -5.0, 5.0, "section lift coefficients stay within about -3..3"),
-    Limit("airfoil.cd", "", -0.1, 5.0, "a section's drag coefficient is about 0.006..2.1 (a flat plate "
-          "broadside)"),
+    Limit("airfoil.cd", "", -0.1, 5.0, "a section's drag coefficient is about 0.006..2.1, the "
+          "most for a flat plate broadside"),
     Limit("airfoil.cm", "", -2.0, 2.0, "section pitching-moment coefficients stay within about -0.6..0.6"),
 )
 
@@ -174,9 +174,9 @@ INPUTS: dict[str, Limit] = _table(
     Limit("attitude_deg", "deg", -90.0, 90.0, "a pitch or roll attitude beyond 90 deg is inverted flight"),
     Limit("revolutions", "revolutions", 1.0, 1e6, "a million revolutions is about two days of flight; the "
           "compiled loop runs about 2000 revolutions a second"),
-    Limit("trim_revolutions", "revolutions", 1.0, 10000.0, "each of the trim's runs is this long; a rotor "
-          "settles in a few revolutions"),
-    Limit("epsilon", "", 0.0, 1e3, "a residual norm of 1e3 (m/s^2, rad/s^2) is no trim", open_lo=True),
+    Limit("trim_revolutions", "revolutions", 1.0, 10000.0, "each of the trim's runs is this long, and a "
+          "rotor settles in a few revolutions"),
+    Limit("epsilon", "", 0.0, 1e3, "a residual norm of 1e3 m/s^2 or rad/s^2 is no trim", open_lo=True),
     Limit("max_iterations", "iterations", 1.0, 10000.0, "a trim converges in 3-20 iterations or not at all"),
     Limit("max_step_deg", "deg", 0.0, 60.0, "the variables' whole range is 60 deg", open_lo=True),
 )
@@ -188,8 +188,8 @@ LIMITS: dict[str, Limit] = {**CONDITION, **DEFINITION, **AIRFOIL, **INPUTS}
 VALIDITY: dict[str, tuple[float, str, str]] = {
     "advance_ratio": (0.5, "", "blade-element theory with uniform inflow and no reverse-flow modelling "
                       "loses accuracy beyond an advance ratio of about 0.5"),
-    "density_lo": (0.05, "kg/m^3", "thinner air than any rotorcraft has flown in (ISA: 0.089 kg/m^3 at "
-                   "20 km)"),
+    "density_lo": (0.05, "kg/m^3", "thinner air than any rotorcraft has flown in; ISA gives 0.089 "
+                   "kg/m^3 at 20 km"),
     "advancing_tip_mach": (0.95, "", "the airfoil tables end near Mach 1; compressibility beyond it is not "
                            "modelled"),
     # descent rate / hover induced velocity, with horizontal speed below the upper bound times v_h:

@@ -73,7 +73,10 @@ class DefinitionError(ValueError):
             return f"{where}: {self.problem}"
         if self.value is None:
             return f"{where}: {self.display_key}: {self.problem}"
-        return f"{where}: {self.display_key} = {format_value(self.value)}: {self.problem}"
+        shown = format_value(self.value)
+        if len(shown) > 120:  # a huge or deeply nested value: its start is enough to find it
+            shown = shown[:100] + f"... ({len(shown)} characters)"
+        return f"{where}: {self.display_key} = {shown}: {self.problem}"
 
     def __str__(self) -> str:
         return self._message()

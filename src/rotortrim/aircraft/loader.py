@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from rotortrim import limits
 from rotortrim.airfoils import AirfoilError, builtin_airfoils, load_airfoil
 
 from .definition import (
@@ -65,6 +66,8 @@ _REQUIRED = object()
 
 MAX_BLADES = 64
 _NAME_RE = re.compile(r"^[A-Za-z0-9_\-]+$")
+# C0 and C1 control characters (ESC starts terminal escape sequences), DEL, and the bidirectional overrides
+_CONTROL_CHAR = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
 
 
 def _field_names(cls: type) -> tuple[str, ...]:
@@ -210,7 +213,22 @@ class _Reader:
             or (le is not None and not x <= le)
         ):
             self.fail(key, v, allowed, f"must be {allowed}")
+        self.physical(key, v, x)
         return x
+
+    def physical(self, key: str, value: Any, x: float) -> None:
+        """Fail unless ``x`` (the number or one element of ``value`` at ``key``) lies in its physical range
+        (:data:`rotortrim.limits.DEFINITION`, else within +-:data:`rotortrim.limits.DEFINITION_MAGNITUDE`)."""
+        table = re.sub(r"\[\d+\]", "", self.key_path).replace("blade_override", "blade")
+        lim = limits.DEFINITION.get(f"{table}.{key}" if table else key)
+        if lim is not None:
+            problem = lim.problem(x)
+            if problem is not None:
+                self.fail(key, value, lim.allowed(), f"must be {problem}".replace("must be outside", "is outside"))
+        elif abs(x) > limits.DEFINITION_MAGNITUDE:
+            self.fail(key, value, f"within +-{limits.DEFINITION_MAGNITUDE:g}",
+                      f"is outside +-{limits.DEFINITION_MAGNITUDE:g} (no number of a rotorcraft definition in "
+                      "SI units is larger)")
 
     def integer(self, key: str, default: Any = _REQUIRED, *, lo: int, hi: int | None = None) -> int:
         allowed = f"an integer >= {lo}" if hi is None else f"an integer from {lo} to {hi}"
@@ -238,6 +256,11 @@ class _Reader:
             self.fail(key, v, allowed, f"wrong type: expected {expected}, got {_type_name(v)}")
         if choices is not None and v not in choices:
             self.fail(key, v, choices, f"unknown value; allowed: {', '.join(choices)}")
+        bad = _CONTROL_CHAR.search(v)
+        if bad is not None:
+            self.fail(key, v, "text without control characters",
+                      f"contains the control character U+{ord(bad.group()):04X} (escape sequences could drive the "
+                      "terminal); allowed: printable text")
         return v
 
     def name(self, key: str) -> str:
@@ -274,6 +297,8 @@ class _Reader:
                 self.fail(key, v, allowed, f"wrong type: expected {allowed}, got an element {format_value(x)}")
             if not math.isfinite(_to_float(x)):
                 self.fail(key, v, allowed, f"must be {allowed}")
+        for x in v:
+            self.physical(key, v, float(x))
         return (float(v[0]), float(v[1]), float(v[2]))
 
     def airfoil(self, key: str, default: Any = _REQUIRED) -> str:
@@ -295,8 +320,11 @@ class _Reader:
         if not path.is_absolute():
             path = self.ctx.base_dir / path
         path = path.resolve()
-        if not path.is_file():
+        if not path.exists():
             self.fail(key, v, allowed, f"airfoil file not found: {path}")
+        if not path.is_file():
+            kind = "a folder" if path.is_dir() else "not a regular file (a FIFO, device or socket)"
+            self.fail(key, v, allowed, f"airfoil path {path} is {kind}; expected a .c81 or .csv file")
         problem = self.ctx.check_airfoil_file(path)
         if problem is not None:
             self.fail(key, v, allowed, f"bad airfoil file: {problem}")
@@ -643,12 +671,23 @@ def load_aircraft_toml(
             base_dir = Path.cwd()
         else:
             base_dir = Path(source).parent
+    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (Windows editors) is not content
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         m = re.search(r"line (\d+)", str(exc))
         line = int(m.group(1)) if m else None
         raise DefinitionError(label, None, None, "valid TOML", f"TOML syntax error: {exc}", line=line) from None
+    except RecursionError:
+        raise DefinitionError(label, None, None, "valid TOML",
+                              "TOML nested too deeply (arrays or tables within each other beyond Python's "
+                              "recursion limit); a definition needs at most two levels") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits (Python's conversion limit)
+        m = re.search(r"^\s*([\w.\"-]+)\s*=\s*[+-]?\d{1000}", text, flags=re.M)
+        line = text.count("\n", 0, m.start()) + 1 if m else None
+        raise DefinitionError(label, m.group(1) if m else None, None, "a number",
+                              f"TOML value cannot be read: {str(exc).split(';')[0]}; numbers of a definition are "
+                              f"at most {limits.DEFINITION_MAGNITUDE:g} in size", line=line) from None
     return _build(data, _Ctx(label, Path(base_dir).resolve()), source)
 
 

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotortrim import limits
+
 __all__ = ["AirfoilError", "AirfoilTable", "pack_tables", "wrap_alpha_rad"]
 
 _TWO_PI = 2.0 * math.pi
@@ -213,6 +215,17 @@ class AirfoilTable:
                     f"({vals[ia, im]}); only finite numbers are allowed",
                     src,
                 )
+            _check_range(mach, limits.AIRFOIL["airfoil.mach"], f"{coef.upper()} Mach number", src)
+            _check_range(alpha, limits.AIRFOIL["airfoil.alpha_deg"], f"{coef.upper()} alpha", src)
+            lim = limits.AIRFOIL[f"airfoil.{coef}"]
+            if not (np.all(vals >= lim.lo) and np.all(vals <= lim.hi)):
+                k = int(np.flatnonzero((vals < lim.lo) | (vals > lim.hi))[0])
+                ia, im = divmod(k, mach.size)
+                raise AirfoilError(
+                    f"{coef.upper()} value {vals[ia, im]:g} at alpha {alpha[ia]:g} deg, Mach {mach[im]:g} is "
+                    f"outside the physical range {lim.allowed()} ({lim.why})",
+                    src,
+                )
             for arr in (alpha, mach, vals):
                 arr.setflags(write=False)
             object.__setattr__(self, f"{coef}_alpha_deg", alpha)
@@ -290,6 +303,15 @@ class AirfoilTable:
             _interp_bilinear(self.cd_alpha_deg, self.cd_mach, self.cd, a, m),
             _interp_bilinear(self.cm_alpha_deg, self.cm_mach, self.cm, a, m),
         )
+
+
+def _check_range(x: np.ndarray, lim: limits.Limit, what: str, source: str) -> None:
+    """AirfoilError naming ``source`` unless every breakpoint of ``x`` lies in ``lim``'s range."""
+    bad = ~((x >= lim.lo) & (x <= lim.hi))
+    if np.any(bad):
+        v = float(x[np.flatnonzero(bad)[0]])
+        unit = f" {lim.unit}" if lim.unit else ""
+        raise AirfoilError(f"{what} {v:g}{unit} is outside the physical range {lim.allowed()} ({lim.why})", source)
 
 
 def _check_axis(x: np.ndarray, what: str, unit: str, source: str) -> None:
