@@ -85,7 +85,7 @@ def test_bad_front_door_arguments():
         rotortrim.trim("bell206", initial={"pitchh": 1})
     with pytest.raises(TypeError, match=r"initial value pitch = '1'"):
         rotortrim.trim("bell206", initial={"pitch": "1"})
-    with pytest.raises(ValueError, match=r"max_step_deg = -1.0: must be > 0"):
+    with pytest.raises(ValueError, match=r"max_step_deg = -1 deg: outside the physical range > 0 \.\. 60 deg"):
         rotortrim.trim("bell206", max_step_deg=-1)
 
 

@@ -399,7 +399,9 @@ def test_bounds_respected():
     assert res.x[0] == 3.0 and res.x[1] == pytest.approx(2.0, abs=1e-9)
     for X, _ in p.calls:
         assert np.all(X[:, 0] <= 3.0) and np.all(X[:, 0] >= -1.0) and np.all(X[:, 1] >= 0.0)
-    res = solve(p, [10.0, -5.0], max_iterations=0)  # x0 outside is moved inside
+    with pytest.raises(ValueError, match=r"x0\[a\] = 10: outside the bounds -1\.\.3 of a"):
+        solve(p, [10.0, -5.0], max_iterations=0)  # x0 outside is an error, never a silent clip
+    res = solve(p, [3.0, 0.0], max_iterations=0)  # on the bounds is inside
     np.testing.assert_array_equal(res.x, [3.0, 0.0])
     # coupled: with a held at its bound, b is re-solved by least squares for the rest
     p = FunctionProblem(lambda x: [x[0] + x[1] - 5.0, x[0] - x[1] - 1.0], [Variable("a", upper=2.0), "b"])

@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import re
 import sys
 from collections.abc import Callable, Iterable, Sequence
@@ -21,6 +20,7 @@ from typing import Any
 from rotortrim import signals as S
 from rotortrim._io import atomic_write
 from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft, with_overrides
+from rotortrim.cli import guard
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.solver.result import to_jsonable
 
@@ -31,8 +31,9 @@ EXIT_INTERRUPTED = 130
 
 DEFAULT_AIRCRAFT = "bell206"
 
-# argparse (3.11) takes "-1e-3" or "-0.1,0,0" for an option; these are values here.
-_NEGATIVE_VALUE = re.compile(r"^-(\d|\.\d)[\d.,eE+\-_]*$")
+# argparse (3.11) takes "-1e-3" or "-0.1,0,0" for an option; these are values here (and "-inf", "-nan", so
+# that the value's own check names them instead of argparse's "expected one argument").
+_NEGATIVE_VALUE = re.compile(r"^-((\d|\.\d)[\d.,eE+\-_]*|(?i:inf|infinity|nan))$")
 
 
 class CliError(ValueError):
@@ -138,23 +139,20 @@ def assignment(names: Sequence[str], unit: str = "deg") -> Callable[[str], tuple
     return parse
 
 
-def output_path(*, allow_stdout: bool = False) -> Callable[[str], str]:
-    """An argparse ``type`` for a file to write: its folder must exist (checked before any work is done)."""
+def output_path(*, allow_stdout: bool = False, plot: bool = False) -> Callable[[str], str]:
+    """An argparse ``type`` for a file to write, checked before any work is done
+    (:func:`rotortrim.cli.guard.output_file_problem`: a file can be created in its folder, an existing one is
+    writable, a special file is written into or refused; ``plot``: a figure format matplotlib writes)."""
 
     def parse(text: str):
         if text == "-":
             if allow_stdout:
                 return text
             raise argparse.ArgumentTypeError("invalid value '-': standard output is not allowed here; give a file")
-        p = Path(text).expanduser()
-        if not text or p.is_dir():
-            raise argparse.ArgumentTypeError(f"invalid value {text!r}: expected a file path, not a folder")
-        folder = p.parent
-        if not folder.is_dir():
-            raise argparse.ArgumentTypeError(f"invalid value {text!r}: folder {str(folder)!r} does not exist")
-        if not os.access(folder, os.W_OK):
-            raise argparse.ArgumentTypeError(f"invalid value {text!r}: folder {str(folder)!r} is not writable")
-        return str(p)
+        problem = guard.output_file_problem(text, plot=plot)
+        if problem is not None:
+            raise argparse.ArgumentTypeError(f"invalid value {text!r}: {problem}")
+        return str(Path(text).expanduser())
 
     parse.__name__ = "path"
     return parse
@@ -272,14 +270,15 @@ def json_text(data: Any) -> str:
     return json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n"
 
 
-def write_json(data: Any, dest: str) -> None:
-    """Write ``data`` as strict JSON to ``dest`` (``-``: standard output)."""
+def write_json(data: Any, dest: str, flag: str = "--json") -> None:
+    """Write ``data`` as strict JSON to ``dest`` (``-``: standard output); a failure names ``flag``."""
     text = json_text(data)
     if dest == "-":
         sys.stdout.write(text)
         sys.stdout.flush()
     else:
-        atomic_write(dest, lambda fh: fh.write(text))
+        with guard.writing(flag, dest):
+            atomic_write(dest, lambda fh: fh.write(text))
 
 
 def fmt(x: Any, spec: str = ".4g") -> str:

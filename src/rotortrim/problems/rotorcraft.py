@@ -19,6 +19,7 @@ converged residual is that of the periodic solution.
 from __future__ import annotations
 
 import math
+import numbers
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -26,12 +27,13 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim import __version__
+from rotortrim import __version__, limits
 from rotortrim import signals as S
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import load_aircraft, with_overrides
 from rotortrim.model import layout as L
 from rotortrim.model.inflow import glauert_inflow
+from rotortrim.problems.validity import validity_warnings
 from rotortrim.sim.condition import FlightCondition, real_number
 from rotortrim.sim.simulator import METHODS, Simulator
 from rotortrim.solver import Evaluation, Residual, TrimProblem, Variable, solve
@@ -112,7 +114,7 @@ RESIDUAL_NAMES = DEFAULT_RESIDUALS
 # Per unit of a trim variable: (scale, finite-difference perturbation, bounds) in that unit; the limiter
 # (max_step_deg) applies to angles. Angles: the paper's 5 deg scale, 0.02 deg perturbation, +-60 deg.
 _VARIABLE_SETTINGS = {
-    "rad": (5.0 * DEG, 0.02 * DEG, 60.0 * DEG),
+    "rad": (5.0 * DEG, 0.02 * DEG, limits.INPUTS["control_deg"].hi * DEG),
     "m/s": (1.0, 1e-3, 150.0),
     "deg": (5.0, 0.02, 90.0),
     "m": (100.0, 0.1, 20000.0),
@@ -200,6 +202,8 @@ class TrimSettings:
             if isinstance(v, bool | np.bool_) or not isinstance(v, int | np.integer) or v < 1:
                 raise ValueError(f"{k} = {v!r}: must be a whole number >= 1")
             object.__setattr__(self, k, int(v))
+            if k != "steps_per_rev":
+                limits.INPUTS["trim_revolutions"].check(int(v), k)
         if self.average_revolutions > min(self.cold_revolutions, self.warm_revolutions):
             raise ValueError(
                 f"average_revolutions = {self.average_revolutions}: must not exceed cold_revolutions "
@@ -279,6 +283,8 @@ class RotorcraftTrim(TrimProblem):
         self._pitch, self._roll = att.get("theta"), att.get("phi")
         self._conditions = [(j, a.target) for j, a in enumerate(self.axes) if a.drives == "condition"]
         self.environment = condition.environment()
+        #: model-validity warnings of the condition (rotortrim.problems.validity), in the result's JSON
+        self.warnings = validity_warnings(self.simulator.packed, condition)
 
     # -- the variable map ----------------------------------------------------------------------------
     def controls(self, X: np.ndarray) -> np.ndarray:
@@ -539,6 +545,12 @@ class RotorcraftTrimResult:
         return dict(self.result.outputs or {})
 
     @property
+    def warnings(self) -> list[str]:
+        """Where the condition lies outside the model's validity (advance ratio, advancing-tip Mach number,
+        vortex ring, thin air; :mod:`rotortrim.problems.validity`), one sentence each; empty when none."""
+        return list(getattr(self.problem, "warnings", []))
+
+    @property
     def residual_norm(self) -> float:
         """Euclidean norm of the residuals at :attr:`x` (mixed m/s^2 and rad/s^2, as in the paper)."""
         return float(self.result.residual_norm)
@@ -638,6 +650,7 @@ class RotorcraftTrimResult:
             "simulations": self.nfev,
             "rhs_evaluations": self.nrhs,
             "elapsed_s": float(r.elapsed_s),
+            "warnings": self.warnings,
         }
         units = {s.display_key: s.display_unit for s in self.variable_signals}
         units |= {s.key: s.unit for s in p.residual_signals}
@@ -703,13 +716,24 @@ def initial_vector(axes: Sequence[TrimAxis], initial: Mapping[str, Any] | None) 
         return x0
     if not isinstance(initial, Mapping):
         raise TypeError(f"initial = {initial!r}: expected a dict {{variable: value}}, not {type(initial).__name__}")
+    bounds = axis_variables(axes)
+    given: dict[int, str] = {}
     for k, v in initial.items():
         match = [j for j, s in enumerate(sigs) if k in (s.name, s.display_key)]
         if not match:
             allowed = ", ".join(s.display_key for s in sigs)
             raise ValueError(f"initial value {k!r}: unknown variable; allowed: {allowed}")
         j = match[0]
-        x0[j] = real_number(v, f"initial value {k}") / sigs[j].display_factor
+        if j in given:
+            raise ValueError(f"initial value {k}: {sigs[j].name} is already given as {given[j]}; give it once")
+        given[j] = k
+        value = real_number(v, f"initial value {k}")
+        x0[j] = value / sigs[j].display_factor
+        lo, hi = bounds[j].lower * sigs[j].display_factor, bounds[j].upper * sigs[j].display_factor
+        if not lo <= value <= hi:  # the solver would clip it: an error, not a silent change
+            unit = sigs[j].display_unit
+            raise ValueError(f"initial value {sigs[j].name} = {value:g} {unit}: outside the trim's bounds "
+                             f"{lo:g}..{hi:g} {unit} for {sigs[j].name}")
     return x0
 
 
@@ -772,9 +796,10 @@ def trim(
     cond = resolve_condition(condition, fields)
     if settings is not None and not isinstance(settings, TrimSettings):
         raise TypeError(f"settings = {settings!r}: expected a TrimSettings, not {type(settings).__name__}")
-    max_step_deg = real_number(max_step_deg, "max_step_deg")
-    if not max_step_deg > 0:
-        raise ValueError(f"max_step_deg = {max_step_deg!r}: must be > 0 deg")
+    max_step_deg = limits.INPUTS["max_step_deg"].check(real_number(max_step_deg, "max_step_deg"))
+    for name, value in (("epsilon", epsilon), ("max_iterations", max_iterations)):
+        if isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_) and math.isfinite(value):
+            limits.INPUTS[name].check(float(value), name)  # types and the rest: solve()'s own checks
     if mass_kg is not None or cg_m is not None:
         ac = with_overrides(ac, mass_kg=mass_kg, cg_m=cg_m)
     if initial is not None and initial_deg is not None:

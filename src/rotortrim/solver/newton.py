@@ -579,7 +579,14 @@ class _Solver:
             raise ValueError(f"x0 has {x0.size} values, the problem has {self.n} variables")
         if not np.all(np.isfinite(x0)):
             raise ValueError("x0 must be finite")
-        self.x0 = np.clip(x0, self.lower, self.upper)
+        outside = np.flatnonzero((x0 < self.lower) | (x0 > self.upper))
+        if outside.size:  # an error, never a silent clip: the user asked for a point that is not allowed
+            j = int(outside[0])
+            v = variables[j]
+            unit = f" {v.unit}" if v.unit else ""
+            raise ValueError(f"x0[{v.name}] = {x0[j]:g}{unit}: outside the bounds {v.lower:g}..{v.upper:g}{unit} "
+                             f"of {v.name}")
+        self.x0 = x0.copy()
         # the strategies of this solve
         self.strategy = strategy
         self.initial_state = initial_state
@@ -1089,8 +1096,8 @@ def solve(
     problem : TrimProblem
         The problem (variables, residuals, batch ``evaluate``).
     x0 : array_like, shape (n_variables,), optional
-        Starting point (variables' units); default ``problem.initial_guess()``. Moved
-        inside the bounds. Bounds (:attr:`Variable.lower`, :attr:`Variable.upper`) clip
+        Starting point (variables' units); default ``problem.initial_guess()``. It must lie
+        inside the bounds (``ValueError`` naming the variable otherwise, never a silent clip). Bounds (:attr:`Variable.lower`, :attr:`Variable.upper`) clip
         every step; a variable on a bound that the step pushes outward is held there and
         the step is re-solved for the others (``reason="bounds"`` once nothing can move).
     epsilon : float, optional
