@@ -79,7 +79,7 @@ def test_aircraft_list_and_show(capsys):
         (["trim", "--sideslip", "200"], "--sideslip", "-90..90"),
         (["simulate", "--sideslip", "-91"], "--sideslip", "-90..90"),
         (["trim", "--altitude", "1e6"], "--altitude", "20000"),
-        (["trim", "--density", "9"], "--density", "(0, 5)"),
+        (["trim", "--density", "9"], "--density", "1e-06..2 kg/m^3"),
         (["trim", "--jacobian", "backward"], "--jacobian", "forward2"),
         (["trim", "--jacobian-update", "x"], "--jacobian-update", "broyden"),
         (["trim", "--limiter", "x"], "--limiter", "componentwise"),

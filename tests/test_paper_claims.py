@@ -295,6 +295,8 @@ def test_cli_paper_writes_every_file(tmp_path, capsys):
 
 
 def test_cli_bad_aircraft(tmp_path, capsys):
-    rc = paper_cmd.run(argparse.Namespace(out=str(tmp_path), aircraft="no-such-aircraft"))
+    from rotortrim.cli.main import main
+
+    rc = main(["paper", "--out", str(tmp_path), "--aircraft", "no-such-aircraft"])
     assert rc == 2
-    assert "no-such-aircraft" in capsys.readouterr().err
+    assert capsys.readouterr().err.startswith("rotortrim paper: error: --aircraft no-such-aircraft: ")

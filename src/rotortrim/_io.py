@@ -6,6 +6,7 @@ imports nothing from the package: every layer may use it.
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import tempfile
@@ -36,8 +37,8 @@ def atomic_write(path: str | os.PathLike, write: Callable[[IO[Any]], Any], binar
     * A new file gets the permissions ``0o666 & ~umask`` (as ``open`` would give it); a file that is
       replaced keeps its permissions.
     * A symbolic link is followed: its target is written, the link stays.
-    * An existing file that is not a regular file (``/dev/null``, a FIFO, a terminal) is written to in
-      place, never replaced.
+    * An existing character device (``/dev/null``, a terminal) or FIFO is written to in place, never
+      replaced; a folder, a block device or a socket is refused (``IsADirectoryError``).
 
     Parameters
     ----------
@@ -60,8 +61,11 @@ def atomic_write(path: str | os.PathLike, write: Callable[[IO[Any]], Any], binar
         st = os.stat(path)
     except FileNotFoundError:
         st = None
+    if st is not None and (stat.S_ISDIR(st.st_mode) or stat.S_ISBLK(st.st_mode) or stat.S_ISSOCK(st.st_mode)):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else ("a block device" if stat.S_ISBLK(st.st_mode) else "a socket")
+        raise IsADirectoryError(errno.EISDIR, f"is {kind}, not a file to write (refused)", str(path))
     if st is not None and not stat.S_ISREG(st.st_mode):
-        with open(path, mode, **kwargs) as fh:  # a device or a FIFO: write into it, never replace it
+        with open(path, mode, **kwargs) as fh:  # a character device or a FIFO: write into it, never replace it
             write(fh)
         return path
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")

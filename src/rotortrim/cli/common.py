@@ -17,6 +17,7 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._io import atomic_write
 from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft, with_overrides
@@ -210,9 +211,11 @@ def add_condition_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--altitude", type=number("m"), default=0.0, metavar="M",
                    help="ISA altitude [m] (default 0)")
     g.add_argument("--density", type=number("kg/m^3"), default=None, metavar="RHO",
-                   help="air density override [kg/m^3], in (0, 5) (default: ISA at --altitude)")
+                   help=f"air density override [kg/m^3], {limits.CONDITION['density_kg_m3'].allowed()} "
+                   "(default: ISA at --altitude)")
     g.add_argument("--temperature", type=number("K"), default=None, metavar="K",
-                   help="air temperature override [K], in (100, 400) (default: ISA at --altitude)")
+                   help=f"air temperature override [K], {limits.CONDITION['temperature_K'].allowed()} "
+                   "(default: ISA at --altitude)")
 
 
 def condition_from_args(args: argparse.Namespace) -> FlightCondition:
@@ -245,7 +248,9 @@ def aircraft_from_args(args: argparse.Namespace) -> Aircraft:
         try:
             ac = with_overrides(ac, mass_kg=mass, cg_m=list(cg) if cg is not None else None)
         except DefinitionError as exc:
-            raise CliError(f"--mass/--cg: {exc}") from None
+            flag, value = ("--mass", f"{mass:g}") if str(exc.key).endswith("mass_kg") else ("--cg", ",".join(
+                f"{v:g}" for v in cg or ()))
+            raise CliError(f"{flag} {value}: {exc.problem}") from None
     return ac
 
 

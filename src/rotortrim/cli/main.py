@@ -2,7 +2,7 @@
 
 Exit codes: 0 success (trim converged), 1 failure (trim not converged, simulation non-finite, paper checks
 failed), 2 bad input (a flag or value, an aircraft or airfoil definition, an output that cannot be
-written), 130 interrupted. See docs/cli.md.
+written), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM). See docs/cli.md.
 """
 
 from __future__ import annotations
@@ -12,10 +12,13 @@ import os
 import sys
 
 from rotortrim import __version__
+from rotortrim._longrun import Terminated, terminate_raises
 from rotortrim.aircraft import DefinitionError
 from rotortrim.airfoils import AirfoilError
 from rotortrim.cli import aircraft_cmd, simulate_cmd, trim_cmd
 from rotortrim.cli.common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, CliError, CliParser
+
+EXIT_TERMINATED = 143  # 128 + SIGTERM, as a shell reports a process killed by it
 
 
 def _add_paper(subparsers) -> None:
@@ -43,7 +46,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="rotortrim",
         description="Robust hold-mode trim of time-domain rotorcraft simulations (Friedman & Rand, AIAA "
         "2008-6361) with a built-in blade-element model. Exit codes: 0 success, 1 not converged / failed, "
-        "2 bad input, 130 interrupted.",
+        "2 bad input, 130 interrupted, 143 terminated.",
     )
     parser.add_argument("--version", action="version", version=f"rotortrim {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="{aircraft,simulate,trim,paper}")
@@ -69,10 +72,14 @@ def main(argv: list[str] | None = None) -> int:
         return code if isinstance(code, int) else (EXIT_OK if code is None else EXIT_USAGE)
     prog = _command(args)
     try:
-        code = args.func(args)
+        with terminate_raises():  # SIGTERM unwinds like Ctrl-C: temporary files are removed on the way out
+            code = args.func(args)
         return EXIT_OK if code is None else int(code)
+    except Terminated:
+        print(f"{prog}: terminated (SIGTERM); nothing half-written was left", file=sys.stderr)
+        return EXIT_TERMINATED
     except KeyboardInterrupt:
-        print(f"{prog}: interrupted", file=sys.stderr)
+        print(f"{prog}: interrupted; nothing half-written was left", file=sys.stderr)
         return EXIT_INTERRUPTED
     except (CliError, DefinitionError, AirfoilError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)

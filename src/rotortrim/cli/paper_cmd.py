@@ -33,17 +33,20 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``paper``: 0 when every claim passes, 1 otherwise, 2 for bad input."""
+    """Run ``paper``: 0 when every claim passes, 1 otherwise, 2 for bad input (``rotortrim paper: error:``
+    messages, from the command line's main)."""
     from rotortrim.aircraft import DefinitionError, load_aircraft
     from rotortrim.analysis.paper import reproduce
+    from rotortrim.cli.common import CliError
+    from rotortrim.cli.guard import check_output_dir
 
     out = getattr(args, "out", None) or DEFAULT_OUT
     name = getattr(args, "aircraft", None) or "bell206"
+    check_output_dir("--out", out)  # before the work: a folder that can be written (or created)
     try:
         ac = load_aircraft(name)
     except DefinitionError as exc:
-        print(f"error: --aircraft: {exc}", file=sys.stderr)
-        return 2
+        raise CliError(f"--aircraft {exc}" if str(exc).startswith(name + ":") else f"--aircraft {name}: {exc}") from None
 
     def progress(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)
@@ -51,8 +54,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         summary = reproduce(out, aircraft=ac, progress=progress)
     except OSError as exc:
-        print(f"error: --out {out}: cannot write the results: {exc}", file=sys.stderr)
-        return 2
+        raise CliError(f"--out {out}: cannot write the results ({exc.strerror or exc}); the set is marked "
+                       "partial (PARTIAL)") from None
     print(summary["text"], end="")
     print(f"written to {out}: " + ", ".join(os.path.basename(p) for p in summary["files"]))
     return 0 if summary["passed"] else 1

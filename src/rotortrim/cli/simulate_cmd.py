@@ -11,12 +11,15 @@ import argparse
 import math
 import sys
 
-from rotortrim import __version__
+from rotortrim import __version__, limits
 from rotortrim import signals as S
+from rotortrim._longrun import show_progress
 from rotortrim.cli import common as C
+from rotortrim.cli import guard
 from rotortrim.problems.rotorcraft import TrimSettings, trim
+from rotortrim.problems.validity import validity_warnings
 from rotortrim.sim.condition import FlightCondition
-from rotortrim.sim.simulator import METHODS, Simulator
+from rotortrim.sim.simulator import METHODS, Simulator, check_history
 
 #: control name -> flag (the control signals of rotortrim.signals)
 CONTROL_FLAGS = {s.name: "--" + s.name.replace("_", "-") for s in S.CONTROLS}
@@ -75,12 +78,34 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+def _check_inputs(args: argparse.Namespace, aircraft) -> None:
+    """The run's own ranges, before any work: controls, attitudes, run length, history memory."""
+    control, attitude = limits.INPUTS["control_deg"], limits.INPUTS["attitude_deg"]
+    for name, flag in (*CONTROL_FLAGS.items(), ("pitch", "--pitch"), ("roll", "--roll")):
+        lim = control if name in CONTROL_FLAGS else attitude
+        problem = lim.problem(getattr(args, name))
+        if problem is not None:
+            raise C.CliError(f"{flag} {getattr(args, name):g}: {problem}")
+    for flag, value in (("--revolutions", args.revolutions), ("--average-revolutions", args.average_revolutions)):
+        problem = limits.INPUTS["revolutions"].problem(value)
+        if problem is not None:
+            raise C.CliError(f"{flag} {value}: {problem}")
+    if args.csv is not None:
+        sim = Simulator(aircraft, method=args.integrator, steps_per_rev=args.steps_per_rev)
+        try:
+            check_history(args.revolutions * args.steps_per_rev, sim.n_states + sim.n_outputs, args.steps_per_rev)
+        except ValueError as exc:
+            raise C.CliError(C.flagify(str(exc), RUN_FLAGS).replace("record=False", "leave out --csv")) from None
+
+
 def run(args: argparse.Namespace) -> int:
+    guard.check_distinct({"--json": args.json, "--csv": args.csv}, {"--aircraft": args.aircraft})
     if args.average_revolutions > args.revolutions:
         raise C.CliError(f"--average-revolutions {args.average_revolutions}: must not exceed --revolutions "
                          f"({args.revolutions})")
     aircraft = C.aircraft_from_args(args)
     condition = C.condition_from_args(args)
+    _check_inputs(args, aircraft)
     internal = None
     if args.from_trim:
         given = [f for n, f in (*CONTROL_FLAGS.items(), ("pitch", "--pitch"), ("roll", "--roll")) if getattr(args, n)]
@@ -98,15 +123,21 @@ def run(args: argparse.Namespace) -> int:
         sim = Simulator(aircraft, method=args.integrator, steps_per_rev=args.steps_per_rev)
         x0 = sim.initial_state(condition, math.radians(args.pitch), math.radians(args.roll), internal=internal)
         controls = {name: getattr(args, name) for name in CONTROL_FLAGS}
-        res = sim.run(x0, controls, condition, revolutions=args.revolutions,
-                      average_revolutions=args.average_revolutions, hold=args.hold, record=args.csv is not None)
+        warnings = validity_warnings(sim.packed, condition)
+        for w in warnings:
+            print(f"rotortrim simulate: warning: {w}", file=sys.stderr)
+        with show_progress("rotortrim simulate"):
+            res = sim.run(x0, controls, condition, revolutions=args.revolutions,
+                          average_revolutions=args.average_revolutions, hold=args.hold, record=args.csv is not None)
     except ValueError as exc:
         if isinstance(exc, C.CliError):
             raise
         raise C.CliError(C.flagify(str(exc), RUN_FLAGS | CONTROL_FLAGS)) from None
     if args.csv is not None:
-        res.to_csv(args.csv)
+        with guard.writing("--csv", args.csv):
+            res.to_csv(args.csv)
     data = summary(args, aircraft.name, condition, sim, res)
+    data["warnings"] = warnings
     if args.json is not None:
         C.write_json(data, args.json)
     if args.json != "-":

@@ -10,7 +10,10 @@ import inspect
 import sys
 
 from rotortrim import signals as S
+from rotortrim._longrun import report as report_progress
+from rotortrim._longrun import show_progress
 from rotortrim.cli import common as C
+from rotortrim.cli import guard
 from rotortrim.problems.rotorcraft import DEFAULT_AXES, SOLVER_DEFAULTS, TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS
@@ -97,7 +100,7 @@ def add_parser(subparsers) -> None:
     o = p.add_argument_group("output")
     o.add_argument("--json", type=C.output_path(allow_stdout=True), metavar="PATH|-",
                    help="write the result as JSON ('-': standard output, and nothing else there)")
-    o.add_argument("--plot", type=C.output_path(), metavar="PATH",
+    o.add_argument("--plot", type=C.output_path(plot=True), metavar="PATH",
                    help="write the convergence plot (variables and residuals per iteration) as PNG")
     p.set_defaults(func=run)
 
@@ -115,27 +118,43 @@ def _settings(args) -> TrimSettings:
         raise C.CliError(C.flagify(str(exc), FLAGS)) from None
 
 
+def _progress(max_iterations: int):
+    """A solver callback drawing the iterations on a terminal (rotortrim._longrun.show_progress)."""
+
+    def callback(rec) -> None:
+        report_progress(rec.iteration / max_iterations,
+                        f"iteration {rec.iteration} of at most {max_iterations}, residual norm {rec.norm:.3e}")
+
+    return callback
+
+
 def run(args: argparse.Namespace) -> int:
+    guard.check_distinct({"--json": args.json, "--plot": args.plot}, {"--aircraft": args.aircraft})
     settings = _settings(args)
     aircraft = C.aircraft_from_args(args)
     condition = C.condition_from_args(args)
-    initial = dict(args.initial)
+    initial = guard.unique_assignments("--initial", args.initial)
     options = {k: getattr(args, k) for k in ("jacobian", "jacobian_update", "limiter", "globalization")
                if getattr(args, k) is not None}
     try:
-        result = trim(
-            aircraft, condition, initial_deg=initial, epsilon=args.epsilon, max_iterations=args.max_iterations,
-            settings=settings, max_step_deg=args.max_step, warm_start=args.warm_start, **options,
-        )
+        with show_progress("rotortrim trim"):
+            result = trim(
+                aircraft, condition, initial_deg=initial, epsilon=args.epsilon, max_iterations=args.max_iterations,
+                settings=settings, max_step_deg=args.max_step, warm_start=args.warm_start,
+                callback=_progress(args.max_iterations), **options,
+            )
     except ValueError as exc:
         raise C.CliError(C.flagify(str(exc), FLAGS)) from None
     data = result.to_dict()
+    for w in data.get("warnings", []):
+        print(f"rotortrim trim: warning: {w}", file=sys.stderr)
     if args.json is not None:
         C.write_json(data, args.json)
     if args.plot is not None:
         from rotortrim.analysis.plots import plot_convergence  # matplotlib only when asked
 
-        plot_convergence(data, args.plot)
+        with guard.writing("--plot", args.plot):
+            plot_convergence(data, args.plot)
     if args.json != "-":
         print(report(data, args))
     elif not data["converged"]:

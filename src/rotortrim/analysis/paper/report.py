@@ -21,7 +21,10 @@ from . import claims as C
 from .claims import PAPER, PaperResult
 from .experiments import resolve_aircraft
 
-__all__ = ["reproduce", "robustness_table", "settings_line", "summary_text", "write_figure"]
+__all__ = ["PARTIAL_MARKER", "reproduce", "robustness_table", "settings_line", "summary_text", "write_figure"]
+
+#: The file that marks an output folder as incomplete: written first, removed when the whole set is written.
+PARTIAL_MARKER = "PARTIAL"
 
 
 def _write_text(path: str | os.PathLike, text: str) -> None:
@@ -86,13 +89,43 @@ def reproduce(
     Returns the summary: ``paper``, ``aircraft``, ``passed`` (all results pass), ``elapsed_s``,
     ``trim_settings``, ``solver_defaults``, ``results`` (key -> :meth:`PaperResult.to_dict` without data),
     ``files`` and ``text`` (the text summary). ``summary.json`` holds the same with the data, less ``text``.
-    """
-    from .figures import has_figure
 
+    While it runs, and after an interruption (Ctrl-C, SIGTERM) or an error, the file ``out_dir/PARTIAL``
+    says that the set is incomplete and lists the files of this run that are complete; it is removed once
+    every file has been written.
+    """
     t0 = time.perf_counter()
+    started = time.ctime()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     ac = resolve_aircraft(aircraft)
+    files: list[str] = []
+    marker = out / PARTIAL_MARKER
+
+    def mark(status: str) -> None:
+        """The PARTIAL marker: why the set is incomplete and which files of this run are complete."""
+        done = "".join(f"  {os.path.basename(f)}\n" for f in files) or "  (none)\n"
+        atomic_write_text(marker, f"rotortrim paper: INCOMPLETE: {status}.\nStarted {started}; files of "
+                          f"this run written so far:\n{done}Any other file here is from an earlier run.\n")
+
+    mark("running (a run that stopped without finishing leaves this file)")
+    try:
+        summary = _reproduce(out, ac, progress, files, t0)
+    except BaseException as exc:  # KeyboardInterrupt, SIGTERM (rotortrim._longrun.Terminated), errors
+        reason = "interrupted" if isinstance(exc, KeyboardInterrupt) else f"stopped by {type(exc).__name__}: {exc}"
+        try:
+            mark(reason)
+        except OSError:
+            pass
+        raise
+    marker.unlink(missing_ok=True)
+    return summary
+
+
+def _reproduce(out: Path, ac: Aircraft, progress, files: list[str], t0: float) -> dict:
+    """The body of :func:`reproduce`: each file's path is appended to ``files`` once it is complete."""
+    from .figures import has_figure
+
     say = progress or (lambda msg: None)
     steps: list[tuple[str, Callable[[], PaperResult]]] = [
         ("fig1: speed sweep", lambda: C.speed_sweep(aircraft=ac)),
@@ -104,7 +137,6 @@ def reproduce(
         ("physics: trimmed hover", lambda: C.hover_physics(aircraft=ac)),
     ]
     results: list[PaperResult] = []
-    files: list[str] = []
     for label, fn in steps:
         say(f"{label} ...")
         r = fn()
@@ -130,8 +162,8 @@ def reproduce(
         "solver_defaults": dict(SOLVER_DEFAULTS),
     }
     json_path = out / "summary.json"
-    files.append(str(json_path))
-    full = {**head, "results": {r.key: r.to_dict(include_data=True) for r in results}, "files": files}
+    full = {**head, "results": {r.key: r.to_dict(include_data=True) for r in results}, "files": [*files, str(json_path)]}
     _write_text(json_path, json.dumps(to_jsonable(full), indent=1, allow_nan=False) + "\n")
+    files.append(str(json_path))
     return {**head, "results": {r.key: r.to_dict(include_data=False) for r in results}, "files": files,
             "text": text}
