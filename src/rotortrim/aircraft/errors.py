@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from typing import Any
 
 
@@ -11,8 +12,9 @@ def format_value(value: Any) -> str:
     """A value as it would be written in TOML (strings quoted, booleans lower-case)."""
     if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, str):  # control characters escaped (json does C0; C1 and bidi overrides here)
+        return re.sub("[\x7f-\x9f\u202a-\u202e\u2066-\u2069]", lambda m: f"\\u{ord(m.group()):04x}",
+                      json.dumps(value, ensure_ascii=False))
     if isinstance(value, float):
         if math.isnan(value):
             return "nan"

@@ -98,7 +98,7 @@ def output_file_problem(text: str, *, plot: bool = False) -> str | None:
             return None  # a character device or a FIFO: written into in place
     folder = real.parent
     if not folder.is_dir():
-        shown = str(p.parent) if p.parent == folder else f"{p.parent} ({folder})"
+        shown = str(p.parent) if Path(os.path.realpath(p.parent)) == folder else f"{p.parent} ({folder})"
         return f"folder {shown} does not exist"
     problem = _probe(folder)
     if problem is not None:

@@ -60,14 +60,14 @@ def validity_warnings(packed: PackedModel, condition: FlightCondition) -> list[s
         v_inplane = math.hypot(v_shaft[0], v_shaft[1])
         mu = v_inplane / tip
         if mu > mu_max:
-            out.append(f"{name} rotor: advance ratio {mu:.3g} beyond {mu_max:g} ({mu_why}); the result may be "
+            out.append(f"{name} rotor: advance ratio {mu:.3f} beyond {mu_max:g} ({mu_why}); the result may be "
                        "inaccurate")
         mach = (tip + v_inplane) / a
         if mach > m_max:
-            out.append(f"{name} rotor: advancing-tip Mach number {mach:.3g} beyond {m_max:g} ({m_why}); the "
+            out.append(f"{name} rotor: advancing-tip Mach number {mach:.3f} beyond {m_max:g} ({m_why}); the "
                        "result may be inaccurate")
-    # vortex ring: the lifting rotors (shaft within 30 deg of vertical) share the weight
-    lifting = [i for i in range(rp.shape[0]) if -rp[i, L.R_C + 8] > math.cos(math.radians(30.0))]
+    # vortex ring: the lifting rotors (shaft within 30 deg of the body's vertical) share the weight
+    lifting = [i for i in range(rp.shape[0]) if abs(rp[i, L.R_C + 8]) > math.cos(math.radians(30.0))]
     weight = packed.mp[L.M_MASS] * condition.environment()[L.E_G]
     lo, _, why = limits.VALIDITY["vortex_ring_descent_lo"]
     hi = limits.VALIDITY["vortex_ring_descent_hi"][0]
