@@ -436,3 +436,23 @@ def test_sigterm_while_writing_removes_the_temporary_file(tmp_path):
     _, err = p.communicate(timeout=20)
     assert p.returncode == 143 and "rotortrim simulate: terminated (SIGTERM)" in err, err
     assert listing(tmp_path) == []
+
+
+# ------------------------------------------------------------------------------------------------ docs
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+@pytest.mark.parametrize("page, table", [("cli.md", {**limits.CONDITION, **limits.INPUTS}),
+                                         ("aircraft.md", {**limits.DEFINITION, **limits.AIRFOIL})])
+def test_docs_list_every_range_as_the_table_has_it(page, table):
+    text = (DOCS / page).read_text(encoding="utf-8")
+    text = text[text.index("\n## Physical ranges\n"):]
+    text = text[: text.find("\n## ", 5)]  # that section alone
+    rows = {m.group(1): m.group(0) for m in re.finditer(r"^\| `([\w.]+)`[^\n]*$", text, flags=re.M)}
+    for name, lim in table.items():
+        row = rows.get(name)
+        assert row is not None, f"{page}: no row for {name}"
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        rng = lim.allowed().removesuffix(" " + lim.unit) if lim.unit else lim.allowed()
+        assert cells[1:] == [lim.unit or "-", rng, lim.why], (page, row)
