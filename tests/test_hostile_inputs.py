@@ -410,16 +410,23 @@ def test_paper_errors_carry_its_prefix(capsys, tmp_path):
     assert code == 2 and err.startswith("rotortrim paper: error: --out /proc/paper: no file can be written"), err
 
 
+# the command line in a child process that says "ready" on stdout once imported, just before main() runs
+_DRIVER = ("import sys; from rotortrim.cli.main import main; print('ready', flush=True); "
+           "sys.exit(main(sys.argv[1:]))")
+
+
 def _cli(*argv: str, tmp_path: Path) -> subprocess.Popen:
     env = dict(os.environ, PYTHONPATH=SRC + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    return subprocess.Popen([sys.executable, "-m", "rotortrim", *argv], cwd=tmp_path, env=env, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p = subprocess.Popen([sys.executable, "-c", _DRIVER, *argv], cwd=tmp_path, env=env, text=True,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert p.stdout.readline() == "ready\n"
+    return p
 
 
 def test_ctrl_c_stops_a_long_simulation(tmp_path):
     """100,000 revolutions take about a minute; Ctrl-C (SIGINT) stops the run between two chunks."""
     p = _cli("simulate", "--revolutions", "100000", "--json", "r.json", tmp_path=tmp_path)
-    time.sleep(3.0)  # imported, loaded and inside the loop
+    time.sleep(1.5)  # inside main(): loading the compiled kernels or in the loop
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=20)  # a hang fails here
     assert p.returncode == 130 and "rotortrim simulate: interrupted" in err, err

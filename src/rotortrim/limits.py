@@ -67,12 +67,13 @@ class Limit:
         return f"{lo}{self.hi:g}" + (f" {self.unit}" if self.unit else "")
 
     def contains(self, value: float) -> bool:
-        """Whether ``value`` (a float in :attr:`unit`) lies in the range (NaN never does)."""
+        """Whether ``value`` (in the limit's units, :attr:`unit`) lies in the range (NaN never does)."""
         above = value > self.lo if self.open_lo else value >= self.lo
         return bool(above and value <= self.hi)
 
     def problem(self, value: float) -> str | None:
-        """``None`` when ``value`` is inside the range, else the text of the problem (range and why)."""
+        """``None`` when ``value`` (in the limit's units, :attr:`unit`) is inside the range, else the text of
+        the problem (range and why)."""
         if self.contains(value):
             return None
         return f"outside the physical range {self.allowed()} ({self.why})"
@@ -215,7 +216,7 @@ def history_limit_bytes() -> int:
 
 
 def format_bytes(n: float) -> str:
-    """``n`` bytes as text with a binary prefix (``1.5 GiB``)."""
+    """``n`` [bytes] as text with a binary prefix (``1.5 GiB``)."""
     for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
         if abs(n) < 1024 or unit == "PiB":
             return f"{n:.3g} {unit}" if unit != "B" else f"{int(n)} B"
