@@ -13,7 +13,7 @@ from rotortrim import signals as S
 from rotortrim._longrun import report as report_progress
 from rotortrim._longrun import show_progress
 from rotortrim.cli import common as C
-from rotortrim.cli import guard
+from rotortrim.cli import export_cmd, guard
 from rotortrim.problems.rotorcraft import DEFAULT_AXES, SOLVER_DEFAULTS, TrimSettings, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS
@@ -55,6 +55,7 @@ def add_parser(subparsers) -> None:
         "1: not converged, 2: bad input.",
     )
     C.add_aircraft_args(p)
+    export_cmd.add_model_args(p)  # --model jsbsim:... / fmu:... --mapping: dispatched in run()
     C.add_condition_args(p)
     s = p.add_argument_group("solver")
     s.add_argument("--epsilon", type=C.number("residual norm", gt=0), default=_TRIM_DEFAULTS["epsilon"],
@@ -129,7 +130,12 @@ def _progress(max_iterations: int):
 
 
 def run(args: argparse.Namespace) -> int:
-    guard.check_distinct({"--json": args.json, "--plot": args.plot}, {"--aircraft": args.aircraft})
+    guard.check_distinct({"--json": args.json, "--plot": args.plot},
+                         {"--aircraft": args.aircraft, "--mapping": getattr(args, "mapping", None)})
+    if args.model is not None or args.mapping is not None:
+        if args.model is None:
+            raise C.CliError("--mapping: needs --model (jsbsim:NAME or fmu:MODEL.fmu)")
+        return export_cmd.run_trim(args)
     settings = _settings(args)
     aircraft = C.aircraft_from_args(args)
     condition = C.condition_from_args(args)
