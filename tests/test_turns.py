@@ -70,11 +70,11 @@ def test_flight_path_angle_sets_the_climb():
 
 
 @pytest.mark.parametrize("kw, match", [
-    ({"bank_deg": 95.0}, "bank_deg = 95.0: must be within -89..89"),
+    ({"bank_deg": 95.0}, "bank_deg = 95 deg: outside the physical range -89..89 deg"),
     ({"bank_deg": 20.0}, "needs a horizontal airspeed"),
     ({"speed_m_s": 20.0, "bank_deg": 20.0, "turn_rate_deg_s": 5.0}, "give one of them"),
     ({"speed_m_s": 20.0, "flight_path_deg": 3.0, "climb_m_s": 1.0}, "give one of them"),
-    ({"turn_rate_deg_s": 500.0}, "within -180..180"),
+    ({"turn_rate_deg_s": 500.0}, "turn_rate_deg_s = 500 deg/s: outside the physical range -180..180"),
 ])
 def test_bad_manoeuvres(kw, match):
     with pytest.raises(ValueError, match=match):
@@ -92,7 +92,7 @@ def test_cli_unholdable_turn_fails_with_the_reason(capsys):
     (["simulate", "--from-trim", "--duration", "0"], "--duration: invalid value '0'"),
     (["simulate", "--duration", "5"], "give --from-trim"),
     (["simulate", "--scas", "0.1,1,1"], "only with --from-trim --duration"),
-    (["trim", "--bank", "95"], "--bank 95.0: must be within"),
+    (["trim", "--bank", "95"], "--bank 95 deg: outside the physical range -89..89"),
     (["trim", "--bank", "10", "--turn-rate", "3"], "not allowed with argument"),
 ])
 def test_cli_bad_flight_input(argv, match, capsys):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from typing import Any
 
 
@@ -11,8 +12,9 @@ def format_value(value: Any) -> str:
     """A value as it would be written in TOML (strings quoted, booleans lower-case)."""
     if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, str):  # control characters escaped (json does C0; C1 and bidi overrides here)
+        return re.sub("[\x7f-\x9f\u202a-\u202e\u2066-\u2069]", lambda m: f"\\u{ord(m.group()):04x}",
+                      json.dumps(value, ensure_ascii=False))
     if isinstance(value, float):
         if math.isnan(value):
             return "nan"
@@ -73,7 +75,10 @@ class DefinitionError(ValueError):
             return f"{where}: {self.problem}"
         if self.value is None:
             return f"{where}: {self.display_key}: {self.problem}"
-        return f"{where}: {self.display_key} = {format_value(self.value)}: {self.problem}"
+        shown = format_value(self.value)
+        if len(shown) > 120:  # a huge or deeply nested value: its start is enough to find it
+            shown = shown[:100] + f"... ({len(shown)} characters)"
+        return f"{where}: {self.display_key} = {shown}: {self.problem}"
 
     def __str__(self) -> str:
         return self._message()

@@ -8,14 +8,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotortrim import limits
 from rotortrim.model import layout as L
 from rotortrim.model.atmosphere import G0_M_S2, isa, speed_of_sound
 
 #: The fields of :class:`FlightCondition` that are always numbers, and those that may be ``None``.
 _NUMBER_FIELDS = ("speed_m_s", "lateral_speed_m_s", "climb_m_s", "sideslip_deg", "altitude_m")
 _OPTIONAL_FIELDS = ("density_kg_m3", "temperature_K", "turn_rate_deg_s", "bank_deg", "flight_path_deg")
-#: Largest turn rate accepted [deg/s] (a full turn in 2 s; any rotorcraft's trim fails well before).
-MAX_TURN_RATE_DEG_S = 180.0
 
 
 def real_number(value, name: str) -> float:
@@ -55,7 +54,7 @@ class FlightCondition:
     altitude_m : float
         ISA altitude [m], -500..20000; ignored for density when ``density_kg_m3`` is given.
     density_kg_m3, temperature_K : float, optional
-        Overrides of the ISA density [kg/m^3] (in (0, 5)) and temperature [K] (in (100, 400)).
+        Overrides of the ISA density [kg/m^3] and temperature [K].
     turn_rate_deg_s : float, optional
         Steady turn rate psi' [deg/s] about the vertical (right turn positive), within -180..180. The body
         rates of the turn, p = -psi' sin(theta), q = psi' sin(phi) cos(theta), r = psi' cos(phi) cos(theta),
@@ -70,6 +69,10 @@ class FlightCondition:
     flight_path_deg : float, optional
         Flight-path angle above the horizontal [deg], within -89..89, instead of ``climb_m_s``: the climb
         rate is V_h tan(angle) (V_h > 0).
+
+    Every field has a physical range (:data:`rotortrim.limits.CONDITION`: speeds within -150..150 m/s,
+    climb within -50..50 m/s, density 0.05..2 kg/m^3, temperature 150..350 K ...); a value outside it is a
+    ``ValueError`` naming the field, the range and why.
     """
 
     speed_m_s: float = 0.0
@@ -90,12 +93,17 @@ class FlightCondition:
             v = getattr(self, name)
             if v is not None:
                 object.__setattr__(self, name, real_number(v, f"FlightCondition.{name}"))
-        if abs(self.sideslip_deg) > 90.0:
-            raise ValueError(f"FlightCondition.sideslip_deg = {self.sideslip_deg}: must be within -90..90 deg")
-        if self.density_kg_m3 is not None and not (0.0 < self.density_kg_m3 < 5.0):
-            raise ValueError(f"FlightCondition.density_kg_m3 = {self.density_kg_m3}: must be in (0, 5) kg/m^3")
-        if self.temperature_K is not None and not (100.0 < self.temperature_K < 400.0):
-            raise ValueError(f"FlightCondition.temperature_K = {self.temperature_K}: must be in (100, 400) K")
+        for name in self.fields():  # the physical ranges (rotortrim.limits.CONDITION)
+            v, lim = getattr(self, name), limits.CONDITION.get(name)
+            if v is not None and lim is not None:
+                lim.check(v, f"FlightCondition.{name}")
+        airspeed = math.sqrt(self.speed_m_s**2 + self.lateral_speed_m_s**2 + self.climb_m_s**2)
+        if airspeed > limits.CONDITION["speed_m_s"].hi:
+            raise ValueError(
+                f"FlightCondition: the airspeed sqrt(speed_m_s^2 + lateral_speed_m_s^2 + climb_m_s^2) = "
+                f"{airspeed:g} m/s is outside the physical range 0..{limits.CONDITION['speed_m_s'].hi:g} m/s "
+                f"({limits.CONDITION['speed_m_s'].why})"
+            )
         try:
             isa(self.altitude_m)  # range check
         except ValueError as exc:
@@ -108,15 +116,10 @@ class FlightCondition:
         if self.turn_rate_deg_s is not None and self.bank_deg is not None:
             raise ValueError(f"FlightCondition.turn_rate_deg_s = {self.turn_rate_deg_s} and bank_deg = "
                              f"{self.bank_deg}: give one of them (the bank sets the turn rate g tan(bank) / V)")
-        if self.turn_rate_deg_s is not None and abs(self.turn_rate_deg_s) > MAX_TURN_RATE_DEG_S:
-            raise ValueError(f"FlightCondition.turn_rate_deg_s = {self.turn_rate_deg_s}: must be within "
-                             f"-{MAX_TURN_RATE_DEG_S:g}..{MAX_TURN_RATE_DEG_S:g} deg/s")
-        for name in ("bank_deg", "flight_path_deg"):
+        for name in ("bank_deg", "flight_path_deg"):  # their ranges: rotortrim.limits.CONDITION
             v = getattr(self, name)
             if v is None:
                 continue
-            if abs(v) > 89.0:
-                raise ValueError(f"FlightCondition.{name} = {v}: must be within -89..89 deg")
             if v != 0.0 and not vh > 0.0:
                 raise ValueError(f"FlightCondition.{name} = {v}: needs a horizontal airspeed > 0 (speed_m_s or "
                                  f"lateral_speed_m_s); in hover give " + ("turn_rate_deg_s" if name == "bank_deg"
