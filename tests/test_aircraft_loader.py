@@ -208,7 +208,7 @@ BAD_CASES = [
     ("non-PD inertia", "ixz_kgm2 = 420.0", "ixz_kgm2 = 2000.0", 1, "mass.ixz_kgm2", "2000.0"),
     ("teetering 3 blades", "blade_count = 2", "blade_count = 3", 1, "rotor[0] (main).blade_count", "3"),
     ("bad enum", 'hub = "teetering"', 'hub = "teeter"', 1, "rotor[0] (main).hub", '"teeter"'),
-    ("bad wash rotor", 'wash_rotor = ""             # rotor wash', 'wash_rotor = "rotor9" #', 1,
+    ("bad wash rotor", 'wash_rotor = "main"         # the fuselage', 'wash_rotor = "rotor9" #', 1,
      "fuselage.wash_rotor", '"rotor9"'),
     ("root cutout >= radius", "root_cutout_m = 0.508", "root_cutout_m = 6.0", 1,
      "rotor[0] (main).root_cutout_m", "6.0"),
@@ -335,19 +335,23 @@ def test_blade_override_errors():
 
 
 def test_hinge_offset_rules():
-    with pytest.raises(DefinitionError, match=r"hinge_offset_m = 0\.5: must be >= 0 and <= root_cutout_m"):
-        load_aircraft_toml(SMALL_ROTOR.replace("hinge_offset_m = 0.2", "hinge_offset_m = 0.5"), "x.toml")
+    # a hinge outboard of the root cutout is allowed (the stations inboard of it sit on the hub arm), but not
+    # one outboard of the lifting blade (tip_loss_factor 0.97 x radius 4 m = 3.88 m)
+    ac = load_aircraft_toml(SMALL_ROTOR.replace("hinge_offset_m = 0.2", "hinge_offset_m = 0.5"), "x.toml")
+    assert ac.rotors[0].hinge_offset_m == 0.5
+    with pytest.raises(DefinitionError, match=r"hinge_offset_m = 3\.9: must be >= 0 and < tip_loss_factor"):
+        load_aircraft_toml(SMALL_ROTOR.replace("hinge_offset_m = 0.2", "hinge_offset_m = 3.9"), "x.toml")
     with pytest.raises(DefinitionError, match=r"hinge_offset_m = -0\.1"):
         load_aircraft_toml(SMALL_ROTOR.replace("hinge_offset_m = 0.2", "hinge_offset_m = -0.1"), "x.toml")
 
 
 def test_wash_rotor_by_name():
-    text = _edit(BELL, 'wash_rotor = ""             # rotor wash', 'wash_rotor = "main" #')
-    text = _edit(text, "wash_factor = 0.0", "wash_factor = 0.5")
+    text = _edit(BELL, "wash_factor = 1.31", "wash_factor = 0.5")
     ac = load_aircraft_toml(text, "bell206.toml")
     assert ac.fuselage.wash_rotor == "main" and ac.fuselage.wash_factor == 0.5
-    with pytest.raises(DefinitionError, match=r"surface\[0\] \(horizontal_stabilizer\)\.wash_factor = 0\.3"):
-        load_aircraft_toml(_edit(text, "wash_factor = 0.0", "wash_factor = 0.3"), "bell206.toml")
+    text = _edit(text, 'wash_rotor = "main"         # in the main', 'wash_rotor = ""  #')
+    with pytest.raises(DefinitionError, match=r"surface\[0\] \(horizontal_stabilizer\)\.wash_factor = 1\.27"):
+        load_aircraft_toml(text, "bell206.toml")
 
 
 # ------------------------------------------------------------------------------------------- CLI

@@ -166,7 +166,8 @@ def aircraft(draw):
         )
     surfaces = tuple(
         dataclasses.replace(s, incidence_deg=draw(angle(90)), dihedral_deg=draw(angle(180)), area_m2=draw(POSITIVE),
-                            span_m=draw(POSITIVE), oswald_efficiency=draw(st.floats(1e-3, 1.0)))
+                            span_m=draw(POSITIVE), oswald_efficiency=draw(st.floats(1e-3, 1.0)),
+                            wash_rotor="", wash_factor=0.0)  # a surface's wash rotor may be left out below
         for s in BELL.surfaces[: draw(st.integers(0, len(BELL.surfaces)))]
     )
     return dataclasses.replace(

@@ -17,10 +17,12 @@ from rotortrim.aircraft import DefinitionError, load_aircraft_toml
 from rotortrim.aircraft.definition import (
     COLLECTIVE_CONTROLS,
     DRIVETRAIN_MODES,
+    FUSELAGE_MODELS,
     HUB_TYPES,
     INFLOW_MODELS,
     ROTATIONS,
     ROTOR_MODELS,
+    TIP_LOSS_MODELS,
     Blade,
     Drivetrain,
     Fuselage,
@@ -57,6 +59,8 @@ ENUMS = {
     ("rotor", "collective_control"): COLLECTIVE_CONTROLS,
     ("drivetrain", "mode"): DRIVETRAIN_MODES,
     ("rotor", "inflow"): INFLOW_MODELS,
+    ("rotor", "tip_loss"): TIP_LOSS_MODELS,
+    ("fuselage", "model"): FUSELAGE_MODELS,
 }
 
 

@@ -202,7 +202,8 @@ def test_sideslip_positive_is_body_v_positive_and_fin_weathercocks(bell206):
         bell206,
         rotors=(),
         fuselage=None,
-        surfaces=tuple(s for s in bell206.surfaces if s.name == "vertical_fin"),
+        surfaces=tuple(dataclasses.replace(s, wash_rotor="", wash_factor=0.0)  # no rotor left to wash it
+                       for s in bell206.surfaces if s.name == "vertical_fin"),
     )
     sim = Simulator(fin_only)
     r = sim.run(sim.initial_state(fc), None, fc, revolutions=1, average_revolutions=1)
@@ -215,7 +216,8 @@ def test_horizontal_tail_is_statically_stable(bell206):
         bell206,
         rotors=(),
         fuselage=None,
-        surfaces=tuple(s for s in bell206.surfaces if s.name == "horizontal_stabilizer"),
+        surfaces=tuple(dataclasses.replace(s, wash_rotor="", wash_factor=0.0)  # no rotor left to wash it
+                       for s in bell206.surfaces if s.name == "horizontal_stabilizer"),
     )
     sim = Simulator(tail_only)
     fc = FlightCondition(speed_m_s=30.0)
@@ -236,7 +238,8 @@ def test_positive_roll_is_right_wing_down(bare_aircraft):
 
 
 def test_fuselage_drag_opposes_motion(bell206):
-    ac = dataclasses.replace(bell206, rotors=(), surfaces=())
+    ac = dataclasses.replace(bell206, rotors=(), surfaces=(),
+                             fuselage=dataclasses.replace(bell206.fuselage, wash_rotor="", wash_factor=0.0))
     sim = Simulator(ac)
     for fc in (
         FlightCondition(speed_m_s=30.0),
@@ -267,7 +270,8 @@ def test_state_and_output_names(bell206_sim):
         "azimuth",
         "omega",
     )
-    assert p.state_names[14:] == ("main.inflow", "main.flap0", "main.flap0_rate", "tail.inflow")
+    assert p.state_names[14:] == ("main.inflow", "main.flap0", "main.flap0_rate", "tail.inflow", "tail.qs_beta0",
+                                  "tail.qs_beta1c", "tail.qs_beta1s")
     assert p.output_names[:7] == ("udot", "vdot", "wdot", "pdot", "qdot", "rdot", "omega_dot")
     for rotor in ("main", "tail"):
         for k in (

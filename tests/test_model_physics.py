@@ -526,9 +526,10 @@ def test_rigid_body_rates_give_omega_cross_terms(bare_aircraft):
 
 
 def test_fuselage_drag_and_munk_moment(bell206):
-    """Fuselage alone at the CG: F_x = -q f_x (level), M = q V_m sin(2 alpha), N = -q V_n sin(2 beta)."""
-    fus = bell206.fuselage
-    ac = dataclasses.replace(bell206, rotors=(), surfaces=())
+    """Fuselage alone at the CG: F_i = -(rho/2) f_i V_i |V_i| (a drag on each component, quadratic in it),
+    M = q V_m sin(2 alpha), N = -q V_n sin(2 beta)."""
+    fus = dataclasses.replace(bell206.fuselage, wash_rotor="", wash_factor=0.0)  # no rotor left to wash it
+    ac = dataclasses.replace(bell206, rotors=(), surfaces=(), fuselage=fus)
     sim = Simulator(ac)
     inertia = inertia_matrix(ac)
     mass = ac.mass.mass_kg
@@ -545,7 +546,7 @@ def test_fuselage_drag_and_munk_moment(bell206):
     r = settle(sim, fc, None, revolutions=1, average=1, pitch_rad=alpha)
     v = fc.velocity_body(alpha, 0.0)
     vm = np.linalg.norm(v)
-    f = -0.5 * rho * vm * np.array([fus.drag_area_x_m2, fus.drag_area_y_m2, fus.drag_area_z_m2]) * v
+    f = -0.5 * rho * np.array([fus.drag_area_x_m2, fus.drag_area_y_m2, fus.drag_area_z_m2]) * v * np.abs(v)
     q = 0.5 * rho * vm**2
     a = math.atan2(v[2], v[0])
     b = math.asin(v[1] / vm)
@@ -595,8 +596,9 @@ def test_condition_velocity_is_earth_wind_in_body_axes(phi, theta):
 
 
 def test_free_drivetrain_speed_equation(bell206):
-    """Free rotor speed: dOmega/dt = (Q_engine - sum gear_i Q_i) / J at every step; the rotor torques no longer
-    reach the body, the engine's reaction does (about the first rotor's shaft)."""
+    """Free rotor speed: dOmega/dt = (Q_engine - sum gear_i Q_i) / J at every step, Q_i each rotor's shaft
+    torque (its hub moment about its own shaft: aerodynamic and inertial); the rotors' own torques still reach
+    the body, which in addition receives -J dOmega/dt about the first rotor's shaft."""
     q_engine = 3000.0
     ac = dataclasses.replace(
         bell206, drivetrain=dataclasses.replace(bell206.drivetrain, mode="free", engine_torque_Nm=q_engine)
@@ -614,20 +616,23 @@ def test_free_drivetrain_speed_equation(bell206):
     n_x = len(r.state_names)
     y = r.history[:, n_x:]
     out = r.output_names.index
+
+    def shaft_torque(i, name):
+        c = shaft_matrix(sim, i)
+        r_h = sim.packed.rp[i, L.R_POS : L.R_POS + 3]
+        f_b = y[:, [out(f"{name}.fx"), out(f"{name}.fy"), out(f"{name}.fz")]]
+        m_hub = y[:, [out(f"{name}.mx"), out(f"{name}.my"), out(f"{name}.mz")]] - np.cross(r_h, f_b)
+        return sim.packed.rp[i, L.R_DIR] * (m_hub @ c)[:, 2]  # rows: C^T m; rotation vector -dir z_s
+
+    q_main, q_tail = shaft_torque(0, "main"), shaft_torque(1, "tail")
     gear_tail = ac.rotor("tail").gear_ratio
-    rhs = (
-        q_engine - y[:, out("main.torque")] - gear_tail * y[:, out("tail.torque")]
-    ) / ac.drivetrain.polar_inertia_kgm2
+    rhs = (q_engine - q_main - gear_tail * q_tail) / ac.drivetrain.polar_inertia_kgm2
     np.testing.assert_allclose(y[:, out("omega_dot")], rhs, rtol=1e-12, atol=1e-12)
     omega = r.history[:, r.state_names.index("omega")]
     assert omega[-1] < omega[0]  # engine torque below the rotors' demand: the rotor slows down
-    # the main rotor passes no shaft torque to the body: its yaw moment is only the in-plane hub moment
-    c = shaft_matrix(sim, 0)
-    r_h = sim.packed.rp[0, L.R_POS : L.R_POS + 3]
-    f_b = y[:, [out("main.fx"), out("main.fy"), out("main.fz")]]
-    m_hub = y[:, [out("main.mx"), out("main.my"), out("main.mz")]] - np.cross(r_h, f_b)
-    m_shaft = m_hub @ c  # rows: C^T m
-    assert np.abs(m_shaft[:, 2]).max() < 1e-9 * np.abs(y[:, out("main.torque")]).max()
+    # the main rotor's own torque reaches the body: its shaft torque is within 2 % of its aerodynamic torque
+    # (the rest is the Coriolis torque of flapping, zero on average)
+    np.testing.assert_allclose(q_main.mean(), y[:, out("main.torque")].mean(), rtol=0.02)
 
 
 def test_spinning_rotor_in_vacuum_does_not_change_the_body_translational_acceleration(

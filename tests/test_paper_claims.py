@@ -158,9 +158,10 @@ def test_speed_sweep_converges_everywhere(sweep):
     assert [row["speed_m_s"] for row in rows] == [float(v) for v in range(0, 55, 5)]
     for row in rows:
         assert row["converged"] and row["residual_norm"] < 1e-3, row["speed_m_s"]
-    # forward flight needs the nose down, more so with speed
+    # forward flight needs the nose down, more so with speed (in hover the stabiliser's download in the
+    # rotor wash holds the nose up: bell206 hovers at +1.3 deg)
     pitch = [row["variables_deg"]["pitch"] for row in rows]
-    assert pitch[-1] < pitch[0] < 0.5
+    assert pitch[-1] < 0.0 < pitch[0] < 3.0
     assert sweep.passed, sweep.summary_lines()
 
 

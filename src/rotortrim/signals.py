@@ -161,17 +161,32 @@ DRIVETRAIN_STATES = _table([
 ], start=len(BODY_STATES))
 
 
-def rotor_states(rotor: str, n_flap: int, start: int) -> tuple[Signal, ...]:
-    """States of ``rotor`` from index ``start``: induced velocity [m/s], then ``n_flap`` flap degrees of
-    freedom [rad] and their rates [rad/s] (``R_SOFF`` block of aircraft/layout.py)."""
-    rows = [("inflow", "m/s", "uniform induced velocity along the shaft, through the disc")]
+def rotor_states(
+    rotor: str, n_flap: int, start: int, n_inflow: int = 1, quasi_static_flap: bool = False
+) -> tuple[Signal, ...]:
+    """States of ``rotor`` from index ``start`` (``R_SOFF`` block of model/layout.py): the mean induced
+    velocity [m/s] and, with ``n_inflow`` = 3 (Pitt-Peters), its sine and cosine gradients [m/s]; then
+    ``n_flap`` flap degrees of freedom [rad] and their rates [rad/s]; then, with ``quasi_static_flap``, the
+    three quasi-static flap harmonics [rad] of a quasi-steady rotor."""
+    rows = [("inflow", "m/s", "mean induced velocity along the shaft, through the disc")]
+    if n_inflow == 3:
+        rows += [
+            ("inflow_1s", "m/s", "Pitt-Peters sine gradient: induced velocity (r/R) sin(azimuth) component"),
+            ("inflow_1c", "m/s", "Pitt-Peters cosine gradient: induced velocity (r/R) cos(azimuth) component"),
+        ]
     rows += [(f"flap{j}", "rad", f"flap degree of freedom {j} (up, toward the thrust)") for j in range(n_flap)]
     rows += [(f"flap{j}_rate", "rad/s", f"rate of flap degree of freedom {j}") for j in range(n_flap)]
+    if quasi_static_flap:
+        rows += [
+            ("qs_beta0", "rad", "quasi-static coning about the precone (0 for a teetering hub)"),
+            ("qs_beta1c", "rad", "quasi-static cos(azimuth) flap harmonic"),
+            ("qs_beta1s", "rad", "quasi-static sin(azimuth) flap harmonic"),
+        ]
     return tuple(Signal(f"{rotor}.{n}", u, d, start + i) for i, (n, u, d) in enumerate(rows))
 
 
 #: The per-rotor state template (names without the rotor prefix), for documentation.
-ROTOR_STATES = rotor_states("ROTOR", 1, 0)
+ROTOR_STATES = rotor_states("ROTOR", 1, 0, n_inflow=3, quasi_static_flap=True)
 
 # --- control inputs (aircraft/layout.py U_* indices) -------------------------------------------------------
 CONTROLS = _table([
@@ -196,7 +211,7 @@ _ROTOR_OUTPUT_ROWS = [
     ("thrust", "N", "thrust along the shaft, toward the thrust side"),
     ("torque", "N m", "aerodynamic torque opposing the rotation"),
     ("power", "W", "shaft power (torque times rotor speed)"),
-    ("inflow", "m/s", "uniform induced velocity along the shaft, through the disc"),
+    ("inflow", "m/s", "mean induced velocity along the shaft, through the disc"),
     ("beta0", "rad", "coning: mean flap of the blades"),
     ("beta1c", "rad", "cos(azimuth) flap harmonic (see docs/conventions.md)"),
     ("beta1s", "rad", "sin(azimuth) flap harmonic (see docs/conventions.md)"),
@@ -206,6 +221,10 @@ _ROTOR_OUTPUT_ROWS = [
     ("mx", "N m", "moment on the body about the CG, body x"),
     ("my", "N m", "moment on the body about the CG, body y"),
     ("mz", "N m", "moment on the body about the CG, body z"),
+    ("inflow_1s", "m/s", "sine gradient of the induced velocity (Pitt-Peters; 0 for uniform inflow)"),
+    ("inflow_1c", "m/s", "cosine gradient of the induced velocity (Pitt-Peters; 0 for uniform inflow)"),
+    ("wake_skew", "rad", "wake skew angle from the shaft axis (0 in hover, 90 deg edgewise)"),
+    ("stop", "rad", "largest flap angle beyond a flap or teeter stop over the blades (0: on no stop)"),
 ]
 _COMPONENT_OUTPUT_ROWS = [
     ("fx", "N", "force on the body, body x"),

@@ -17,23 +17,35 @@ ROTOR_MODELS = ("dynamic", "quasi_steady")
 ROTATIONS = ("ccw", "cw")
 COLLECTIVE_CONTROLS = ("collective", "pedal", "none")
 DRIVETRAIN_MODES = ("governed", "free")
-INFLOW_MODELS = ("uniform",)
+INFLOW_MODELS = ("uniform", "pitt_peters")
+TIP_LOSS_MODELS = ("constant", "prandtl")
+FUSELAGE_MODELS = ("drag_area", "coefficients")
 
 
 @dataclass(frozen=True)
 class Blade:
     """One rotor blade: rigid in flap about its hinge (or the teeter hinge).
 
-    Spanwise properties are uniform in chord and linear in twist.
+    Spanwise properties: uniform chord, linear twist and one airfoil, or, where ``span_r`` is given, tables
+    along the span: ``chord_m``, ``twist_deg`` and ``airfoil`` may then each be a tuple with one value per
+    ``span_r`` point (chord and twist interpolated linearly in r/R; an airfoil applies from its point to the
+    next).
     """
 
-    chord_m: float
-    twist_deg: float  # linear twist from the shaft axis to the tip; pitch = ... + twist_deg*(r/R - 0.75)
-    airfoil: str
+    chord_m: float | tuple[float, ...]
+    twist_deg: float | tuple[float, ...]  # number: linear twist, pitch = ... + twist_deg*(r/R - 0.75);
+    # table: the built-in twist at each span_r point (any datum; the pitch is referred to its value at 0.75 R)
+    airfoil: str | tuple[str, ...]
     mass_kg: float  # outboard of the flap hinge
     flap_inertia_kgm2: float  # second mass moment about the flap hinge
     flap_moment_kgm: float  # first mass moment about the flap hinge
     pitch_offset_deg: float = 0.0  # rigging offset of this blade (dissimilar blades, track and balance)
+    span_r: tuple[float, ...] = ()  # r/R of the span tables (strictly increasing; () = no tables)
+
+    def airfoils(self) -> tuple[str, ...]:
+        """The blade's airfoil names, inboard first, each once."""
+        names = (self.airfoil,) if isinstance(self.airfoil, str) else self.airfoil
+        return tuple(dict.fromkeys(names))
 
 
 @dataclass(frozen=True)
@@ -57,10 +69,17 @@ class Rotor:
     root_cutout_m: float
     stations: int  # blade-element stations (equal annuli, evaluated at their midpoints)
     tip_loss_factor: float  # B: lift acts inboard of B*R only (Wheatley/Prandtl effective radius)
-    inflow: str  # uniform (Glauert momentum, first-order lag with Pitt-Peters apparent mass)
+    inflow: str  # uniform (Glauert momentum, first-order lag with Pitt-Peters apparent mass) | pitt_peters
     collective_control: str  # which pilot control sets this rotor's collective pitch
     cyclic: bool  # whether the cyclic controls act on this rotor
     blades: tuple[Blade, ...]
+    induced_power_factor: float = 1.0  # kappa of the uniform model: v_0 = kappa * momentum value
+    tip_loss: str = "constant"  # constant (tip_loss_factor B) | prandtl (Prandtl's function per station)
+    delta3_deg: float = 0.0  # pitch-flap coupling: pitch change -tan(delta3) * (flap - precone)
+    swashplate_phase_deg: float = 0.0  # the cyclic acts this much earlier in azimuth
+    flap_stop_up_deg: float = 90.0  # flap (teeter: blade flap) angle of the up-stop
+    flap_stop_down_deg: float = -90.0  # and of the down-stop
+    flap_stop_stiffness_ratio: float = 10.0  # stop spring / (I Omega^2), acting past either stop
 
     @property
     def n_blades(self) -> int:
@@ -69,7 +88,8 @@ class Rotor:
 
 @dataclass(frozen=True)
 class Fuselage:
-    """Fuselage drag areas and Munk-type moment volumes, acting at ``position_m``."""
+    """Fuselage aerodynamics acting at ``position_m``: drag areas and Munk-type moment volumes
+    (``model = "drag_area"``) or coefficient tables in angle of attack and sideslip (``"coefficients"``)."""
 
     position_m: tuple[float, float, float]
     drag_area_x_m2: float  # f along body x (flat-plate area, C_D*S)
@@ -79,6 +99,17 @@ class Fuselage:
     yaw_moment_volume_m3: float  # N = -q * V_n * sin(2 beta)
     wash_rotor: str  # rotor whose induced velocity washes the fuselage ("" for none)
     wash_factor: float  # fraction of that rotor's induced velocity felt here
+    model: str = "drag_area"
+    reference_area_m2: float = 1.0  # S of the coefficient tables
+    reference_length_m: float = 1.0  # l of the moment coefficients
+    alpha_deg: tuple[float, ...] = ()  # angle-of-attack breakpoints, -180 to 180
+    cx: tuple[float, ...] = ()  # X / (q_xz S), body x
+    cz: tuple[float, ...] = ()  # Z / (q_xz S), body z (down)
+    cm: tuple[float, ...] = ()  # M / (q_xz S l), nose up
+    beta_deg: tuple[float, ...] = ()  # sideslip breakpoints, -90 to 90
+    cy: tuple[float, ...] = ()  # Y / (q S), body y
+    cl: tuple[float, ...] = ()  # L / (q S l), right side down
+    cn: tuple[float, ...] = ()  # N / (q S l), nose right
 
 
 @dataclass(frozen=True)
@@ -95,6 +126,7 @@ class Surface:
     oswald_efficiency: float
     wash_rotor: str
     wash_factor: float
+    lift_slope_per_rad: float = 0.0  # the surface's lift-curve slope; 0: lifting line from the airfoil, AR/(AR+2)
 
     @property
     def aspect_ratio(self) -> float:
@@ -142,8 +174,9 @@ class Aircraft:
         names: list[str] = []
         for r in self.rotors:
             for b in r.blades:
-                if b.airfoil not in names:
-                    names.append(b.airfoil)
+                for a in b.airfoils():
+                    if a not in names:
+                        names.append(a)
         for s in self.surfaces:
             if s.airfoil not in names:
                 names.append(s.airfoil)

@@ -38,10 +38,12 @@ from rotortrim.airfoils import AirfoilError, builtin_airfoils, load_airfoil
 from .definition import (
     COLLECTIVE_CONTROLS,
     DRIVETRAIN_MODES,
+    FUSELAGE_MODELS,
     HUB_TYPES,
     INFLOW_MODELS,
     ROTATIONS,
     ROTOR_MODELS,
+    TIP_LOSS_MODELS,
     Aircraft,
     Blade,
     Drivetrain,
@@ -82,6 +84,7 @@ SURFACE_KEYS = _field_names(Surface)
 
 _UNITS = (
     ("_Nm_per_rad", "N m/rad"),
+    ("_per_rad", "1/rad"),
     ("_kgm2", "kg m^2"),
     ("_kgm", "kg m"),
     ("_m2", "m^2"),
@@ -302,6 +305,69 @@ class _Reader:
             self.fail(key, v, allowed, f"bad airfoil file: {problem}")
         return str(path)
 
+    def number_list(self, key: str, default: Any = _REQUIRED, *, min_len: int = 1) -> tuple[float, ...]:
+        """A list of finite numbers (at least ``min_len``) as a tuple."""
+        allowed = _with_unit(f"a list of at least {min_len} finite numbers", key)
+        if key not in self.data:
+            if default is _REQUIRED:
+                self._missing(key, allowed)
+            return tuple(default)
+        v = self.data[key]
+        if isinstance(v, np.ndarray):
+            v = v.tolist()
+        if not isinstance(v, (list, tuple)) or len(v) < min_len:
+            got = f"{len(v)} values" if isinstance(v, (list, tuple)) else _type_name(v)
+            self.fail(key, v, allowed, f"wrong type: expected {allowed}, got {got}")
+        for x in v:
+            if not _is_number(x):
+                self.fail(key, v, allowed, f"wrong type: expected {allowed}, got an element {format_value(x)}")
+            if not math.isfinite(_to_float(x)):
+                self.fail(key, v, allowed, f"must be {allowed}")
+        return tuple(float(x) for x in v)
+
+    def number_or_table(self, key: str, default: Any, n: int, **limits: float) -> float | tuple[float, ...]:
+        """A number, or (``n`` > 0: a span table is given) a list of ``n`` numbers, each within ``limits``."""
+        if key not in self.data and isinstance(default, tuple):
+            if len(default) != n:
+                self.fail(key, None, f"a number or a list of {n} numbers (one per span_r point)",
+                          f"the base blade's table has {len(default)} values; span_r has {n} points")
+            return default
+        if n > 0 and isinstance(self.data.get(key), (list, tuple)):
+            values = self.number_list(key, min_len=1)
+            if len(values) != n:
+                self.fail(key, list(values), f"a number or a list of {n} numbers (one per span_r point)",
+                          f"has {len(values)} values; span_r has {n} points")
+            for j, x in enumerate(values):
+                sub = _Reader(self.ctx, {key: x}, self.keys(key)[0] + f"[{j}]", self.keys(key)[1] + f"[{j}]", (key,))
+                sub.number(key, **limits)
+            return values
+        if isinstance(self.data.get(key), (list, tuple)):
+            self.fail(key, self.data[key], "a number (a list needs span_r)",
+                      "is a list, but this blade has no span_r: give span_r = [r/R, ...] with one point per value")
+        return self.number(key, default, **limits)
+
+    def airfoil_or_table(self, key: str, default: Any, n: int) -> str | tuple[str, ...]:
+        """An airfoil, or (``n`` > 0) a list of ``n`` airfoils, one per span point."""
+        v = self.data.get(key)
+        if key not in self.data and isinstance(default, tuple):
+            if len(default) != n:
+                self.fail(key, None, f"an airfoil or a list of {n} airfoils (one per span_r point)",
+                          f"the base blade has {len(default)} sections; span_r has {n} points")
+            return default
+        if isinstance(v, (list, tuple)):
+            if n == 0:
+                self.fail(key, v, "an airfoil (a list needs span_r)",
+                          "is a list, but this blade has no span_r: give span_r = [r/R, ...] with one point per section")
+            if len(v) != n:
+                self.fail(key, v, f"an airfoil or a list of {n} airfoils (one per span_r point)",
+                          f"has {len(v)} sections; span_r has {n} points (an airfoil section is missing)")
+            out = []
+            for j, a in enumerate(v):
+                sub = _Reader(self.ctx, {key: a}, self.keys(key)[0] + f"[{j}]", self.keys(key)[1] + f"[{j}]", (key,))
+                out.append(sub.airfoil(key))
+            return tuple(out)
+        return self.airfoil(key, default)
+
     # -- sub-tables
     def table(self, key: str, allowed: tuple[str, ...], *, required: bool) -> _Reader | None:
         k, d = self.keys(key)
@@ -425,10 +491,23 @@ def _read_blade(r: _Reader, model: str, base: Blade | None) -> Blade:
         return quasi_steady_default if model == "quasi_steady" else _REQUIRED
 
     dynamic = model == "dynamic"
+    span = r.number_list("span_r", base.span_r if base is not None else (), min_len=0)
+    if len(span) == 1:
+        r.fail("span_r", list(span), "[] (no span tables) or at least 2 r/R points",
+               "needs at least 2 points (or [] for a uniform blade)")
+    if span:
+        for j, x in enumerate(span):
+            if not 0.0 <= x <= 1.0:
+                r.fail("span_r", list(span), "r/R values from 0 to 1, strictly increasing",
+                       f"point {j} = {_g(x)} is outside 0..1 (span_r is r/R)")
+            if j > 0 and not x > span[j - 1]:
+                r.fail("span_r", list(span), "r/R values from 0 to 1, strictly increasing",
+                       f"not increasing in radius: point {j} = {_g(x)} after {_g(span[j - 1])}")
+    n = len(span)
     return Blade(
-        chord_m=r.number("chord_m", dflt("chord_m"), gt=0),
-        twist_deg=r.number("twist_deg", dflt("twist_deg"), absmax=45),
-        airfoil=r.airfoil("airfoil", dflt("airfoil")),
+        chord_m=r.number_or_table("chord_m", dflt("chord_m"), n, gt=0),
+        twist_deg=r.number_or_table("twist_deg", dflt("twist_deg"), n, absmax=45),
+        airfoil=r.airfoil_or_table("airfoil", dflt("airfoil"), n),
         mass_kg=r.number("mass_kg", dflt("mass_kg", 0.0), ge=0),
         flap_inertia_kgm2=(
             r.number("flap_inertia_kgm2", dflt("flap_inertia_kgm2"), gt=0)
@@ -439,6 +518,7 @@ def _read_blade(r: _Reader, model: str, base: Blade | None) -> Blade:
         pitch_offset_deg=r.number(
             "pitch_offset_deg", base.pitch_offset_deg if base is not None else 0.0, absmax=45
         ),
+        span_r=span,
     )
 
 
@@ -464,6 +544,23 @@ def _read_rotor(r: _Reader) -> Rotor:
     collective = r.string("collective_control", "collective", choices=COLLECTIVE_CONTROLS)
     cyclic = r.boolean("cyclic", True)
     blade_count = r.integer("blade_count", lo=1, hi=MAX_BLADES)
+    kappa = r.number("induced_power_factor", 1.0, ge=1, le=2)
+    if inflow == "pitt_peters" and kappa != 1.0:
+        r.fail("induced_power_factor", kappa, '1 with inflow = "pitt_peters"',
+               'must be 1 with inflow = "pitt_peters" (its states carry the non-uniform induced velocity; '
+               'kappa belongs to the uniform model)')
+    tip_model = r.string("tip_loss", "constant", choices=TIP_LOSS_MODELS)
+    delta3 = r.number("delta3_deg", 0.0, absmax=80)
+    sw_phase = r.number("swashplate_phase_deg", 0.0, absmax=180)
+    stop_up = r.number("flap_stop_up_deg", 90.0, absmax=90)
+    stop_down = r.number("flap_stop_down_deg", -90.0, absmax=90)
+    stop_ratio = r.number("flap_stop_stiffness_ratio", 10.0, gt=0)
+    if not stop_up > precone:
+        r.fail("flap_stop_up_deg", stop_up, f"> precone_deg = {_g(precone)} deg",
+               f"must be above the precone (precone_deg = {_g(precone)} deg): the blade would rest on the stop")
+    if not stop_down < precone:
+        r.fail("flap_stop_down_deg", stop_down, f"< precone_deg = {_g(precone)} deg",
+               f"must be below the precone (precone_deg = {_g(precone)} deg): the blade would rest on the stop")
 
     if not cutout < radius:
         r.fail("root_cutout_m", cutout, f"< radius_m = {_g(radius)} m", f"must be >= 0 and < radius_m = {_g(radius)} m")
@@ -475,12 +572,13 @@ def _read_rotor(r: _Reader) -> Rotor:
             f"must be < tip_loss_factor * radius_m = {_g(tip_loss)} * {_g(radius)} = {_g(tip_loss * radius)} m "
             "(no lifting span is left otherwise)",
         )
-    if not hinge <= cutout:
+    if not hinge < tip_loss * radius:
         r.fail(
             "hinge_offset_m",
             hinge,
-            f"<= root_cutout_m = {_g(cutout)} m",
-            f"must be >= 0 and <= root_cutout_m = {_g(cutout)} m (the hinge is inboard of the lifting blade)",
+            f"< tip_loss_factor * radius_m = {_g(tip_loss * radius)} m",
+            f"must be >= 0 and < tip_loss_factor * radius_m = {_g(tip_loss * radius)} m (a blade outboard of "
+            "the hinge must lift)",
         )
     if hub == "teetering":
         if blade_count != 2:
@@ -489,6 +587,7 @@ def _read_rotor(r: _Reader) -> Rotor:
             r.fail("hinge_offset_m", hinge, "0 m", 'must be 0 m for hub = "teetering" (teeter hinge on the shaft)')
 
     base = _read_blade(r.table("blade", BLADE_KEYS, required=True), model, None)
+    _check_span(r.table("blade", BLADE_KEYS, required=True), base, cutout, radius)
     blades = [base] * blade_count
     seen: dict[int, int] = {}
     for j, o in enumerate(r.tables("blade_override", OVERRIDE_KEYS)):
@@ -498,6 +597,7 @@ def _read_rotor(r: _Reader) -> Rotor:
                    f"duplicate: blade_override[{seen[index]}] already overrides blade {index}")
         seen[index] = j
         blades[index] = _read_blade(o, model, base)
+        _check_span(o, blades[index], cutout, radius)
 
     return Rotor(
         name=name,
@@ -521,7 +621,24 @@ def _read_rotor(r: _Reader) -> Rotor:
         collective_control=collective,
         cyclic=cyclic,
         blades=tuple(blades),
+        induced_power_factor=kappa,
+        tip_loss=tip_model,
+        delta3_deg=delta3,
+        swashplate_phase_deg=sw_phase,
+        flap_stop_up_deg=stop_up,
+        flap_stop_down_deg=stop_down,
+        flap_stop_stiffness_ratio=stop_ratio,
     )
+
+
+def _check_span(r: _Reader, b: Blade, cutout: float, radius: float) -> None:
+    """A blade's span tables must cover its lifting span, from the root cutout to the tip."""
+    if not b.span_r:
+        return
+    if b.span_r[0] > cutout / radius + 1e-12 or b.span_r[-1] < 1.0:
+        r.fail("span_r", list(b.span_r),
+               f"r/R points covering the blade from root_cutout_m / radius_m = {_g(cutout / radius)} to 1",
+               f"must cover the lifting blade: first point <= {_g(cutout / radius)}, last point 1")
 
 
 def _read_wash(r: _Reader, rotor_names: tuple[str, ...]) -> tuple[str, float]:
@@ -543,13 +660,36 @@ def _read_wash(r: _Reader, rotor_names: tuple[str, ...]) -> tuple[str, float]:
 
 def _read_fuselage(r: _Reader, rotor_names: tuple[str, ...]) -> Fuselage:
     position = r.vector3("position_m")
-    fx = r.number("drag_area_x_m2", ge=0)
-    fy = r.number("drag_area_y_m2", ge=0)
-    fz = r.number("drag_area_z_m2", ge=0)
-    vm = r.number("pitch_moment_volume_m3")
-    vn = r.number("yaw_moment_volume_m3")
+    model = r.string("model", "drag_area", choices=FUSELAGE_MODELS)
+    req = _REQUIRED if model == "drag_area" else 0.0
+    fx = r.number("drag_area_x_m2", req, ge=0)
+    fy = r.number("drag_area_y_m2", req, ge=0)
+    fz = r.number("drag_area_z_m2", req, ge=0)
+    vm = r.number("pitch_moment_volume_m3", req)
+    vn = r.number("yaw_moment_volume_m3", req)
     wash_rotor, wash_factor = _read_wash(r, rotor_names)
-    return Fuselage(position, fx, fy, fz, vm, vn, wash_rotor, wash_factor)
+    treq = _REQUIRED if model == "coefficients" else ()
+    s_ref = r.number("reference_area_m2", 1.0, gt=0)
+    l_ref = r.number("reference_length_m", 1.0, gt=0)
+    tables: dict[str, tuple[float, ...]] = {}
+    for angle, cols, lim in (("alpha_deg", ("cx", "cz", "cm"), 180.0), ("beta_deg", ("cy", "cl", "cn"), 90.0)):
+        bps = r.number_list(angle, treq, min_len=2 if model == "coefficients" else 0)
+        tables[angle] = bps
+        if bps:
+            if abs(bps[0] + lim) > 1e-9 or abs(bps[-1] - lim) > 1e-9:
+                r.fail(angle, list(bps), f"breakpoints from {_g(-lim)} to {_g(lim)} deg",
+                       f"must run from {_g(-lim)} to {_g(lim)} deg (the whole range the angle can take)")
+            for j in range(1, len(bps)):
+                if not bps[j] > bps[j - 1]:
+                    r.fail(angle, list(bps), "strictly increasing breakpoints",
+                           f"not increasing: point {j} = {_g(bps[j])} after {_g(bps[j - 1])}")
+        for c in cols:
+            vals = r.number_list(c, treq, min_len=2 if model == "coefficients" else 0)
+            if len(vals) != len(bps):
+                r.fail(c, list(vals), f"a list of {len(bps)} numbers (one per {angle} point)",
+                       f"has {len(vals)} values; {angle} has {len(bps)} points")
+            tables[c] = vals
+    return Fuselage(position, fx, fy, fz, vm, vn, wash_rotor, wash_factor, model, s_ref, l_ref, **tables)
 
 
 def _read_surface(r: _Reader, rotor_names: tuple[str, ...]) -> Surface:
@@ -562,7 +702,8 @@ def _read_surface(r: _Reader, rotor_names: tuple[str, ...]) -> Surface:
     airfoil = r.airfoil("airfoil")
     oswald = r.number("oswald_efficiency", 0.8, gt=0, le=1)
     wash_rotor, wash_factor = _read_wash(r, rotor_names)
-    return Surface(name, position, area, span, incidence, dihedral, airfoil, oswald, wash_rotor, wash_factor)
+    slope = r.number("lift_slope_per_rad", 0.0, ge=0, le=2 * math.pi)
+    return Surface(name, position, area, span, incidence, dihedral, airfoil, oswald, wash_rotor, wash_factor, slope)
 
 
 def _build(data: dict, ctx: _Ctx, source: str) -> Aircraft:
@@ -699,7 +840,7 @@ def with_overrides(
 
 
 def _blade_dict(b: Blade) -> dict[str, Any]:
-    return {k: getattr(b, k) for k in BLADE_KEYS}
+    return {k: (list(v) if isinstance(v, tuple) else v) for k in BLADE_KEYS for v in (getattr(b, k),)}
 
 
 def _rotor_dict(r: Rotor) -> dict[str, Any]:

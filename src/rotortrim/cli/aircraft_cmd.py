@@ -87,10 +87,21 @@ def _v(xs) -> str:
     return "[" + ", ".join(f"{x:g}" for x in xs) + "]"
 
 
+def _t(x) -> str:
+    """A number, a string, or a span table of them."""
+    if isinstance(x, tuple):
+        return "[" + ", ".join(_t(v) for v in x) + "]"
+    return x if isinstance(x, str) else f"{x:g}"
+
+
+def _mean_chord(b) -> float:
+    return float(sum(b.chord_m) / len(b.chord_m)) if isinstance(b.chord_m, tuple) else b.chord_m
+
+
 def _rotor_lines(ac: Aircraft, r: Rotor) -> list[str]:
     rpm = ac.drivetrain.rpm * r.gear_ratio
     omega = rpm * 2.0 * math.pi / 60.0
-    solidity = sum(b.chord_m for b in r.blades) / (math.pi * r.radius_m)
+    solidity = sum(_mean_chord(b) for b in r.blades) / (math.pi * r.radius_m)
     b0 = r.blades[0]
     lines = [
         f"rotor {r.name}: radius {r.radius_m:g} m, {r.n_blades} blades, {rpm:g} rpm "
@@ -103,14 +114,18 @@ def _rotor_lines(ac: Aircraft, r: Rotor) -> list[str]:
         f"rotation {r.rotation}, phase {r.phase_deg:g} deg",
         f"  root cutout {r.root_cutout_m:g} m, {r.stations} stations, tip loss {r.tip_loss_factor:g}, "
         f"inflow {r.inflow}, collective from {r.collective_control}, cyclic {'yes' if r.cyclic else 'no'}",
-        f"  blade: chord {b0.chord_m:g} m, twist {b0.twist_deg:g} deg, airfoil {b0.airfoil}, "
+        f"  tip loss model {r.tip_loss}, kappa {r.induced_power_factor:g}, delta3 {r.delta3_deg:g} deg, "
+        f"swashplate phase {r.swashplate_phase_deg:g} deg, flap stops {r.flap_stop_down_deg:g}/"
+        f"{r.flap_stop_up_deg:g} deg",
+        f"  blade: chord {_t(b0.chord_m)} m, twist {_t(b0.twist_deg)} deg, airfoil {_t(b0.airfoil)}, "
+        + (f"span r/R {_t(b0.span_r)}, " if b0.span_r else "") +
         f"mass {b0.mass_kg:g} kg, flap inertia {b0.flap_inertia_kgm2:g} kg m^2, flap moment {b0.flap_moment_kgm:g} kg m"
         + (f", pitch offset {b0.pitch_offset_deg:g} deg" if b0.pitch_offset_deg else ""),
     ]
     for i, b in enumerate(r.blades):
         if b != b0:
             diffs = [
-                f"{k} {getattr(b, k):g}" if not isinstance(getattr(b, k), str) else f"{k} {getattr(b, k)}"
+                f"{k} {_t(getattr(b, k))}"
                 for k in ("chord_m", "twist_deg", "airfoil", "mass_kg", "flap_inertia_kgm2", "flap_moment_kgm",
                           "pitch_offset_deg")
                 if getattr(b, k) != getattr(b0, k)
@@ -140,11 +155,18 @@ def summary(ac: Aircraft) -> str:
     if f is None:
         lines.append("fuselage: none")
     else:
-        lines.append(
+        if f.model == "coefficients":
+            lines.append(
+                f"fuselage at {_v(f.position_m)} m: coefficient tables, {len(f.alpha_deg)} alphas, "
+                f"{len(f.beta_deg)} betas, S {f.reference_area_m2:g} m^2, l {f.reference_length_m:g} m"
+                + _wash(f.wash_rotor, f.wash_factor)
+            )
+        else:
+            lines.append(
             f"fuselage at {_v(f.position_m)} m: drag areas x {f.drag_area_x_m2:g}, y {f.drag_area_y_m2:g}, "
             f"z {f.drag_area_z_m2:g} m^2, moment volumes pitch {f.pitch_moment_volume_m3:g}, "
             f"yaw {f.yaw_moment_volume_m3:g} m^3" + _wash(f.wash_rotor, f.wash_factor)
-        )
+            )
     if not ac.surfaces:
         lines.append("surfaces: none")
     for s in ac.surfaces:

@@ -5,6 +5,15 @@
 gravity). In hold mode the body-state derivatives are computed, reported in ``y[0:6]`` and then zeroed,
 so velocity, attitude and rates stay where they are while rotor azimuth, flapping, inflow and rotor
 speed evolve (Friedman & Rand 2008, section II).
+
+Drivetrain: each rotor's loads on the body include its own torque about its own shaft (its shaft reaction,
+as a governed drivetrain passes it to the airframe). In ``free`` mode the rotating parts (inertia J
+referred to the reference shaft) accelerate with J dOmega/dt = Q_engine - sum_i gear_i Q_i, and the body
+receives minus the rate of change of their spin angular momentum, -J dOmega/dt n_0, about the first rotor's
+shaft (rotation vector n_0 = -dir z_s; the referred inertia is taken to spin there). The engine torque acts
+between body and drivetrain, so it enters the body only through dOmega/dt: with the engine torque equal to
+the demand the body loads are those of the governed drivetrain, and with the engine off the body's moment
+is the sum of the rotors' own torques minus J dOmega/dt n_0.
 """
 
 from numba import njit
@@ -51,7 +60,11 @@ def _accumulate(total, loads, y, o):
 
 @njit(cache=True, error_model="numpy")
 def aircraft_rhs(x, u_ctrl, en, hold, model, xdot, y, work):
-    """Evaluate dx/dt into ``xdot`` and the outputs into ``y``; no allocation."""
+    """Evaluate dx/dt into ``xdot`` and the outputs into ``y``; no allocation.
+
+    ``x`` state, ``u_ctrl`` controls [rad], ``en`` environment (density, speed of sound, gravity), ``hold``
+    hold mode (body derivatives reported, then zeroed), ``model`` the packed arrays, ``work`` scratch.
+    """
     rp, bp, st, sp, fp, mp, dp, af_data, af_grid = model
     rho = en[E_RHO]
     a_snd = en[E_SOUND]
@@ -70,20 +83,21 @@ def aircraft_rhs(x, u_ctrl, en, hold, model, xdot, y, work):
         shaft_torque += rp[i, R_GEAR] * q
     o = N_FIXED_OUTPUTS + N_RO * n_rotors
     for i in range(fp.shape[0]):
-        total = _accumulate(total, fuselage_loads(fp[i], x, rp, vb, wb, rho), y, o)
+        total = _accumulate(total, fuselage_loads(fp[i], x, rp, vb, wb, rho, af_data, af_grid), y, o)
         o += N_CO
     for i in range(sp.shape[0]):
         total = _accumulate(total, surface_loads(sp[i], x, rp, vb, wb, rho, a_snd, af_data, af_grid), y, o)
         o += N_CO
     fx, fy, fz, mx, my, mz = total
 
-    # drivetrain: governed speed, or free with the engine torque against the rotors' aerodynamic torque
+    # drivetrain: governed speed, or free with the engine torque against the rotors' shaft torques
     xdot[X_AZ] = omega_d
     if dp[D_FREE] > 0.5:
-        xdot[X_OMEGA] = (dp[D_TORQUE] - shaft_torque) / dp[D_INERTIA]
+        omega_dot = (dp[D_TORQUE] - shaft_torque) / dp[D_INERTIA]
+        xdot[X_OMEGA] = omega_dot
         if n_rotors > 0:
-            # engine reaction on the body about the first rotor's shaft (rotation vector -dir z_s)
-            k = dp[D_TORQUE] * rp[0, R_DIR]
+            # -J dOmega/dt n_0 on the body, n_0 = -dir z_s of the first rotor (module docstring)
+            k = dp[D_INERTIA] * omega_dot * rp[0, R_DIR]
             mx += k * rp[0, R_C + 2]
             my += k * rp[0, R_C + 5]
             mz += k * rp[0, R_C + 8]

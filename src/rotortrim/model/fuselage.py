@@ -1,36 +1,82 @@
-"""Fuselage aerodynamics: drag areas along the body axes and Munk-type moments (compiled kernel).
+"""Fuselage aerodynamics: drag areas or coefficient tables in angle of attack and sideslip (compiled kernel).
 
-With V the air-relative velocity of the fuselage reference point in body axes (rotor wash included),
-q = rho |V|^2 / 2, alpha = atan2(V_z, V_x) and sin(beta) = V_y / |V|:
+With V the air-relative velocity of the fuselage reference point in body axes (rotor wash included,
+:func:`rotortrim.model.inflow.rotor_wash`), q = rho |V|^2 / 2, q_xz = rho (V_x^2 + V_z^2) / 2,
+alpha = atan2(V_z, V_x) and beta = asin(V_y / |V|) (Padfield, Helicopter Flight Dynamics, section 3.2.3):
 
-    F_i = -(rho/2) f_i |V| V_i          (i = x, y, z; equals -q f along a single axis)
-    M   =  q V_m sin(2 alpha)            (nose-up with angle of attack for V_m > 0: Munk, unstable)
-    N   = -q V_n sin(2 beta)             (nose away from the wind for V_n > 0)
+**drag areas** (``model = "drag_area"``): each body-axis force is a drag on its own velocity component,
+with the Munk-type moments
+
+    F_i = -(rho/2) f_i V_i |V_i|       (i = x, y, z; quadratic in the component: no lift slope at small
+                                        angles, the full plan-area drag at 90 deg)
+    M   =  q V_m sin(2 alpha)          (nose-up with angle of attack for V_m > 0: Munk, unstable)
+    N   = -q V_n sin(2 beta)           (nose away from the wind for V_n > 0)
+
+**coefficient tables** (``model = "coefficients"``): the way published helicopter models give them,
+forces per unit dynamic pressure and reference area S, moments per unit q S l, the longitudinal ones
+functions of alpha (with the dynamic pressure of the x-z plane, so they fade out in pure sideways flow),
+the lateral ones functions of beta:
+
+    X = q_xz S C_X(alpha),  Z = q_xz S C_Z(alpha),  M = q_xz S l C_M(alpha)
+    Y = q S C_Y(beta),      L = q S l C_L(beta),    N = q S l C_N(beta)
+
+The tables are packed as airfoil tables (one Mach number) and read with the same O(1) lookup.
 """
 
 import math
 
 from numba import njit
 
+from rotortrim.model.airfoil_lookup import airfoil_coefficients
 from rotortrim.model.inflow import rotor_wash
-from rotortrim.model.layout import F_FX, F_FY, F_FZ, F_POS, F_VOLM, F_VOLN, F_WASH, F_WASHK
-from rotortrim.model.vec import add, cross, scale
+from rotortrim.model.layout import (
+    F_FX,
+    F_FY,
+    F_FZ,
+    F_L,
+    F_MODEL,
+    F_POS,
+    F_S,
+    F_TA,
+    F_TB,
+    F_VOLM,
+    F_VOLN,
+    F_WASH,
+    F_WASHK,
+)
+from rotortrim.model.vec import add, cross, sub
 
 
 @njit(cache=True, error_model="numpy")
-def fuselage_loads(fpi, x, rp, vb, wb, rho):
-    """Force [N] and moment about the CG [N m], body axes, of the fuselage described by row ``fpi``."""
+def fuselage_loads(fpi, x, rp, vb, wb, rho, af_data, af_grid):
+    """Force [N] and moment about the CG [N m], body axes, of the fuselage described by row ``fpi``.
+
+    ``x`` the state (for the rotor wash), ``rp`` the rotor rows, ``vb``, ``wb`` body velocity [m/s] and
+    rates [rad/s], ``rho`` density [kg/m^3], ``af_data``, ``af_grid`` the packed tables.
+    """
     r_f = (fpi[F_POS], fpi[F_POS + 1], fpi[F_POS + 2])
-    wash = rotor_wash(x, rp, int(fpi[F_WASH]), fpi[F_WASHK])
-    v = add(add(vb, cross(wb, r_f)), scale(-1.0, wash))
+    wash = rotor_wash(x, rp, int(fpi[F_WASH]), fpi[F_WASHK], r_f, vb, wb)
+    v = sub(add(vb, cross(wb, r_f)), wash)
     v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
     if v2 < 1e-12:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    vm = math.sqrt(v2)
-    k = -0.5 * rho * vm
-    f = (k * fpi[F_FX] * v[0], k * fpi[F_FY] * v[1], k * fpi[F_FZ] * v[2])
     q = 0.5 * rho * v2
     vxz2 = v[0] * v[0] + v[2] * v[2]
+    if fpi[F_MODEL] > 0.5:
+        s_ref = fpi[F_S]
+        l_ref = fpi[F_L]
+        alpha = math.atan2(v[2], v[0])
+        sb = v[1] / math.sqrt(v2)
+        beta = math.asin(min(max(sb, -1.0), 1.0))
+        cx, cz, cm = airfoil_coefficients(af_data, af_grid, int(fpi[F_TA]), alpha, 0.0)
+        cy, cl, cn = airfoil_coefficients(af_data, af_grid, int(fpi[F_TB]), beta, 0.0)
+        qa = 0.5 * rho * vxz2 * s_ref
+        qb = q * s_ref
+        f = (qa * cx, qb * cy, qa * cz)
+        m = add(cross(r_f, f), (qb * l_ref * cl, qa * l_ref * cm, qb * l_ref * cn))
+        return f[0], f[1], f[2], m[0], m[1], m[2]
+    k = -0.5 * rho
+    f = (k * fpi[F_FX] * v[0] * abs(v[0]), k * fpi[F_FY] * v[1] * abs(v[1]), k * fpi[F_FZ] * v[2] * abs(v[2]))
     sin2a = 2.0 * v[0] * v[2] / vxz2 if vxz2 > 1e-12 else 0.0
     sin2b = 2.0 * v[1] * math.sqrt(vxz2) / v2
     m = add(cross(r_f, f), (0.0, q * fpi[F_VOLM] * sin2a, -q * fpi[F_VOLN] * sin2b))

@@ -1,52 +1,200 @@
-"""Uniform rotor inflow: Glauert's momentum balance, its first-order lag, and the wash it casts.
+"""Rotor inflow: uniform momentum inflow, Pitt-Peters dynamic inflow, tip loss, and the wash the wake casts.
 
-Each rotor carries one induced velocity v_i [m/s] along +z_s (the shaft frame's z, away from the thrust).
-With V_xy the hub's in-plane air speed and V_c = -V_z,s its climb speed through the disc, Glauert's
-momentum balance is
+Shaft frame as in :mod:`rotortrim.model.rotor` (z_s along the shaft, away from the thrust; azimuth psi
+from aft in the sense of rotation). The induced velocity at radius r and azimuth psi, along +z_s, is
 
-    T = 2 rho A v_i sqrt(V_xy^2 + (V_c + v_i)^2)
+    v(r, psi) = v_0 + (r/R) (v_1s sin psi + v_1c cos psi)
 
-The kernel does not solve it: v_i is a state that relaxes towards it with the apparent mass of Pitt &
-Peters' uniform mode, m_app = (8/3) rho R^3 (Pitt & Peters 1981),
+with v_1s = v_1c = 0 for the uniform model. With V_xy the hub's in-plane air speed, V_c = -V_z,s its
+climb speed and V_d = V_c + v_0 the flow through the disc, the total and mass-flow velocities and the wake
+skew angle chi (from the shaft axis) are (Peters & HaQuang 1988, Chen NASA TM-102219)
 
-    m_app dv_i/dt = T - 2 rho A v_i sqrt(V_xy^2 + (V_c + v_i)^2)
+    V_T = sqrt(V_xy^2 + V_d^2),   V_m = (V_xy^2 + V_d (V_d + v_0)) / V_T,   tan chi = V_xy / V_d
 
-:func:`glauert_inflow` (Python) solves the balance itself, for the starting inflow of a run.
-:func:`rotor_wash` is the velocity a fraction of a rotor's v_i adds at the fuselage or a surface.
+**uniform** (``inflow = "uniform"``): Glauert's momentum balance with an induced-power factor kappa,
+v_0 = kappa v_mom, relaxed with the apparent mass of Pitt & Peters' uniform mode (8/3 rho R^3):
+
+    (8/3) rho R^3 dv_0/dt = T - 2 rho A (v_0/kappa) sqrt(V_xy^2 + (V_c + v_0/kappa)^2)
+
+**Pitt-Peters** (``inflow = "pitt_peters"``, Pitt & Peters 1981): three states, in wind axes (c' along
+the downwind direction of the in-plane flow, s' 90 deg further in the sense of rotation),
+
+    M R dv/dt + V L^-1 v = F,    M = diag(8/(3 pi), 16/(45 pi), 16/(45 pi)),   V = diag(V_T, V_m, V_m)
+
+        | 1/2      0           -k         |                  (order 0, s', c'; k = (15 pi/64) tan(chi/2))
+    L = | 0        4/(1+cos chi)  0       |
+        | k        0           4 cos chi/(1+cos chi) |
+
+F = (T, F_s, F_c) / (rho A) with (F_s, F_c) R = sum of the normal loads times r (sin psi, cos psi): the
+disc's first-harmonic loading, in the sense that raises the inflow where the loading is (so L_22, L_33 > 0;
+Pitt & Peters' pitching moment C_M is -F_c', their rolling moment C_L is F_s' up to normalisation). In
+steady flow v = L V^-1 F: in hover v_0 = sqrt(T/(2 rho A)) (momentum theory), in forward flight
+v_1c' = (15 pi/32) tan(chi/2) v_0 (V_T/V_m) + ..., the fore-aft gradient of the skewed wake. Dividing by
+(Omega R)^2 gives the usual non-dimensional form; Omega drops out of the dimensional one used here.
+
+**Tip loss**: constant (lift only inboard of B R, packed per station) or Prandtl's function per station,
+F(r) = (2/pi) arccos(exp(-f)), f = (N_b/2)(1 - r/R)/|lambda| with lambda = V_d/(Omega R) (Leishman,
+Principles of Helicopter Aerodynamics, eq. 3.121 with phi = lambda/r), multiplying the section lift.
+
+:func:`rotor_wash` is the velocity a rotor's wake adds at the fuselage or a surface: a fraction of v_0 along
+the shaft, only while the skewed wake cylinder reaches the point (below).
+:func:`glauert_inflow` (Python) solves the uniform balance itself, for the starting inflow of a run.
 """
 
 import math
 
 from numba import njit
 
-from rotortrim.model.layout import R_C, R_SOFF
+from rotortrim.model.layout import R_AREA, R_C, R_KAPPA, R_NB, R_NI, R_POS, R_RADIUS, R_SOFF, S_R
+from rotortrim.model.vec import add, cross, mat_t_vec
+
+_K_SKEW = 15.0 * math.pi / 64.0
+_M0 = 8.0 / (3.0 * math.pi)
+_M1 = 16.0 / (45.0 * math.pi)
+WASH_EDGE = 0.1  # half-width of the wake edge as a fraction of R (smooth switch, see rotor_wash)
 
 
 @njit(cache=True, inline="always")
-def inflow_rate(thrust, vi, vs, rho, area, v_app):
-    """dv_i/dt [m/s^2] of the lagged Glauert balance; ``vs`` the hub velocity in the shaft frame [m/s],
-    ``area`` the disc area [m^2], ``v_app`` the apparent-mass volume 8 R^3 / 3 [m^3]."""
-    v_c = -vs[2]
-    v_t = math.sqrt(vs[0] * vs[0] + vs[1] * vs[1] + (v_c + vi) * (v_c + vi))  # air speed through the disc
-    return (thrust - 2.0 * rho * area * v_t * vi) / (rho * v_app)
+def disc_flow(vs, v0):
+    """(V_xy, V_d, V_T, V_m) [m/s] of the module docstring from the hub velocity ``vs`` (shaft frame) and the
+    mean induced velocity ``v0``."""
+    vxy = math.sqrt(vs[0] * vs[0] + vs[1] * vs[1])
+    vd = v0 - vs[2]
+    vt = math.sqrt(vxy * vxy + vd * vd)
+    vm = (vxy * vxy + vd * (vd + v0)) / vt if vt > 1e-9 else 0.0
+    return vxy, vd, vt, vm
 
 
 @njit(cache=True, inline="always")
-def rotor_wash(x, rp, irotor, factor):
-    """Air velocity [m/s, body axes] that a fraction ``factor`` of rotor ``irotor``'s induced velocity adds."""
+def wake_skew(vxy, vd):
+    """Wake skew angle chi [rad] from the shaft axis: atan2(V_xy, V_d) (90 deg and beyond in the windmill
+    state, where the wake no longer leaves below the disc)."""
+    return math.atan2(vxy, vd)
+
+
+@njit(cache=True, inline="always")
+def inflow_rates(rpi, x, soff, thrust, m_aero, vs, rho, dirn, xdot):
+    """Write dv/dt [m/s^2] of rotor ``rpi``'s inflow states (``x[soff:soff + R_NI]``) into ``xdot``.
+
+    ``thrust`` [N] along -z_s, ``m_aero`` the aerodynamic hub moment [N m] (shaft frame), ``vs`` the hub
+    velocity (shaft frame) [m/s]. Returns (v_1s, v_1c, chi).
+    """
+    area = rpi[R_AREA]
+    radius = rpi[R_RADIUS]
+    v0 = x[soff]
+    if rpi[R_NI] < 1.5:
+        # uniform: Glauert with kappa (module docstring)
+        kappa = rpi[R_KAPPA]
+        vmom = v0 / kappa
+        vd = vmom - vs[2]
+        vt = math.sqrt(vs[0] * vs[0] + vs[1] * vs[1] + vd * vd)
+        xdot[soff] = (thrust / (rho * area) - 2.0 * vt * vmom) / (_M0 * radius)
+        return 0.0, 0.0, wake_skew(math.sqrt(vs[0] * vs[0] + vs[1] * vs[1]), v0 - vs[2])
+    v1s = x[soff + 1]
+    v1c = x[soff + 2]
+    vxy, vd, vt, vm = disc_flow(vs, v0)
+    chi = wake_skew(vxy, vd)
+    # wind axes: downwind azimuth psi_w (cos psi_w = vs_x / V_xy, sin psi_w = -dir vs_y / V_xy)
+    if vxy > 1e-9:
+        cw = vs[0] / vxy
+        sw = -dirn * vs[1] / vxy
+    else:
+        cw = 1.0
+        sw = 0.0
+    # disc loading harmonics from the aerodynamic hub moment: sum dT r sin psi = -dir M_x, sum dT r cos psi = -M_y
+    fs = -dirn * m_aero[0] / (rho * area * radius)
+    fc = -m_aero[1] / (rho * area * radius)
+    f0 = thrust / (rho * area)
+    fcw = fc * cw + fs * sw
+    fsw = -fc * sw + fs * cw
+    vcw = v1c * cw + v1s * sw
+    vsw = -v1c * sw + v1s * cw
+    # L of the module docstring with cos chi = |V_d|/V_T, tan(chi/2) = V_xy/(V_T + |V_d|) (a flow reversed
+    # through the disc, outside the model's validity, is treated as its mirror image so that L stays regular)
+    vdp = abs(vd)
+    den = vt + vdp
+    k = _K_SKEW * vxy / den if den > 1e-9 else 0.0
+    c2 = 4.0 * vdp / den if den > 1e-9 else 2.0  # 4 cos chi / (1 + cos chi)
+    ls = 4.0 * vt / den if den > 1e-9 else 2.0  # 4 / (1 + cos chi)
+    det = 0.5 * c2 + k * k
+    li0 = (c2 * v0 + k * vcw) / det  # (L^-1 v)_0
+    lic = (-k * v0 + 0.5 * vcw) / det  # (L^-1 v)_c'
+    lis = vsw / ls  # (L^-1 v)_s'
+    d0 = (f0 - vt * li0) / (_M0 * radius)
+    dcw = (fcw - vm * lic) / (_M1 * radius)
+    dsw = (fsw - vm * lis) / (_M1 * radius)
+    xdot[soff] = d0
+    xdot[soff + 1] = dcw * sw + dsw * cw
+    xdot[soff + 2] = dcw * cw - dsw * sw
+    return v1s, v1c, chi
+
+
+@njit(cache=True, inline="always")
+def prandtl_tip_loss(rpi, st_i0, x, soff, vs, om, tl):
+    """Prandtl's tip-loss factor F [-] of every station of rotor ``rpi`` into ``tl`` (module docstring);
+    ``st_i0`` the station rows of its blade 0, ``om`` the rotor speed [rad/s]."""
+    n_st = tl.shape[0]
+    radius = rpi[R_RADIUS]
+    lam = abs(x[soff] - vs[2]) / (om * radius) if om > 0.0 else 1.0
+    if lam < 1e-4:
+        lam = 1e-4
+    half_nb = 0.5 * rpi[R_NB]
+    for j in range(n_st):
+        rr = st_i0[j, S_R] / radius
+        f = half_nb * (1.0 - rr) / lam
+        tl[j] = (2.0 / math.pi) * math.acos(math.exp(-f)) if f > 0.0 else 0.0
+
+
+@njit(cache=True, inline="always")
+def rotor_wash(x, rp, irotor, factor, r_p, vb, wb):
+    """Air velocity [m/s, body axes] that rotor ``irotor``'s wake adds at the point ``r_p`` (from the CG, body
+    axes): ``factor`` times its mean induced velocity v_0 along its shaft, while the skewed wake reaches the
+    point.
+
+    The wake is a cylinder of the rotor's radius leaving the disc along the flow through it: at a depth d
+    below the disc its axis has moved downstream by d V_xy / V_d (d tan chi). The point is washed in full when
+    its in-plane distance from that axis is below (1 - WASH_EDGE) R, not at all beyond (1 + WASH_EDGE) R
+    (a smooth step between: a shear layer of that width, and a wash that stays differentiable for the
+    Newton iteration); above the disc (d <= 0) or with no flow through the disc (V_d <= 0) there is none.
+    """
     if irotor < 0 or factor == 0.0:
         return (0.0, 0.0, 0.0)
-    vi = factor * x[int(rp[irotor, R_SOFF])]
     c = rp[irotor]
-    return (vi * c[R_C + 2], vi * c[R_C + 5], vi * c[R_C + 8])  # v_i along z_s, in body axes: C_bs[:, 2]
+    v0 = x[int(c[R_SOFF])]
+    r_h = (c[R_POS], c[R_POS + 1], c[R_POS + 2])
+    vs = mat_t_vec(c, R_C, add(vb, cross(wb, r_h)))
+    vd = v0 - vs[2]
+    p = mat_t_vec(c, R_C, (r_p[0] - r_h[0], r_p[1] - r_h[1], r_p[2] - r_h[2]))
+    depth = p[2]
+    if depth <= 0.0 or vd <= 1e-6:
+        return (0.0, 0.0, 0.0)
+    # the air moves in-plane along -vs_xy: the wake axis at this depth
+    ax = -depth * vs[0] / vd
+    ay = -depth * vs[1] / vd
+    dist = math.sqrt((p[0] - ax) ** 2 + (p[1] - ay) ** 2) / c[R_RADIUS]
+    t = (1.0 + WASH_EDGE - dist) / (2.0 * WASH_EDGE)
+    if t <= 0.0:
+        return (0.0, 0.0, 0.0)
+    g = 1.0 if t >= 1.0 else t * t * (3.0 - 2.0 * t)
+    vi = g * factor * v0
+    return (vi * c[R_C + 2], vi * c[R_C + 5], vi * c[R_C + 8])  # v_0 along z_s, in body axes: C_bs[:, 2]
 
 
-def glauert_inflow(thrust_N: float, rho: float, area_m2: float, v_shaft) -> float:
-    """Uniform induced velocity [m/s] solving v_i = T / (2 rho A sqrt(V_xy^2 + (V_c + v_i)^2)) (Glauert).
+def glauert_inflow(thrust_N: float, rho: float, area_m2: float, v_shaft, kappa: float = 1.0) -> float:
+    """Uniform induced velocity [m/s] solving the uniform model's balance (module docstring):
+    v = kappa v_m with v_m = T / (2 rho A sqrt(V_xy^2 + (V_c + v_m)^2)) (Glauert).
 
-    ``v_shaft`` is the hub's air-relative velocity in the shaft frame (z along the shaft, away from the
-    thrust), so the climb velocity through the disc is V_c = -v_shaft[2]. Newton iteration on the
-    residual, started from the hover value plus the climb (monotonic for T > 0, V_c + v_i > 0).
+    Parameters
+    ----------
+    thrust_N : rotor thrust [N]
+    rho : air density [kg/m^3]
+    area_m2 : disc area [m^2]
+    v_shaft : the hub's air-relative velocity in the shaft frame [m/s] (z along the shaft, away from the
+        thrust), so the climb velocity through the disc is V_c = -v_shaft[2]
+    kappa : induced-power factor [-] (1: ideal momentum theory)
+
+    Newton iteration on the residual, started from the hover value plus the climb (monotonic for T > 0,
+    V_c + v_m > 0).
     """
     v_xy2 = float(v_shaft[0] ** 2 + v_shaft[1] ** 2)
     v_c = -float(v_shaft[2])
@@ -63,4 +211,4 @@ def glauert_inflow(thrust_N: float, rho: float, area_m2: float, v_shaft) -> floa
         v = max(v + dv, 0.5 * v)
         if abs(dv) < 1e-12 * max(1.0, v):
             break
-    return v
+    return kappa * v

@@ -6,8 +6,11 @@ One place defines every index: :mod:`rotortrim.model.pack` writes with these nam
 State vector ``x`` (SI, rad):
     0..11   body: u, v, w [m/s], p, q, r [rad/s], phi, theta, psi [rad], x_n, y_e, z_d [m] (NED)
     12, 13  drivetrain azimuth [rad] and speed [rad/s] (reference shaft, gear ratio 1)
-    then per rotor, from its ``R_SOFF``: induced velocity v_i [m/s], then (dynamic rotors) the ``R_NQ``
-            flap degrees of freedom [rad] followed by their rates [rad/s]
+    then per rotor, from its ``R_SOFF``: the ``R_NI`` inflow states [m/s] (mean induced velocity v_0; with
+            Pitt-Peters also its sine and cosine gradients v_1s, v_1c in the shaft frame), then (dynamic
+            rotors) the ``R_NQ`` flap degrees of freedom [rad] followed by their rates [rad/s], then
+            (quasi-steady rotors with flapping, ``R_QSF``) the three quasi-static flap harmonics beta_0,
+            beta_1c, beta_1s [rad] about the precone
 
 Output vector ``y`` (what a step reports; averaged over whole revolutions by the runner):
     0..5    body accelerations du, dv, dw [m/s^2], dp, dq, dr [rad/s^2]
@@ -37,7 +40,11 @@ RO_BETA1C = 5  # rad, cos(psi) flap harmonic (psi from aft; > 0 tilts the disc f
 RO_BETA1S = 6  # rad, sin(psi) flap harmonic
 RO_F = 7  # 7..9 force on the body [N], body axes
 RO_M = 10  # 10..12 moment about the CG [N m], body axes
-N_RO = 13
+RO_VIS = 13  # m/s, sine gradient of the induced velocity (Pitt-Peters; 0 for uniform inflow)
+RO_VIC = 14  # m/s, cosine gradient of the induced velocity
+RO_CHI = 15  # rad, wake skew angle from the shaft axis
+RO_STOP = 16  # rad, largest flap angle beyond a flap/teeter stop over the blades (0: on no stop)
+N_RO = 17
 
 # component (fuselage, surface) output block
 CO_F = 0
@@ -63,7 +70,19 @@ R_MAPP = 24  # apparent-mass volume of the uniform inflow mode, 8 R^3 / 3 [m^3] 
 R_NST = 25  # stations
 R_COLL = 26  # control index of the collective (-1: none)
 R_CYC = 27  # 1 if the cyclic controls act on this rotor
-N_RP = 28
+R_NI = 28  # inflow states: 1 (uniform) or 3 (Pitt-Peters)
+R_KAPPA = 29  # induced-power factor kappa of the uniform model
+R_PRANDTL = 30  # 1: Prandtl tip-loss function per station, 0: constant factor (S_WLIFT)
+R_SWC = 31  # cos of the swashplate phase angle
+R_SWS = 32  # sin of the swashplate phase angle
+R_KP = 33  # pitch-flap coupling tan(delta_3)
+R_NIN = 34  # stations inboard of the flap hinge (on the hub arm, they do not flap)
+R_QSF = 35  # 1: quasi-steady rotor whose flapping is solved quasi-statically (three harmonic states)
+R_QSTAU = 36  # s, relaxation time of the quasi-static flap harmonics (one main-rotor radian)
+R_QSNU2 = 37  # nu^2 - 1 of the blade's flap frequency (quasi-static Newton matrix)
+R_QSG = 38  # Lock number per unit density gamma/rho [m^3/kg] (quasi-static Newton matrix)
+R_TEETER = 39  # 1 for a teetering hub (no coning freedom)
+N_RP = 40
 
 # --- per-blade parameters BP[n_rotors, max_blades, N_BP] ------------------------------------------------
 B_I = 0  # flap inertia about the hinge [kg m^2]
@@ -74,7 +93,10 @@ B_PRECONE = 4  # rad
 B_PITCH0 = 5  # rigging pitch offset [rad]
 B_DOF = 6  # which flap degree of freedom moves this blade
 B_SIGN = 7  # blade flap = precone + sign * q[dof]
-N_BP = 8
+B_STOPUP = 8  # up-stop flap angle [rad]
+B_STOPDN = 9  # down-stop flap angle [rad]
+B_KSTOP = 10  # stop spring past either stop [N m/rad]
+N_BP = 11
 
 # --- per-station parameters ST[n_rotors, max_blades, max_stations, N_ST] --------------------------------
 S_R = 0  # radius from the shaft axis [m]
@@ -96,6 +118,7 @@ P_WASH = 16  # rotor index (-1: none)
 P_WASHK = 17  # fraction of that rotor's induced velocity
 P_CHORD = 18  # mean chord S/b [m] (pitching moment)
 N_SP = 19
+# (wash: the point is washed only while the skewed wake of rotor P_WASH reaches it, inflow.rotor_wash)
 
 # --- fuselage FP[n_fuselage (0 or 1), N_FP] --------------------------------------------------------------
 F_POS = 0  # 0..2 reference point relative to the CG, body axes [m]
@@ -106,7 +129,12 @@ F_VOLM = 6  # pitching-moment volume [m^3]
 F_VOLN = 7  # yawing-moment volume [m^3]
 F_WASH = 8  # rotor index (-1: none)
 F_WASHK = 9  # fraction of that rotor's induced velocity
-N_FP = 10
+F_MODEL = 10  # 0: drag areas (F_FX..F_VOLN), 1: coefficient tables (F_TA, F_TB)
+F_TA = 11  # airfoil-table index of the alpha table: (cx, cz, cm) per unit q S (cm per unit q S l)
+F_TB = 12  # airfoil-table index of the beta table: (cy, cl, cn)
+F_S = 13  # reference area S [m^2]
+F_L = 14  # reference length l [m]
+N_FP = 15
 
 # --- mass MP[N_MP] -----------------------------------------------------------------------------------------
 M_MASS = 0

@@ -18,7 +18,7 @@ import numpy as np
 
 from rotortrim import signals as S
 from rotortrim.aircraft.definition import Aircraft, Drivetrain, Fuselage, MassProperties, Rotor, Surface
-from rotortrim.airfoils import load_airfoil, pack_tables
+from rotortrim.airfoils import AirfoilTable, load_airfoil, pack_tables
 from rotortrim.model import layout as L
 
 
@@ -86,13 +86,36 @@ def _flap_dofs(rotor: Rotor) -> tuple[int, list[tuple[int, float]]]:
     return nb, [(k, 1.0) for k in range(nb)]
 
 
+FUSELAGE_ALPHA_TABLE = "fuselage:alpha"
+FUSELAGE_BETA_TABLE = "fuselage:beta"
+
+
+def fuselage_tables(f: Fuselage) -> tuple[AirfoilTable, AirfoilTable]:
+    """The fuselage's coefficient tables as one-Mach airfoil tables: (cx, cz, cm) in alpha and (cy, cl, cn)
+    in beta (-90..90 deg, extended to +-180 deg with the mean of its end values, where asin never reaches)."""
+    a = np.asarray(f.alpha_deg)
+    ta = AirfoilTable(FUSELAGE_ALPHA_TABLE, "fuselage", a, [0.0], f.cx, a, [0.0], f.cz, a, [0.0], f.cm)
+    cols = []
+    for c in (f.cy, f.cl, f.cn):
+        end = 0.5 * (c[0] + c[-1])
+        cols.append([end, *c, end])
+    b = np.array([-180.0, *f.beta_deg, 180.0])
+    tb = AirfoilTable(FUSELAGE_BETA_TABLE, "fuselage", b, [0.0], cols[0], b, [0.0], cols[1], b, [0.0], cols[2])
+    return ta, tb
+
+
 def pack_airfoils(ac: Aircraft) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
-    """The aircraft's airfoil tables on one grid (``af_grid``, ``af_data``) and each airfoil's table index.
+    """The aircraft's airfoil tables on one grid (``af_grid``, ``af_data``) and each airfoil's table index;
+    a fuselage with coefficient tables adds its two (:func:`fuselage_tables`) under
+    :data:`FUSELAGE_ALPHA_TABLE` and :data:`FUSELAGE_BETA_TABLE`.
 
     An aircraft without airfoils gets a one-entry placeholder table of zeros.
     """
     airfoil_names = list(ac.airfoils())
     tables = [load_airfoil(n) for n in airfoil_names]
+    if ac.fuselage is not None and ac.fuselage.model == "coefficients":
+        tables += list(fuselage_tables(ac.fuselage))
+        airfoil_names += [FUSELAGE_ALPHA_TABLE, FUSELAGE_BETA_TABLE]
     if tables:
         af_grid, af_data = pack_tables(tables)
     else:
@@ -101,19 +124,46 @@ def pack_airfoils(ac: Aircraft) -> tuple[np.ndarray, np.ndarray, dict[str, int]]
     return np.ascontiguousarray(af_grid, dtype=float), np.ascontiguousarray(af_data, dtype=float), af_index
 
 
+def blade_span(b, r: Rotor, rr: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """Chord [m], twist relative to 0.75 R [rad] and airfoil name of blade ``b`` at the radii ``rr`` (r/R):
+    uniform and linear without span tables; else chord and twist interpolated linearly in r/R (held constant
+    beyond the table's ends) and each airfoil from its span point to the next."""
+    n = rr.size
+    span = np.asarray(b.span_r, dtype=float)
+    if isinstance(b.chord_m, tuple):
+        chord = np.interp(rr, span, np.asarray(b.chord_m))
+    else:
+        chord = np.full(n, b.chord_m)
+    if isinstance(b.twist_deg, tuple):
+        tw = np.asarray(b.twist_deg)
+        twist = np.radians(np.interp(rr, span, tw) - np.interp(0.75, span, tw))
+    else:
+        twist = math.radians(b.twist_deg) * (rr - 0.75)
+    if isinstance(b.airfoil, tuple):
+        idx = np.clip(np.searchsorted(span, rr, side="right") - 1, 0, len(span) - 1)
+        foils = [b.airfoil[int(j)] for j in idx]
+    else:
+        foils = [b.airfoil] * n
+    return chord, twist, foils
+
+
 def pack_blades(
-    r: Rotor, blade_dofs: list[tuple[int, float]], af_index: dict[str, int], max_nb: int, max_st: int
+    r: Rotor, blade_dofs: list[tuple[int, float]], af_index: dict[str, int], max_nb: int, max_st: int,
+    omega_rad_s: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray]:
     """One rotor's ``B_*`` rows (``(max_nb, N_BP)``) and ``S_*`` station rows (``(max_nb, max_st, N_ST)``).
 
     Stations are equal annuli from the root cutout to the tip, evaluated at their midpoints; an annulus
-    lifts over the fraction of it inboard of the tip-loss radius B R.
+    lifts over the fraction of it inboard of the tip-loss radius B R (1 for Prandtl's tip loss, which the
+    kernel applies per station). ``omega_rad_s`` is the rotor's speed, for the stop spring ratio x I Omega^2.
     """
     bp = np.zeros((max_nb, L.N_BP))
     st = np.zeros((max_nb, max_st, L.N_ST))
-    tip = r.tip_loss_factor * r.radius_m
+    tip = r.tip_loss_factor * r.radius_m if r.tip_loss == "constant" else r.radius_m
     edges = np.linspace(r.root_cutout_m, r.radius_m, r.stations + 1)
+    mids = 0.5 * (edges[:-1] + edges[1:])
     for k, b in enumerate(r.blades):
+        chord, twist, foils = blade_span(b, r, mids / r.radius_m)
         dof, sign = blade_dofs[k]
         bp[k, L.B_I] = b.flap_inertia_kgm2
         bp[k, L.B_S] = b.flap_moment_kgm
@@ -123,24 +173,34 @@ def pack_blades(
         bp[k, L.B_PITCH0] = math.radians(b.pitch_offset_deg)
         bp[k, L.B_DOF] = dof
         bp[k, L.B_SIGN] = sign
+        bp[k, L.B_STOPUP] = math.radians(r.flap_stop_up_deg)
+        bp[k, L.B_STOPDN] = math.radians(r.flap_stop_down_deg)
+        bp[k, L.B_KSTOP] = r.flap_stop_stiffness_ratio * b.flap_inertia_kgm2 * omega_rad_s**2
         for j in range(r.stations):
             r0, r1 = edges[j], edges[j + 1]
-            rm = 0.5 * (r0 + r1)
-            st[k, j, L.S_R] = rm
+            st[k, j, L.S_R] = mids[j]
             st[k, j, L.S_DR] = r1 - r0
-            st[k, j, L.S_CHORD] = b.chord_m
-            st[k, j, L.S_TWIST] = math.radians(b.twist_deg) * (rm / r.radius_m - 0.75)
+            st[k, j, L.S_CHORD] = chord[j]
+            st[k, j, L.S_TWIST] = twist[j]
             st[k, j, L.S_WLIFT] = min(max((tip - r0) / (r1 - r0), 0.0), 1.0)
-            st[k, j, L.S_AF] = af_index[b.airfoil]
+            st[k, j, L.S_AF] = af_index[foils[j]]
     return bp, st
 
 
+def quasi_static_flap(r: Rotor) -> bool:
+    """Whether a quasi-steady rotor's flapping is solved (three harmonic states): it has a flap degree of
+    freedom with a restoring moment, i.e. blade flap inertia (centrifugal stiffness) or a flap spring."""
+    b = r.blades[0]
+    return r.model == "quasi_steady" and (b.flap_inertia_kgm2 > 0.0 or r.flap_spring_Nm_per_rad > 0.0)
+
+
 def pack_rotors(
-    rotors: tuple[Rotor, ...], cg: np.ndarray, af_index: dict[str, int]
+    rotors: tuple[Rotor, ...], cg: np.ndarray, af_index: dict[str, int], omega_ref_rad_s: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """``R_*`` rows of every rotor with their blades and stations (``rp``, ``bp``, ``st``), and the state
-    count: each rotor's states (induced velocity, flap dofs, flap rates) and outputs (the ``RO_*`` block)
-    follow the fixed ones in rotor order."""
+    count: each rotor's states (inflow states, flap dofs, flap rates, quasi-static flap harmonics) and
+    outputs (the ``RO_*`` block) follow the fixed ones in rotor order. ``omega_ref_rad_s`` is the drivetrain
+    reference speed [rad/s]."""
     nr = len(rotors)
     max_nb = max([r.n_blades for r in rotors], default=1)
     max_st = max([r.stations for r in rotors], default=1)
@@ -149,8 +209,13 @@ def pack_rotors(
     bp = np.zeros((nr, max_nb, L.N_BP))
     st = np.zeros((nr, max_nb, max_st, L.N_ST))
     soff, ooff = L.N_FIXED_STATES, L.N_FIXED_OUTPUTS
+    omega_main = omega_ref_rad_s * (rotors[0].gear_ratio if rotors else 1.0)
     for i, r in enumerate(rotors):
         nq, blade_dofs = _flap_dofs(r)
+        ni = 3 if r.inflow == "pitt_peters" else 1
+        qsf = quasi_static_flap(r)
+        om = omega_ref_rad_s * r.gear_ratio
+        b0 = r.blades[0]
         rp[i, L.R_POS : L.R_POS + 3] = np.asarray(r.position_m) - cg
         rp[i, L.R_C : L.R_C + 9] = rotor_frame(r).ravel()
         rp[i, L.R_DIR] = 1.0 if r.rotation == "ccw" else -1.0
@@ -169,14 +234,33 @@ def pack_rotors(
         rp[i, L.R_NST] = r.stations
         rp[i, L.R_COLL] = control_index[r.collective_control]
         rp[i, L.R_CYC] = 1.0 if r.cyclic else 0.0
-        bp[i], st[i] = pack_blades(r, blade_dofs, af_index, max_nb, max_st)
-        soff += 1 + 2 * nq
+        rp[i, L.R_NI] = ni
+        rp[i, L.R_KAPPA] = r.induced_power_factor
+        rp[i, L.R_PRANDTL] = 1.0 if r.tip_loss == "prandtl" else 0.0
+        rp[i, L.R_SWC] = math.cos(math.radians(r.swashplate_phase_deg))
+        rp[i, L.R_SWS] = math.sin(math.radians(r.swashplate_phase_deg))
+        rp[i, L.R_KP] = math.tan(math.radians(r.delta3_deg))
+        rp[i, L.R_TEETER] = 1.0 if r.hub == "teetering" else 0.0
+        bp[i], st[i] = pack_blades(r, blade_dofs, af_index, max_nb, max_st, om)
+        rp[i, L.R_NIN] = int(np.sum(st[i, 0, : r.stations, L.S_R] < r.hinge_offset_m))
+        if qsf:
+            inertia = b0.flap_inertia_kgm2
+            chord = float(np.mean(st[i, 0, : r.stations, L.S_CHORD]))
+            rp[i, L.R_QSF] = 1.0
+            rp[i, L.R_QSTAU] = 1.0 / omega_main  # one main-rotor radian: settles well within a revolution
+            rp[i, L.R_QSNU2] = (r.hinge_offset_m * b0.flap_moment_kgm + r.flap_spring_Nm_per_rad / om**2) / inertia
+            # Lock number per unit density, gamma / rho = a c R^4 / I with the thin-aerofoil slope a = 2 pi
+            rp[i, L.R_QSG] = 2.0 * math.pi * chord * r.radius_m**4 / inertia
+        soff += ni + 2 * nq + (3 if qsf else 0)
         ooff += L.N_RO
     return rp, bp, st, soff
 
 
-def pack_fuselage(f: Fuselage | None, cg: np.ndarray, rotor_index: dict[str, int]) -> np.ndarray:
-    """``F_*`` row of the fuselage, shape ``(0 or 1, N_FP)``."""
+def pack_fuselage(
+    f: Fuselage | None, cg: np.ndarray, rotor_index: dict[str, int], af_index: dict[str, int] | None = None
+) -> np.ndarray:
+    """``F_*`` row of the fuselage, shape ``(0 or 1, N_FP)``; ``af_index`` holds its coefficient tables'
+    indices (:func:`pack_airfoils`)."""
     fp = np.zeros((1 if f is not None else 0, L.N_FP))
     if f is not None:
         fp[0, L.F_POS : L.F_POS + 3] = np.asarray(f.position_m) - cg
@@ -184,6 +268,12 @@ def pack_fuselage(f: Fuselage | None, cg: np.ndarray, rotor_index: dict[str, int
         fp[0, L.F_VOLM], fp[0, L.F_VOLN] = f.pitch_moment_volume_m3, f.yaw_moment_volume_m3
         fp[0, L.F_WASH] = rotor_index[f.wash_rotor] if f.wash_rotor else -1
         fp[0, L.F_WASHK] = f.wash_factor
+        if f.model == "coefficients":
+            fp[0, L.F_MODEL] = 1.0
+            fp[0, L.F_TA] = af_index[FUSELAGE_ALPHA_TABLE]
+            fp[0, L.F_TB] = af_index[FUSELAGE_BETA_TABLE]
+            fp[0, L.F_S] = f.reference_area_m2
+            fp[0, L.F_L] = f.reference_length_m
     return fp
 
 
@@ -199,12 +289,22 @@ def pack_surfaces(
         sp[i, L.P_C : L.P_C + 9] = c_bs.ravel()
         sp[i, L.P_AREA] = s.area_m2
         sp[i, L.P_KLIFT] = ar / (ar + 2.0)  # lifting-line slope reduction a = a0 AR/(AR+2) for a0 = 2 pi
+        if s.lift_slope_per_rad > 0.0:
+            sp[i, L.P_KLIFT] = s.lift_slope_per_rad / section_lift_slope(s.airfoil)
         sp[i, L.P_KIND] = 1.0 / (math.pi * s.oswald_efficiency * ar)
         sp[i, L.P_AF] = af_index[s.airfoil]
         sp[i, L.P_WASH] = rotor_index[s.wash_rotor] if s.wash_rotor else -1
         sp[i, L.P_WASHK] = s.wash_factor
         sp[i, L.P_CHORD] = s.area_m2 / s.span_m
     return sp
+
+
+def section_lift_slope(airfoil: str) -> float:
+    """Lift-curve slope [1/rad] of an airfoil table at zero angle of attack and Mach 0 (central difference
+    over +-1 deg)."""
+    t = load_airfoil(airfoil)
+    cl, _, _ = t.coefficients_deg(np.array([-1.0, 1.0]), np.zeros(2))
+    return float((cl[1] - cl[0]) / math.radians(2.0))
 
 
 def pack_mass(m: MassProperties) -> np.ndarray:
@@ -240,7 +340,8 @@ def signals_of(ac: Aircraft, rp: np.ndarray) -> tuple[tuple[S.Signal, ...], tupl
     states = [*S.BODY_STATES, *S.DRIVETRAIN_STATES]
     outputs = [*S.ACCELERATIONS, *S.DRIVETRAIN_OUTPUTS]
     for i, r in enumerate(ac.rotors):
-        states += S.rotor_states(r.name, int(rp[i, L.R_NQ]), int(rp[i, L.R_SOFF]))
+        states += S.rotor_states(r.name, int(rp[i, L.R_NQ]), int(rp[i, L.R_SOFF]), n_inflow=int(rp[i, L.R_NI]),
+                                 quasi_static_flap=rp[i, L.R_QSF] > 0.5)
         outputs += S.rotor_outputs(r.name, int(rp[i, L.R_OOFF]))
     components = (["fuselage"] if ac.fuselage is not None else []) + [s.name for s in ac.surfaces]
     for name in components:
@@ -253,8 +354,8 @@ def pack(ac: Aircraft) -> PackedModel:
     cg = np.asarray(ac.mass.cg_m, dtype=float)
     af_grid, af_data, af_index = pack_airfoils(ac)
     rotor_index = {r.name: i for i, r in enumerate(ac.rotors)}
-    rp, bp, st, n_states = pack_rotors(ac.rotors, cg, af_index)
     dp = pack_drivetrain(ac.drivetrain)
+    rp, bp, st, n_states = pack_rotors(ac.rotors, cg, af_index, float(dp[L.D_OMEGA]))
     states, outputs = signals_of(ac, rp)
     if len(states) != n_states:  # the signal table and the packed layout must agree
         raise AssertionError(f"{len(states)} state signals for {n_states} packed states")
@@ -264,7 +365,7 @@ def pack(ac: Aircraft) -> PackedModel:
         bp=bp,
         st=st,
         sp=pack_surfaces(ac.surfaces, cg, af_index, rotor_index),
-        fp=pack_fuselage(ac.fuselage, cg, rotor_index),
+        fp=pack_fuselage(ac.fuselage, cg, rotor_index, af_index),
         mp=pack_mass(ac.mass),
         dp=dp,
         af_grid=af_grid,

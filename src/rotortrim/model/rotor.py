@@ -56,43 +56,59 @@ import math
 from numba import njit
 
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
-from rotortrim.model.inflow import inflow_rate
+from rotortrim.model.inflow import inflow_rates, prandtl_tip_loss
 from rotortrim.model.layout import (
     B_DOF,
     B_I,
     B_K,
+    B_KSTOP,
     B_M,
     B_PITCH0,
     B_PRECONE,
     B_S,
     B_SIGN,
-    D_FREE,
-    R_AREA,
+    B_STOPDN,
+    B_STOPUP,
     R_C,
     R_COLL,
     R_CYC,
     R_DIR,
     R_E,
     R_GEAR,
-    R_MAPP,
+    R_KP,
     R_NAZ,
     R_NB,
+    R_NI,
+    R_NIN,
     R_NQ,
     R_NST,
     R_OOFF,
     R_PHASE,
     R_POS,
+    R_PRANDTL,
     R_QS,
+    R_QSF,
+    R_QSG,
+    R_QSNU2,
+    R_QSTAU,
+    R_RADIUS,
     R_SOFF,
+    R_SWC,
+    R_SWS,
+    R_TEETER,
     RO_BETA0,
     RO_BETA1C,
     RO_BETA1S,
+    RO_CHI,
     RO_F,
     RO_M,
     RO_POWER,
+    RO_STOP,
     RO_THRUST,
     RO_TORQUE,
     RO_VI,
+    RO_VIC,
+    RO_VIS,
     S_AF,
     S_CHORD,
     S_DR,
@@ -147,20 +163,34 @@ def blade_axes(psi, beta, dirn):
 
 
 @njit(cache=True, inline="always")
-def blade_pitch(coll, lat, lon, pitch0, dirn, cp, sp):
-    """theta = collective + pitch offset - lon sin(psi) - dir lat cos(psi) at the 0.75 R twist reference."""
-    return coll + pitch0 - lon * sp - dirn * lat * cp
+def swashplate(lat, lon, dirn, cg, sg):
+    """(A_s, A_c): the cyclic pitch is A_s sin(psi) + A_c cos(psi) = -lon sin(psi + G) - dir lat cos(psi + G)
+    for the swashplate phase angle G (cos G = ``cg``, sin G = ``sg``; G > 0 applies the cyclic G earlier in
+    azimuth)."""
+    return -lon * cg + dirn * lat * sg, -lon * sg - dirn * lat * cg
+
+
+@njit(cache=True, inline="always")
+def blade_pitch(coll, a_s, a_c, pitch0, kp, flap, cp, sp):
+    """theta = collective + pitch offset + A_s sin(psi) + A_c cos(psi) - tan(delta_3) (beta - beta_p) at the
+    0.75 R twist reference: ``flap`` = beta - precone, ``kp`` = tan(delta_3) (pitch-flap coupling, flap up
+    reduces the pitch for delta_3 > 0; Johnson, Helicopter Theory, section 5.9)."""
+    return coll + pitch0 + a_s * sp + a_c * cp - kp * flap
 
 
 # ------------------------------------------------------------------------------------ 3. section aerodynamics
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "nsz", "arcp"})
-def blade_element_sums(rp_i, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid):
-    """Integrate one blade's section loads; returns sums of F_t, F_n, s F_t, s F_n and the pitching moment.
+def blade_element_sums(
+    j0, j1, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid, prandtl, tl
+):
+    """Integrate the section loads of stations ``j0 <= j < j1`` of one blade; returns sums of F_t, F_n,
+    s F_t, s F_n and the pitching moment.
 
     ``U.e_t = a_t + s b_t - om (e + s cos(beta))`` and ``U.w = a_w + s (b_w - beta_dot)`` give the air
-    velocity at a station s = r - e outboard of the hinge (linear in s, so precomputed per blade).
+    velocity at a station s = r - e from the hinge (linear in s, so precomputed per blade). The lift of a
+    station is multiplied by its constant tip-loss weight, or with ``prandtl`` by ``tl[j]`` (Prandtl's F).
     Compiled on its own (not inlined) so that its fastmath flags apply to this loop only.
     """
     sft = 0.0
@@ -168,10 +198,9 @@ def blade_element_sums(rp_i, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_d
     ssft = 0.0
     ssfn = 0.0
     smp = 0.0
-    n_st = int(rp_i[R_NST])
     inv_a = 1.0 / a_snd
     half_rho = 0.5 * rho
-    for j in range(n_st):
+    for j in range(j0, j1):
         stj = st_ib[j]
         c = stj[S_CHORD]
         s = stj[S_R] - e
@@ -184,7 +213,7 @@ def blade_element_sums(rp_i, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_d
         alpha = theta + stj[S_TWIST] - math.atan2(up, ut)
         cl, cd, cm = airfoil_coefficients(af_data, af_grid, int(stj[S_AF]), alpha, umag * inv_a)
         qc = half_rho * u2 * c * stj[S_DR]
-        lift = qc * cl * stj[S_WLIFT]
+        lift = qc * cl * (tl[j] if prandtl else stj[S_WLIFT])
         drag = qc * cd
         ft = (-lift * up - drag * ut) / umag
         fn = (lift * ut - drag * up) / umag
@@ -304,6 +333,45 @@ def flap_acceleration_loads(work, gen_off, nb, fin, mi):
     return fin, mi
 
 
+@njit(cache=True, inline="always")
+def stop_moment(bpk, beta):
+    """Moment [N m] about the flap hinge of the flap (or teeter) stops, and how far past a stop the blade is
+    [rad]: a stiff spring K_stop acting only beyond the up-stop or below the down-stop angle."""
+    over = beta - bpk[B_STOPUP]
+    under = beta - bpk[B_STOPDN]
+    if over > 0.0:
+        return -bpk[B_KSTOP] * over, over
+    if under < 0.0:
+        return -bpk[B_KSTOP] * under, -under
+    return 0.0, 0.0
+
+
+@njit(cache=True, inline="always")
+def quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bi, om, rho, xdot):
+    """Relax the quasi-static flap harmonics (beta_0, beta_1c, beta_1s about the precone, at ``x[qoff:]``)
+    towards the periodic solution of the flap equation, by a Newton step in pseudo-time.
+
+    ``res*`` are the harmonics of the flap-equation residual I beta'' - (moments) [N m] over the disc. With
+    the linear theory of the rigid blade in hover (Johnson, Helicopter Theory, section 5.2: flap frequency
+    nu, Lock number gamma) their derivatives are d(res_1c, res_1s)/d(beta_1c, beta_1s) =
+    -I Omega^2 [[nu^2 - 1, gamma/8], [-gamma/8, nu^2 - 1]] and d res_0/d beta_0 = -I Omega^2 nu^2; the states
+    move by -J^-1 res per relaxation time tau. The fixed point, res = 0, does not depend on J or tau.
+    """
+    tau = rpi[R_QSTAU]
+    i_om2 = bi * om * om
+    a = rpi[R_QSNU2]
+    g = rpi[R_QSG] * rho / 8.0
+    den = i_om2 * (a * a + g * g) * tau
+    if den <= 0.0:
+        xdot[qoff] = 0.0
+        xdot[qoff + 1] = 0.0
+        xdot[qoff + 2] = 0.0
+        return
+    xdot[qoff] = 0.0 if rpi[R_TEETER] > 0.5 else res0 / (i_om2 * (a + 1.0) * tau)
+    xdot[qoff + 1] = (a * res1c - g * res1s) / den
+    xdot[qoff + 2] = (g * res1c + a * res1s) / den
+
+
 # --------------------------------------------------------------------------------------- 6. thrust and inflow
 
 
@@ -336,18 +404,22 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
 
     Parameters
     ----------
+    i : rotor index (row of ``rp``, ``bp``, ``st``)
     x, xdot : state and its derivative (this rotor's entries of ``xdot`` are written)
     y : output vector (this rotor's block is written)
     u_ctrl : pilot controls [rad]
     vb, wb, gb : body velocity [m/s], rates [rad/s], gravity [m/s^2] as 3-tuples in body axes
     rho, a_snd : air density [kg/m^3], speed of sound [m/s]
     omega_d, az_d : drivetrain speed [rad/s] and azimuth [rad]
-    work : scratch, at least ``W_BLADE * n_blades + 2 * n_blades`` floats
+    rp, bp, st, dp : packed rotor, blade, station and drivetrain rows (:mod:`rotortrim.model.layout`)
+    af_data, af_grid : packed airfoil tables
+    work : scratch, at least ``W_BLADE * n_blades + 2 * n_blades + n_stations`` floats
 
     Returns
     -------
-    (fx, fy, fz, mx, my, mz, torque) : force [N] and moment about the CG [N m] in body axes, and the
-    aerodynamic torque opposing rotation [N m].
+    (fx, fy, fz, mx, my, mz, torque) : force [N] and moment about the CG [N m] in body axes (the rotor's own
+    torque about its shaft included), and the shaft torque opposing rotation [N m] (aerodynamic and
+    inertial) that the drivetrain must supply.
     """
     rpi = rp[i]
     dirn = rpi[R_DIR]
@@ -355,18 +427,28 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
     om = omega_d * rpi[R_GEAR]
     nb = int(rpi[R_NB])
     soff = int(rpi[R_SOFF])
+    ni = int(rpi[R_NI])
     nq = int(rpi[R_NQ])
     quasi = rpi[R_QS] > 0.5
-    vi = x[soff]  # induced velocity
+    qsf = rpi[R_QSF] > 0.5  # quasi-steady rotor with quasi-static flapping
+    qoff = soff + ni + 2 * nq  # its three flap harmonics
+    n_st = int(rpi[R_NST])
+    n_in = int(rpi[R_NIN])
+    v0 = x[soff]  # mean induced velocity
+    v1s = x[soff + 1] if ni > 1 else 0.0
+    v1c = x[soff + 2] if ni > 1 else 0.0
+    inv_r = 1.0 / rpi[R_RADIUS]
+    kp = rpi[R_KP]
 
     r_h, vs, ws, gs, ahub = hub_kinematics(rpi, vb, wb, gb)
     # wind at the hub: induced velocity along +z_s minus the hub's own motion
-    u0_hub = (-vs[0], -vs[1], vi - vs[2])
-    # pilot controls wired to this rotor
+    u0_hub = (-vs[0], -vs[1], v0 - vs[2])
+    # pilot controls wired to this rotor, through the swashplate
     icoll = int(rpi[R_COLL])
     coll = u_ctrl[icoll] if icoll >= 0 else 0.0
     lat = u_ctrl[U_LAT] if rpi[R_CYC] > 0.5 else 0.0
     lon = u_ctrl[U_LON] if rpi[R_CYC] > 0.5 else 0.0
+    a_s, a_c = swashplate(lat, lon, dirn, rpi[R_SWC], rpi[R_SWS])
 
     n_pos = int(rpi[R_NAZ]) if quasi else nb
     weight = nb / n_pos if quasi else 1.0
@@ -375,6 +457,13 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
     for j in range(nq):
         work[gen_off + j] = 0.0  # generalised flap force
         work[gen_off + nq + j] = 0.0  # generalised flap inertia
+    tl = work[gen_off + 2 * nb : gen_off + 2 * nb + n_st]
+    prandtl = rpi[R_PRANDTL] > 0.5
+    if prandtl:
+        prandtl_tip_loss(rpi, st[i, 0], x, soff, vs, om, tl)
+    qs0 = x[qoff] if qsf else 0.0
+    qs1c = x[qoff + 1] if qsf else 0.0
+    qs1s = x[qoff + 2] if qsf else 0.0
 
     fa = (0.0, 0.0, 0.0)  # aerodynamic force about the hub, shaft frame
     ma = (0.0, 0.0, 0.0)
@@ -383,30 +472,63 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
     beta_sum = 0.0
     beta_c = 0.0
     beta_s = 0.0
+    past_stop = 0.0
+    res0 = 0.0  # quasi-static flap residual harmonics
+    res1c = 0.0
+    res1s = 0.0
     for k in range(n_pos):
         kb = k % nb
         bpk = bp[i, kb]
         # 1. kinematics
         dof = int(bpk[B_DOF])
         sign = bpk[B_SIGN]
-        q = 0.0 if quasi else x[soff + 1 + dof]
-        q_dot = 0.0 if quasi else x[soff + 1 + nq + dof]
+        q = 0.0 if quasi else x[soff + ni + dof]
+        q_dot = 0.0 if quasi else x[soff + ni + nq + dof]
         psi, beta, beta_dot = blade_position(k, n_pos, az0, bpk[B_PRECONE], sign, q, q_dot)
+        beta_ddot = 0.0
+        if qsf:
+            cq = math.cos(psi)
+            sq = math.sin(psi)
+            beta += qs0 + qs1c * cq + qs1s * sq
+            beta_dot = om * (qs1s * cq - qs1c * sq)
+            beta_ddot = -om * om * (qs1c * cq + qs1s * sq)
         cp, sp, cb, sb, e_r, e_t, u, w, h = blade_axes(psi, beta, dirn)
         wxu = cross(ws, u)
         # 2. blade pitch
-        theta = blade_pitch(coll, lat, lon, bpk[B_PITCH0], dirn, cp, sp)
-        # 3. section aerodynamics
+        theta = blade_pitch(coll, a_s, a_c, bpk[B_PITCH0], kp, beta - bpk[B_PRECONE], cp, sp)
+        # 3. section aerodynamics (the inflow gradient v_1 (r/R) along +z_s is linear in s: folded in a_w, b_w)
         a_t, b_t, a_w, b_w = blade_air_velocity(u0_hub, ws, wxu, e, e_r, e_t, w)
+        v1 = (v1s * sp + v1c * cp) * inv_r
+        a_w -= cb * v1 * e
+        b_w -= cb * cb * v1
         sft, sfn, ssft, ssfn, smp = blade_element_sums(
-            rpi, st[i, kb], e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid
+            n_in, n_st, st[i, kb], e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid,
+            prandtl, tl,
         )
         f_blade, m_blade = blade_aero_loads(sft, sfn, ssft, ssfn, smp, e, e_r, e_t, u, w, dirn)
         fa = add(fa, scale(weight, f_blade))
         ma = add(ma, scale(weight, m_blade))
+        if n_in > 0:
+            # stations inboard of the hinge: on the hub arm, at the precone, not flapping
+            b0 = bpk[B_PRECONE]
+            cp0, sp0, cb0, sb0, e_r0, e_t0, u_0, w_0, h_0 = blade_axes(psi, b0, dirn)
+            theta0 = blade_pitch(coll, a_s, a_c, bpk[B_PITCH0], 0.0, 0.0, cp0, sp0)
+            a_t0, b_t0, a_w0, b_w0 = blade_air_velocity(u0_hub, ws, cross(ws, u_0), e, e_r0, e_t0, w_0)
+            a_w0 -= cb0 * v1 * e
+            b_w0 -= cb0 * cb0 * v1
+            i_ft, i_fn, i_sft, i_sfn, i_mp = blade_element_sums(
+                0, n_in, st[i, kb], e, theta0, a_t0, b_t0, a_w0, b_w0, om, cb0, 0.0, rho, a_snd, af_data, af_grid,
+                prandtl, tl,
+            )
+            f_in, m_in = blade_aero_loads(i_ft, i_fn, i_sft, i_sfn, i_mp, e, e_r0, e_t0, u_0, w_0, dirn)
+            fa = add(fa, scale(weight, f_in))
+            ma = add(ma, scale(weight, m_in))
         beta_sum += beta
         beta_c += beta * cp
         beta_s += beta * sp
+        m_stop, past = stop_moment(bpk, beta)
+        if past > past_stop:
+            past_stop = past
 
         if not quasi:
             # 4. inertial loads and 5. the blade's flap equation
@@ -414,7 +536,7 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
             bs = bpk[B_S]
             bi = bpk[B_I]
             a0, t0, a1, t1 = blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb)
-            gen = flap_moment(bs, bi, bpk[B_K], beta, bpk[B_PRECONE], u, h, a0, t0, a1, t1, gs, ssfn)
+            gen = flap_moment(bs, bi, bpk[B_K], beta, bpk[B_PRECONE], u, h, a0, t0, a1, t1, gs, ssfn) + m_stop
             work[gen_off + dof] += sign * gen
             work[gen_off + nq + dof] += bi
             er_e = scale(e, e_r)
@@ -422,39 +544,61 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
             fin = sub(fin, f_rel)
             mi = sub(mi, m_rel)
             store_flap_share(work, W_BLADE * k, dof, sign, bs, bi, er_e, w, h)
+        elif qsf:
+            # 4. inertial loads and 5. the flap equation of the quasi-statically flapping disc sample
+            bm = bpk[B_M]
+            bs = bpk[B_S]
+            bi = bpk[B_I]
+            a0, t0, a1, t1 = blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb)
+            gen = flap_moment(bs, bi, bpk[B_K], beta, bpk[B_PRECONE], u, h, a0, t0, a1, t1, gs, ssfn) + m_stop
+            res = gen - bi * beta_ddot
+            res0 += res / n_pos
+            res1c += 2.0 * res * cp / n_pos
+            res1s += 2.0 * res * sp / n_pos
+            er_e = scale(e, e_r)
+            f_rel, m_rel = blade_relative_momentum_rate(bm, bs, bi, er_e, u, a0, a1)
+            # with beta'' known: S w beta'' and (e S e_r x w + I h) beta'' join the relative parts
+            f_rel = add(f_rel, scale(bs * beta_ddot, w))
+            m_rel = add(m_rel, scale(beta_ddot, add(scale(bs, cross(er_e, w)), scale(bi, h))))
+            fin = sub(fin, scale(weight, f_rel))
+            mi = sub(mi, scale(weight, m_rel))
 
     if not quasi:
         # 5. flap equation: solve for q'', then add the blades' beta'' shares to the hub inertial loads
-        solve_flap(work, gen_off, nq, soff, x, xdot)
+        solve_flap(work, gen_off, nq, soff + ni - 1, x, xdot)
         fin, mi = flap_acceleration_loads(work, gen_off, nb, fin, mi)
+    elif qsf:
+        quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bp[i, 0, B_I], om, rho, xdot)
 
     # 6. thrust and inflow
     thrust = rotor_thrust(fa)
-    xdot[soff] = inflow_rate(thrust, vi, vs, rho, rpi[R_AREA], rpi[R_MAPP])
+    o_v1s, o_v1c, chi = inflow_rates(rpi, x, soff, thrust, ma, vs, rho, dirn, xdot)
     torque = dirn * ma[2]  # aerodynamic torque opposing rotation (rotation vector is -dir z_s)
 
-    # 7. hub loads
+    # 7. hub loads (every rotor's own torque about its own shaft included; the drivetrain's reaction is
+    # added by the caller)
     f_hub = add(fa, fin)
     m_hub = add(ma, mi)
-    if dp[D_FREE] > 0.5:
-        # a free drivetrain passes no shaft torque to the body (the engine's reaction is added by the caller)
-        m_hub = (m_hub[0], m_hub[1], 0.0)
     f_b, m_b = hub_loads_on_body(rpi, f_hub, m_hub, r_h)
 
     o = int(rpi[R_OOFF])
     y[o + RO_THRUST] = thrust
     y[o + RO_TORQUE] = torque
     y[o + RO_POWER] = torque * om
-    y[o + RO_VI] = vi
-    if quasi:
+    y[o + RO_VI] = v0
+    y[o + RO_VIS] = o_v1s
+    y[o + RO_VIC] = o_v1c
+    y[o + RO_CHI] = chi
+    y[o + RO_STOP] = past_stop
+    if quasi and not qsf:
         y[o + RO_BETA0] = bp[i, 0, B_PRECONE]
         y[o + RO_BETA1C] = 0.0
         y[o + RO_BETA1S] = 0.0
     else:
-        y[o + RO_BETA0] = beta_sum / nb
-        y[o + RO_BETA1C] = 2.0 * beta_c / nb
-        y[o + RO_BETA1S] = 2.0 * beta_s / nb
+        y[o + RO_BETA0] = beta_sum / n_pos
+        y[o + RO_BETA1C] = 2.0 * beta_c / n_pos
+        y[o + RO_BETA1S] = 2.0 * beta_s / n_pos
     for m in range(3):
         y[o + RO_F + m] = f_b[m]
         y[o + RO_M + m] = m_b[m]
-    return f_b[0], f_b[1], f_b[2], m_b[0], m_b[1], m_b[2], torque
+    return f_b[0], f_b[1], f_b[2], m_b[0], m_b[1], m_b[2], dirn * m_hub[2]

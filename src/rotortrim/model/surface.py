@@ -7,7 +7,10 @@ x-z part counts (sweep independence): alpha = atan2(V_z, V_x), q = rho (V_x^2 + 
     C_L = k_L c_l(alpha, M),  C_D = c_d(alpha, M) + k_i C_L^2,   k_L = AR/(AR+2),  k_i = 1/(pi e AR)
 
 (lifting-line finite-span correction of the section's lift, and induced drag), lift normal to V and drag
-along -V in the x-z plane, and the section pitching moment q S c c_m about the surface's y axis.
+along -V in the x-z plane, and the section pitching moment q S c c_m about the surface's y axis. Where a
+definition gives the surface's lift-curve slope a (published models do), k_L = a / a_section instead, with
+a_section the airfoil table's slope at zero angle of attack. Rotor wash: :func:`rotortrim.model.inflow.rotor_wash`
+(only while the skewed wake reaches the surface).
 """
 
 import math
@@ -22,9 +25,13 @@ from rotortrim.model.vec import add, cross, mat_t_vec, mat_vec, sub
 
 @njit(cache=True, error_model="numpy")
 def surface_loads(spi, x, rp, vb, wb, rho, a_snd, af_data, af_grid):
-    """Force [N] and moment about the CG [N m], body axes, of the surface described by row ``spi``."""
+    """Force [N] and moment about the CG [N m], body axes, of the surface described by row ``spi``.
+
+    ``x`` the state (for the rotor wash), ``rp`` the rotor rows, ``vb``, ``wb`` body velocity [m/s] and rates
+    [rad/s], ``rho`` density [kg/m^3], ``a_snd`` speed of sound [m/s], ``af_data``, ``af_grid`` the tables.
+    """
     r_s = (spi[P_POS], spi[P_POS + 1], spi[P_POS + 2])
-    wash = rotor_wash(x, rp, int(spi[P_WASH]), spi[P_WASHK])
+    wash = rotor_wash(x, rp, int(spi[P_WASH]), spi[P_WASHK], r_s, vb, wb)
     v = mat_t_vec(spi, P_C, sub(add(vb, cross(wb, r_s)), wash))
     vxz2 = v[0] * v[0] + v[2] * v[2]
     if vxz2 < 1e-12:

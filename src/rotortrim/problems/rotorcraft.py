@@ -318,7 +318,8 @@ class RotorcraftTrim(TrimProblem):
         for i in lifting:
             c_bs = p.rp[i, L.R_C : L.R_C + 9].reshape(3, 3)
             vs = c_bs.T @ vb
-            x[int(p.rp[i, L.R_SOFF])] = glauert_inflow(weight / len(lifting), rho, p.rp[i, L.R_AREA], vs)
+            x[int(p.rp[i, L.R_SOFF])] = glauert_inflow(weight / len(lifting), rho, p.rp[i, L.R_AREA], vs,
+                                                       kappa=p.rp[i, L.R_KAPPA])
         return x
 
     def states_for(self, X: np.ndarray, warm_start: SettledState | np.ndarray | None) -> np.ndarray:

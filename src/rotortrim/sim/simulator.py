@@ -166,7 +166,8 @@ class Simulator:
         self.state_signals, self.output_signals = p.state_signals, p.output_signals
         self.model = (p.rp, p.bp, p.st, p.sp, p.fp, p.mp, p.dp, p.af_data, p.af_grid)
         max_nb = int(p.rp[:, L.R_NB].max()) if p.rp.shape[0] else 1
-        self.n_work = L.W_BLADE * max_nb + 2 * max_nb + 8
+        max_st = int(p.st.shape[2]) if p.rp.shape[0] else 1
+        self.n_work = L.W_BLADE * max_nb + 2 * max_nb + max_st + 8  # rotor_loads' scratch (tip loss per station)
 
     @property
     def aircraft(self) -> Aircraft:
