@@ -100,8 +100,11 @@ def rotor_toml(
     blade_mass_kg: float = BLADE_MASS_KG,
     rpm: float = RPM,
     ixz_kgm2: float = 0.0,
+    rotor_extra: str = "",
+    blade_extra: str = "",
 ) -> str:
-    """TOML text of a one-rotor aircraft (no fuselage, no surfaces) with a uniform blade."""
+    """TOML text of a one-rotor aircraft (no fuselage, no surfaces) with a uniform blade; ``rotor_extra`` and
+    ``blade_extra`` are further TOML lines of the ``[[rotor]]`` and ``[rotor.blade]`` tables."""
     inertia, moment = blade_inertia(hinge_offset_m, blade_mass_kg, radius_m)
     cutout = hinge_offset_m if root_cutout_m is None else root_cutout_m
     x, y, z = (float(c) for c in position_m)
@@ -130,6 +133,7 @@ root_cutout_m = {cutout!r}
 stations = {stations}
 tip_loss_factor = {tip_loss_factor!r}
 blade_count = {n_blades}
+{rotor_extra}
 [rotor.blade]
 chord_m = {chord_m!r}
 twist_deg = {twist_deg!r}
@@ -137,6 +141,7 @@ airfoil = "{airfoil}"
 mass_kg = {blade_mass_kg!r}
 flap_inertia_kgm2 = {inertia!r}
 flap_moment_kgm = {moment!r}
+{blade_extra}
 """
 
 

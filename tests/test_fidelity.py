@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import rotor_toml
 
 from rotortrim.aircraft import load_aircraft_toml
 from rotortrim.model import layout as L
@@ -220,3 +221,233 @@ def test_quasi_steady_tail_rotor_passes_no_spurious_hub_moment(speed):
     assert np.hypot(m_shaft[0], m_shaft[1]) < 1.0
     # and it flaps: the advancing side's lift tilts its disc by about a degree or two back from the wind
     assert 0.5 < abs(o["tail.beta1c_deg"]) < 4.0
+
+
+# ------------------------------------------------------------------------------------------- 2. inflow
+
+
+def _isolated(rotor_aircraft, **kw):
+    """A four-bladed articulated rotor (e = 0: flap frequency 1/rev, so its first-harmonic aerodynamic flap
+    moment, hence its aerodynamic hub moment, nearly vanishes) on the test aircraft."""
+    return Simulator(rotor_aircraft(hub="articulated", n_blades=4, twist_deg=-8.0, **kw))
+
+
+def _hold(sim, speed, collective=8.0, revolutions=30):
+    fc = FlightCondition(speed_m_s=speed)
+    x0 = sim.initial_state(fc)
+    x0[int(sim.packed.rp[0, L.R_SOFF])] = 8.0
+    return sim.run(x0, {"collective": collective}, fc, revolutions=revolutions, average_revolutions=2)
+
+
+def test_pitt_peters_hover_is_momentum_theory(rotor_aircraft):
+    """Hover: chi = 0, k = 0, L = diag(1/2, 2, 2): v_0 V_T = T / (2 rho A) with V_T = v_0, i.e. momentum theory,
+    and no gradients for an axisymmetric rotor (settled in 30 revolutions to 7e-9)."""
+    r = _hold(_isolated(rotor_aircraft, rotor_extra='inflow = "pitt_peters"'), 0.0)
+    t = r.average("main.thrust")
+    area = math.pi * 5.0**2
+    assert r.average("main.inflow") == pytest.approx(math.sqrt(t / (2.0 * 1.225 * area)), rel=1e-7)
+    assert abs(r.average("main.inflow_1s")) < 1e-9 and abs(r.average("main.inflow_1c")) < 1e-9
+
+
+@pytest.mark.parametrize("speed", [10.0, 30.0])
+def test_pitt_peters_forward_flight_closed_form(rotor_aircraft, speed):
+    """Forward flight, steady: v = L V^-1 F. With the aerodynamic hub moments near zero (flap frequency 1/rev)
+    it is Glauert's v_0 V_T = T / (2 rho A) and the skewed wake's fore-aft gradient v_1c = (15 pi/32)
+    tan(chi/2) v_0, with no lateral gradient. Tolerances: 1 % and 3 % of v_1c, the size of the hub-moment terms
+    F_c'/V_m and F_s'/V_m this rotor still carries (the coned blades' 1/rev in-plane loads: measured 0.4-0.8 %
+    and 0.6-2 %)."""
+    r = _hold(_isolated(rotor_aircraft, rotor_extra='inflow = "pitt_peters"'), speed)
+    t, v0 = r.average("main.thrust"), r.average("main.inflow")
+    chi = r.average("main.wake_skew")
+    area = math.pi * 5.0**2
+    assert v0 * math.hypot(speed, v0) == pytest.approx(t / (2.0 * 1.225 * area), rel=1e-2)
+    assert chi == pytest.approx(math.atan2(speed, v0), rel=1e-6)
+    v1c = r.average("main.inflow_1c")
+    assert v1c == pytest.approx(15.0 * math.pi / 32.0 * math.tan(chi / 2.0) * v0, rel=1e-2)
+    assert abs(r.average("main.inflow_1s")) < 0.03 * v1c
+
+
+def test_lateral_flapping_of_transition_flight_needs_the_inflow_gradient(rotor_aircraft):
+    """Fixed controls, advance ratio 0..0.24: the fore-aft inflow gradient of Pitt-Peters adds lateral flapping
+    (beta_1s) that peaks in transition, near mu = 0.1 (measured at 20 m/s, mu = 0.095), where the gradient
+    v_1c ~ tan(chi/2) v_0 peaks; uniform inflow has no such term. The peak is 2 deg on this rotor."""
+    speeds = [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0]
+    omega_r = 400.0 * 2 * math.pi / 60 * 5.0
+    uni = _isolated(rotor_aircraft)
+    pp = _isolated(rotor_aircraft, rotor_extra='inflow = "pitt_peters"')
+    extra = []
+    for v in speeds:
+        extra.append(math.degrees(_hold(pp, v).average("main.beta1s") - _hold(uni, v).average("main.beta1s")))
+    k = int(np.argmax(np.abs(extra)))
+    assert 0.05 <= speeds[k] / omega_r <= 0.15, (speeds[k], extra)
+    assert abs(extra[k]) > 1.5 and abs(extra[0]) < 1e-6
+    assert abs(extra[-1]) < 0.8 * abs(extra[k])  # a peak, not a growth with speed
+
+
+def _bemt_hover(n_blades, theta, r, dr, prandtl, sigma, a=2.0 * math.pi):
+    """Annulus blade-element momentum theory in hover (Leishman, Principles of Helicopter Aerodynamics,
+    eq. 3.126): lambda(r) = sigma a / (16 F) (sqrt(1 + 32 F theta r / (sigma a)) - 1), F Prandtl's factor of the
+    local lambda, solved by damped fixed-point iteration; returns (C_T, C_P) with zero drag."""
+    f_tip = np.ones_like(r)
+    for _ in range(500):
+        lam = sigma * a / (16.0 * f_tip) * (np.sqrt(1.0 + 32.0 * f_tip * theta * r / (sigma * a)) - 1.0)
+        if not prandtl:
+            break
+        new = 2.0 / math.pi * np.arccos(np.exp(-n_blades / 2.0 * (1.0 - r) / lam))
+        if np.max(np.abs(new - f_tip)) < 1e-14:
+            break
+        f_tip = 0.5 * (f_tip + new)
+    dct = sigma * a / 2.0 * (theta * r**2 - lam * r) * dr
+    return dct.sum(), (lam * dct).sum()
+
+
+@pytest.mark.parametrize("theta_tip_deg", [4.0, 7.0])
+def test_prandtl_tip_loss_hover_agrees_with_annulus_bemt(linear_airfoil, theta_tip_deg):
+    """A four-bladed hover rotor with ideal twist (theta = theta_tip / r, as a span table from 0.2 R) and
+    Prandtl's tip loss against the annulus BEMT above. Ideal twist makes the annulus inflow nearly uniform, so
+    what is compared is the tip loss: the thrust lost to it agrees within 1 % (measured 0.5-0.7 %: the model
+    evaluates F with the disc's mean inflow, BEMT with the local one), the thrust within 2.5 % (measured
+    0.7-2.1 %: also the model's momentum over the whole disc where BEMT leaves the cut-out annuli unloaded)."""
+    pts = np.linspace(0.2, 1.0, 17)
+    tw = np.degrees(math.radians(theta_tip_deg) / pts)
+    res = {}
+    for tip in ("prandtl", "constant"):
+        text = rotor_toml(linear_airfoil.path, hub="articulated", n_blades=4, stations=40, root_cutout_m=1.0,
+                          rotor_extra=f'tip_loss = "{tip}"',
+                          blade_extra="span_r = [" + ", ".join(repr(float(p)) for p in pts) + "]")
+        text = text.replace("twist_deg = 0.0", "twist_deg = [" + ", ".join(repr(float(t)) for t in tw) + "]")
+        sim = Simulator(load_aircraft_toml(text, "ideal.toml"))
+        r = _hold(sim, 0.0, collective=math.degrees(math.radians(theta_tip_deg) / 0.75), revolutions=40)
+        omega_r = 400.0 * 2 * math.pi / 60 * 5.0
+        res[tip] = r.average("main.thrust") / (1.225 * math.pi * 25.0 * omega_r**2)
+    sigma = 4 * 0.3 / (math.pi * 5.0)
+    edges = np.linspace(0.2, 1.0, 4001)
+    rr, dr = 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
+    theta = np.interp(rr, pts, math.radians(theta_tip_deg) / pts)
+    ct_p, _ = _bemt_hover(4, theta, rr, dr, True, sigma)
+    ct_0, _ = _bemt_hover(4, theta, rr, dr, False, sigma)
+    assert res["prandtl"] / res["constant"] == pytest.approx(ct_p / ct_0, rel=1e-2)
+    assert res["prandtl"] == pytest.approx(ct_p, rel=2.5e-2)
+    assert res["prandtl"] < res["constant"]
+
+
+# ------------------------------------------------------------------------------------------- 4. geometry
+
+
+def test_span_tables_reproduce_the_uniform_blade(rotor_aircraft):
+    """A two-point span table of constant chord and linearly varying twist is the uniform, linearly twisted
+    blade: twist table [0, -8] deg at r/R = [0, 1] is -8 deg (r/R - 0.75) after referring it to 0.75 R."""
+    fc = FlightCondition(speed_m_s=20.0)
+    a = Simulator(rotor_aircraft(twist_deg=-8.0))
+    b_ac = rotor_aircraft(twist_deg=-8.0, blade_extra="span_r = [0.0, 1.0]")
+    text_b = dataclasses.replace(b_ac.rotors[0].blades[0], chord_m=(0.3, 0.3), twist_deg=(0.0, -8.0))
+    b = Simulator(dataclasses.replace(b_ac, rotors=(dataclasses.replace(b_ac.rotors[0], blades=(text_b, text_b)),)))
+    u = {"collective": 8.0, "longitudinal_cyclic": 1.0}
+    ra = a.run(a.initial_state(fc), u, fc, revolutions=3)
+    rb = b.run(b.initial_state(fc), u, fc, revolutions=3)
+    np.testing.assert_allclose(rb.averages, ra.averages, rtol=1e-12, atol=1e-9)
+
+
+def test_span_tables_taper_and_sections(rotor_aircraft, linear_airfoil, null_airfoil):
+    """Taper halves the outer chord, and an outer section with no lift removes that part's thrust: both lower
+    the hover thrust, and a blade whose every section is the null airfoil has none at all."""
+    base = _hold(Simulator(rotor_aircraft()), 0.0, revolutions=10).average("main.thrust")
+    tapered = rotor_aircraft(blade_extra="span_r = [0.0, 0.5, 1.0]")
+    blade = dataclasses.replace(tapered.rotors[0].blades[0], chord_m=(0.3, 0.3, 0.15))
+    ac = dataclasses.replace(tapered, rotors=(dataclasses.replace(tapered.rotors[0], blades=(blade, blade)),))
+    assert _hold(Simulator(ac), 0.0, revolutions=10).average("main.thrust") < 0.9 * base
+    blade = dataclasses.replace(tapered.rotors[0].blades[0], airfoil=(null_airfoil,) * 3)
+    ac = dataclasses.replace(tapered, rotors=(dataclasses.replace(tapered.rotors[0], blades=(blade, blade)),))
+    assert _hold(Simulator(ac), 0.0, revolutions=10).average("main.thrust") == 0.0
+
+
+def test_swashplate_phase_of_90_deg_turns_longitudinal_into_lateral_cyclic(rotor_aircraft):
+    """-lon sin(psi + 90 deg) = -lon cos(psi): with a 90 deg phase the longitudinal cyclic acts as a lateral
+    cyclic of lon / dir (ccw: dir = +1), exactly."""
+    fc = FlightCondition(speed_m_s=15.0)
+    a = Simulator(rotor_aircraft(rotor_extra="swashplate_phase_deg = 90.0"))
+    b = Simulator(rotor_aircraft())
+    ra = a.run(a.initial_state(fc), {"collective": 8.0, "longitudinal_cyclic": 2.0}, fc, revolutions=3)
+    rb = b.run(b.initial_state(fc), {"collective": 8.0, "lateral_cyclic": 2.0}, fc, revolutions=3)
+    np.testing.assert_allclose(ra.averages, rb.averages, rtol=1e-9, atol=1e-9)  # cos(90 deg) = 6e-17
+
+
+def test_delta3_feeds_the_coning_back_into_the_pitch(rotor_aircraft):
+    """Hover, articulated: every blade flaps at the coning beta_0, so with delta_3 the pitch is the collective
+    minus tan(delta_3) beta_0: the same settled rotor as one without delta_3 at that lower collective."""
+    fc = FlightCondition()
+    ac = rotor_aircraft(hub="articulated", n_blades=3, rotor_extra="delta3_deg = 30.0")
+    r3 = _hold(Simulator(ac), 0.0, collective=8.0, revolutions=40)
+    beta0 = r3.average("main.beta0")
+    assert beta0 > 0.01
+    coll = 8.0 - math.degrees(math.tan(math.radians(30.0)) * beta0)
+    r0 = _hold(Simulator(rotor_aircraft(hub="articulated", n_blades=3)), 0.0, collective=coll, revolutions=40)
+    assert r0.average("main.thrust") == pytest.approx(r3.average("main.thrust"), rel=1e-6)
+    assert r0.average("main.beta0") == pytest.approx(beta0, rel=1e-6)
+    assert fc.speed_m_s == 0.0
+
+
+def test_stations_inboard_of_the_hinge_do_not_flap(rotor_aircraft):
+    """A root cutout inboard of the hinge: those stations sit on the hub arm. Their load changes the thrust
+    (here a download: at 8 deg collective and a 10 m/s inflow the slow inner sections meet the air at a
+    negative angle of attack), but not the flap moment: the coning is that of the blade outboard of the hinge
+    alone, changed only through the inflow (under 2 % here)."""
+    e = 1.0
+    out = _hold(Simulator(rotor_aircraft(hub="articulated", n_blades=3, hinge_offset_m=e, root_cutout_m=e)), 0.0)
+    inb = _hold(Simulator(rotor_aircraft(hub="articulated", n_blades=3, hinge_offset_m=e, root_cutout_m=0.3)), 0.0)
+    assert abs(inb.average("main.thrust") / out.average("main.thrust") - 1.0) > 5e-3
+    assert inb.average("main.beta0") == pytest.approx(out.average("main.beta0"), rel=2e-2)
+
+
+def test_trim_on_a_teeter_stop_says_so(bell206, tmp_path):
+    """bell206 with its teeter limited to 0.5 deg (up-stop 3.0 deg above the 2.5 deg precone): the 40 m/s trim
+    converges onto the stop; its status says so and the CLI warns and exits 3."""
+    rotor = dataclasses.replace(bell206.rotors[0], flap_stop_up_deg=3.0, flap_stop_down_deg=2.0)
+    ac = dataclasses.replace(bell206, rotors=(rotor, bell206.rotors[1]))
+    r = trim(ac, speed_m_s=40.0)
+    assert r.result.success and r.reason == "converged_on_stop" and r.status == 9
+    assert "main" in r.stops and r.stops["main"] > 0.0 and "stop" in r.message
+    assert r.to_dict()["status"] == "converged_on_stop"
+    from rotortrim.aircraft.loader import aircraft_to_toml
+    from rotortrim.cli.main import main
+
+    path = tmp_path / "stopped.toml"
+    path.write_text(aircraft_to_toml(ac), encoding="utf-8")
+    assert main(["trim", "--aircraft", str(path), "--speed", "40", "--json", str(tmp_path / "t.json")]) == 3
+
+
+# ------------------------------------------------------------------------------------------- 9. bad input
+
+
+BAD = [
+    ("stop below the precone", "flap_stop_up_deg = 2.0", "", "rotor[0] (main).flap_stop_up_deg", "above the precone"),
+    ("span not increasing", "", "span_r = [0.0, 0.6, 0.5, 1.0]\nchord_m = [0.3, 0.3, 0.3, 0.3]",
+     "rotor[0] (main).blade.span_r", "not increasing in radius"),
+    ("zero chord", "", "span_r = [0.0, 0.5, 1.0]\nchord_m = [0.3, 0.0, 0.3]",
+     "rotor[0] (main).blade.chord_m[1]", "must be > 0 m"),
+    ("airfoil section missing", "", 'span_r = [0.0, 0.5, 1.0]\nairfoil = ["naca0012", "naca0012"]',
+     "rotor[0] (main).blade.airfoil", "an airfoil section is missing"),
+    ("delta-3 out of range", "delta3_deg = 85.0", "", "rotor[0] (main).delta3_deg", "from -80 to 80 deg"),
+]
+
+
+@pytest.mark.parametrize(("what", "rotor_line", "blade_lines", "key", "says"), BAD, ids=[b[0] for b in BAD])
+def test_bad_geometry_is_a_named_error(what, rotor_line, blade_lines, key, says, tmp_path, capsys):
+    from rotortrim.aircraft import DefinitionError
+    from rotortrim.aircraft.loader import _builtin_dir
+    from rotortrim.cli.main import main
+
+    text = (_builtin_dir() / "bell206.toml").read_text(encoding="utf-8")
+    text = text.replace('blade_count = 2             # [spec]\n', f"blade_count = 2\n{rotor_line}\n", 1)
+    if blade_lines:
+        text = text.replace("chord_m = 0.33 ", "# chord_m = 0.33 ", 1) if "chord_m" in blade_lines else text
+        text = text.replace('airfoil = "naca0012"        # [est]', "# airfoil", 1) if "airfoil" in blade_lines else text
+        text = text.replace("[rotor.blade]\n", f"[rotor.blade]\n{blade_lines}\n", 1)
+    with pytest.raises(DefinitionError) as info:
+        load_aircraft_toml(text, "bad.toml")
+    assert info.value.key == key.replace(" (main)", ""), str(info.value)
+    assert says in str(info.value) and key in str(info.value)
+    path = tmp_path / "bad.toml"
+    path.write_text(text, encoding="utf-8")
+    assert main(["trim", "--aircraft", str(path)]) == 2
+    assert key in capsys.readouterr().err

@@ -338,8 +338,10 @@ class _Reader:
                 self.fail(key, list(values), f"a number or a list of {n} numbers (one per span_r point)",
                           f"has {len(values)} values; span_r has {n} points")
             for j, x in enumerate(values):
-                sub = _Reader(self.ctx, {key: x}, self.keys(key)[0] + f"[{j}]", self.keys(key)[1] + f"[{j}]", (key,))
-                sub.number(key, **limits)
+                try:
+                    _Reader(self.ctx, {key: x}, self.key_path, self.display_path, (key,)).number(key, **limits)
+                except DefinitionError as exc:
+                    self.fail(f"{key}[{j}]", x, exc.allowed, f"{exc.problem} (point {j} of the span table)")
             return values
         if isinstance(self.data.get(key), (list, tuple)):
             self.fail(key, self.data[key], "a number (a list needs span_r)",
@@ -363,8 +365,10 @@ class _Reader:
                           f"has {len(v)} sections; span_r has {n} points (an airfoil section is missing)")
             out = []
             for j, a in enumerate(v):
-                sub = _Reader(self.ctx, {key: a}, self.keys(key)[0] + f"[{j}]", self.keys(key)[1] + f"[{j}]", (key,))
-                out.append(sub.airfoil(key))
+                try:
+                    out.append(_Reader(self.ctx, {key: a}, self.key_path, self.display_path, (key,)).airfoil(key))
+                except DefinitionError as exc:
+                    self.fail(f"{key}[{j}]", a, exc.allowed, f"{exc.problem} (section {j} of the span table)")
             return tuple(out)
         return self.airfoil(key, default)
 

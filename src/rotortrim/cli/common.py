@@ -27,6 +27,7 @@ from rotortrim.solver.result import to_jsonable
 EXIT_OK = 0
 EXIT_FAILED = 1  # trim not converged, simulation went non-finite
 EXIT_USAGE = 2  # bad flag or value, bad definition, output that cannot be written
+EXIT_ON_STOP = 3  # trim converged with a rotor beyond a flap or teeter stop
 EXIT_INTERRUPTED = 130
 
 DEFAULT_AIRCRAFT = "bell206"

@@ -1,6 +1,7 @@
 """``rotortrim trim``: hold-mode Newton trim of the built-in model (Friedman & Rand 2008).
 
-Exit codes: 0 converged, 1 not converged (the message says why; the best iterate is reported), 2 bad input.
+Exit codes: 0 converged, 1 not converged (the message says why; the best iterate is reported), 2 bad input,
+3 converged with a rotor beyond a flap or teeter stop (a warning says which).
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ def add_parser(subparsers) -> None:
         help="trim the built-in model at a flight condition (hold-mode Newton, Friedman & Rand 2008)",
         description="Find collective, lateral and longitudinal cyclic, pedal, pitch and roll [deg] that zero the "
         "six body accelerations averaged over whole rotor revolutions of hold-mode runs. Exit code 0: converged, "
-        "1: not converged, 2: bad input.",
+        "1: not converged, 2: bad input, 3: converged with a rotor beyond a flap or teeter stop.",
     )
     C.add_aircraft_args(p)
     C.add_condition_args(p)
@@ -140,6 +141,9 @@ def run(args: argparse.Namespace) -> int:
         print(report(data, args))
     elif not data["converged"]:
         print(f"rotortrim trim: not converged: {data['message']}", file=sys.stderr)
+    if data["converged"] and result.stops:
+        print(f"rotortrim trim: warning: {data['message']}", file=sys.stderr)
+        return C.EXIT_ON_STOP
     return C.EXIT_OK if data["converged"] else C.EXIT_FAILED
 
 

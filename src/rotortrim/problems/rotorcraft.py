@@ -40,6 +40,10 @@ from rotortrim.solver.result import TrimResult, to_jsonable
 
 DEG = math.pi / 180.0
 
+#: Status and reason of a trim that converged with a rotor beyond a flap or teeter stop (CLI exit status 3).
+STATUS_ON_STOP = 9
+REASON_ON_STOP = "converged_on_stop"
+
 
 @dataclass(frozen=True)
 class TrimAxis:
@@ -490,18 +494,39 @@ class RotorcraftTrimResult:
 
     @property
     def status(self) -> int:
-        """Integer status (:class:`~rotortrim.solver.TrimStatus`); 0 is converged."""
+        """Integer status (:class:`~rotortrim.solver.TrimStatus`); 0 is converged, :data:`STATUS_ON_STOP`
+        (9) converged with a rotor beyond a flap or teeter stop."""
+        if self.result.success and self.stops:
+            return STATUS_ON_STOP
         return int(self.result.status)
 
     @property
     def reason(self) -> str:
-        """Reason code: ``converged``, ``max_iterations``, ``limiter_active``, ``singular_jacobian`` ..."""
+        """Reason code: ``converged``, ``converged_on_stop``, ``max_iterations``, ``limiter_active``,
+        ``singular_jacobian`` ..."""
+        if self.result.success and self.stops:
+            return REASON_ON_STOP
         return self.result.reason
 
     @property
     def message(self) -> str:
-        """Why the trim stopped, in words."""
-        return self.result.message
+        """Why the trim stopped, in words (and which rotors sit beyond a flap or teeter stop)."""
+        if not self.stops:
+            return self.result.message
+        where = ", ".join(f"{r} {deg:.3g} deg" for r, deg in self.stops.items())
+        return (f"{self.result.message}; but the flapping is beyond a flap/teeter stop ({where} past the stop, "
+                "averaged over the last revolution): the trim rests on the stop spring, not on the rotor")
+
+    @property
+    def stops(self) -> dict[str, float]:
+        """``{rotor: deg}`` of the rotors whose blades went beyond a flap or teeter stop in the returned
+        point's averaging window (the revolution average of ``ROTOR.stop``, deg); empty if none."""
+        out = {}
+        for name in self.problem.simulator.packed.rotor_names:
+            deg = float((self.result.outputs or {}).get(f"{name}.stop_deg", 0.0))
+            if deg > 0.0:
+                out[name] = deg
+        return out
 
     @property
     def nit(self) -> int:
@@ -798,7 +823,9 @@ __all__ = [
     "DEFAULT_AXES",
     "DEFAULT_RESIDUALS",
     "RESIDUAL_NAMES",
+    "REASON_ON_STOP",
     "SOLVER_DEFAULTS",
+    "STATUS_ON_STOP",
     "VARIABLE_NAMES",
     "OperatingPoint",
     "RotorcraftTrim",
