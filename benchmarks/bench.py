@@ -11,14 +11,15 @@ import bench_model  # noqa: E402
 
 
 def main() -> None:
-    print("== model (bell206)")
+    print("== model (right-hand side: bell206 uniform and Pitt-Peters, bo105; runs: bell206)")
     bench_model.main()
     try:
         import bench_trim
     except ImportError:  # pragma: no cover
         return
-    print("\n== trim (bell206, zero initial guess)")
-    bench_trim.main()
+    print("\n== trim (zero initial guess)")
+    bench_trim.main(aircraft="bell206")
+    bench_trim.main(aircraft="bo105")
 
 
 if __name__ == "__main__":

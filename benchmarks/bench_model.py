@@ -1,11 +1,13 @@
 """Model benchmarks: one right-hand-side evaluation, one 12-revolution hold run, a batch of 14 runs.
 
-Run with ``make bench``. Targets (2-core machine): <= 3 us per evaluation, <= 5 ms per 12-revolution hold
-run, the batch of 14 at least 1.7x faster than 14 runs one after another.
+Run with ``make bench``. Targets (2-core machine): <= 3 us per evaluation (bell206, uniform inflow),
+<= 3.5 us with Pitt-Peters inflow on its main rotor, <= 6 us for bo105; <= 5 ms per 12-revolution hold run,
+the batch of 14 at least 1.7x faster than 14 runs one after another.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
@@ -33,22 +35,45 @@ def best_of(fn, repeat=7):
     return min(times)
 
 
+def rhs_cost(aircraft, repeat: int = 200) -> float:
+    """Best-of-``repeat`` cost [s] of one right-hand-side evaluation of ``aircraft`` settled at 30 m/s."""
+    sim = Simulator(aircraft)
+    fc = FlightCondition(speed_m_s=30.0)
+    u = controls_array({"collective": 8.0, "longitudinal_cyclic": 2.0, "pedal": 6.0})
+    x = sim.run(sim.initial_state(fc, pitch_rad=-0.03), u, fc, revolutions=12).state
+    xdot, y, work = np.zeros(sim.n_states), np.zeros(sim.n_outputs), np.zeros(sim.n_work)
+    n = 2000
+    en = fc.environment()
+    _rhs_loop(10, x, u, en, sim.model, xdot, y, work)
+    return best_of(lambda: _rhs_loop(n, x, u, en, sim.model, xdot, y, work), repeat=repeat) / n
+
+
+def bell206_pitt_peters():
+    """bell206 with Pitt-Peters inflow on its main rotor (the built-in keeps the paper's uniform inflow)."""
+    ac = load_aircraft("bell206")
+    return dataclasses.replace(ac, rotors=(dataclasses.replace(ac.rotors[0], inflow="pitt_peters"), *ac.rotors[1:]))
+
+
+def rhs_costs() -> dict:
+    """Right-hand-side cost [us] of bell206 (uniform), bell206 with Pitt-Peters and bo105, printed with targets."""
+    res = {
+        "bell206_uniform_us": rhs_cost(load_aircraft("bell206")) * 1e6,
+        "bell206_pitt_peters_us": rhs_cost(bell206_pitt_peters()) * 1e6,
+        "bo105_us": rhs_cost(load_aircraft("bo105")) * 1e6,
+    }
+    print(f"right-hand side, bell206 (uniform):      {res['bell206_uniform_us']:8.2f} us   (target <= 3 us)")
+    print(f"right-hand side, bell206 (Pitt-Peters):  {res['bell206_pitt_peters_us']:8.2f} us   (target <= 3.5 us)")
+    print(f"right-hand side, bo105:                  {res['bo105_us']:8.2f} us   (target <= 6 us)")
+    return res
+
+
 def main() -> dict:
+    costs = rhs_costs()
     sim = Simulator(load_aircraft("bell206"))
     fc = FlightCondition(speed_m_s=30.0)
     x0 = sim.initial_state(fc, pitch_rad=-0.03)
     u = controls_array({"collective": 8.0, "longitudinal_cyclic": 2.0, "pedal": 6.0})
     en = fc.environment()
-    # settle so the evaluation is representative
-    x = sim.run(x0, u, fc, revolutions=12).state
-    xdot = np.zeros(sim.n_states)
-    y = np.zeros(sim.n_outputs)
-    work = np.zeros(sim.n_work)
-    # many short repeats, best taken: filters out other processes on a shared machine
-    n = 2000
-    _rhs_loop(10, x, u, en, sim.model, xdot, y, work)
-    t_rhs = best_of(lambda: _rhs_loop(n, x, u, en, sim.model, xdot, y, work), repeat=200) / n
-
     sim.run(x0, u, fc, revolutions=12)
     t_run = best_of(lambda: sim.run(x0, u, fc, revolutions=12), repeat=50)
 
@@ -61,13 +86,13 @@ def main() -> dict:
     t_batch = best_of(lambda: sim.run_batch(X, U, E, revolutions=12), repeat=15)
     t_serial = best_of(lambda: [sim.run(X[i], U[i], fc, revolutions=12) for i in range(n_batch)], repeat=5)
     res = {
-        "rhs_us": t_rhs * 1e6,
+        **costs,
+        "rhs_us": costs["bell206_uniform_us"],
         "hold_run_12rev_ms": t_run * 1e3,
         "batch14_ms": t_batch * 1e3,
         "serial14_ms": t_serial * 1e3,
         "batch_speedup": t_serial / t_batch,
     }
-    print(f"right-hand side, bell206:            {res['rhs_us']:8.2f} us   (target <= 3 us)")
     print(f"12-revolution hold run (432 steps):  {res['hold_run_12rev_ms']:8.2f} ms   (target <= 5 ms)")
     print(f"14 runs batched:                     {res['batch14_ms']:8.2f} ms")
     print(f"14 runs one after another:           {res['serial14_ms']:8.2f} ms")

@@ -1,4 +1,5 @@
-"""Trim benchmarks: one whole trim of bell206 from a zero guess at hover and at 50 m/s (library defaults).
+"""Trim benchmarks: one whole trim of bell206 and of bo105 from a zero guess at hover and at 50 m/s (library
+defaults).
 
 Run with ``make bench`` (or ``python benchmarks/bench_trim.py``). Reported per trim: wall time (best and
 median of several, compiled code cached and warmed up first; the time includes building the problem, as a
@@ -48,8 +49,9 @@ def bench_case(aircraft, condition: FlightCondition, repeat: int = 9) -> dict:
     }
 
 
-def main(repeat: int = 9) -> dict:
-    ac = load_aircraft("bell206")
+def main(repeat: int = 9, aircraft: str = "bell206") -> dict:
+    """Benchmark the trims of ``aircraft`` (a built-in name), ``repeat`` times each; prints and returns them."""
+    ac = load_aircraft(aircraft)
     threads = numba.get_num_threads()
     out: dict = {"targets": {"wall_s": TARGET_WALL_S, "rhs_evaluations": TARGET_RHS}, "threads": threads,
                  "cases": {}, "single_thread_s": {}}
@@ -64,6 +66,7 @@ def main(repeat: int = 9) -> dict:
                 out["single_thread_s"][name] = bench_case(ac, fc, repeat=repeat)["wall_s_best"]
         finally:
             numba.set_num_threads(threads)
+    print(f"{aircraft}:")
     print(f"{'case':<8} {'conv':>4} {'iter':>4} {'runs':>5} {'rhs evals':>9} {'best s':>8} {'median s':>8}  "
           f"targets: <= {TARGET_WALL_S:g} s, <= {TARGET_RHS:,} rhs")
     for name, r in out["cases"].items():

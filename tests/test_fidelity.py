@@ -451,3 +451,42 @@ def test_bad_geometry_is_a_named_error(what, rotor_line, blade_lines, key, says,
     path.write_text(text, encoding="utf-8")
     assert main(["trim", "--aircraft", str(path)]) == 2
     assert key in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------------------------- 6. bo105
+
+
+@pytest.mark.parametrize("speed", [float(v) for v in range(0, 75, 5)])
+def test_bo105_trims_from_zero_guess(speed):
+    """The built-in Bo105 (hingeless rotor, Pitt-Peters inflow, Padfield's fuselage) trims from a zero guess at
+    every speed 0..70 m/s with the library's defaults (measured: 3-5 iterations)."""
+    r = trim("bo105", speed_m_s=speed)
+    assert r.success and r.reason == "converged", (speed, r.message)
+    assert r.residual_norm < 1e-3
+
+
+def test_bo105_flap_frequency_and_sources():
+    """The hingeless hub: 1 + K_beta / (I Omega^2) = 1.248, a flap frequency of 1.117/rev (Padfield's data);
+    every number of the definition carries its source tag on its line, or sits under the fuselage block whose
+    comment gives the source of its tables."""
+    from rotortrim.aircraft import load_aircraft
+    from rotortrim.aircraft.loader import _builtin_dir
+
+    ac = load_aircraft("bo105")
+    main = ac.rotor("main")
+    omega = ac.drivetrain.rpm * 2 * math.pi / 60
+    nu = math.sqrt(1.0 + main.flap_spring_Nm_per_rad / (main.blades[0].flap_inertia_kgm2 * omega**2))
+    assert nu == pytest.approx(1.117, abs=1e-3)
+    table_keys = {"alpha_deg", "cx", "cz", "cm", "beta_deg", "cy", "cl", "cn", "reference_area_m2",
+                  "reference_length_m"}
+    for line in (_builtin_dir() / "bo105.toml").read_text(encoding="utf-8").splitlines():
+        if line.lstrip().startswith("#"):
+            continue
+        key, _, rest = line.partition(" = ")
+        value = rest.split("#")[0].strip()
+        if not value or not (value[0].isdigit() or value[0] in "-[") or key.strip() in table_keys:
+            continue
+        if key.strip() in ("cg_m", "cant_right_deg", "tilt_fwd_deg", "gear_ratio", "dihedral_deg", "hinge_offset_m",
+                           "stations", "azimuth_points"):
+            continue  # layout choices of the model (the CG origin, a level shaft, the station count), not data
+        assert "[" in rest.split("#", 1)[-1] or "Gessow" in line, f"no source tag: {line}"

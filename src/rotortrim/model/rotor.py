@@ -147,8 +147,12 @@ def blade_position(k, n_pos, az0, precone, sign, q, q_dot):
 @njit(cache=True, inline="always")
 def blade_axes(psi, beta, dirn):
     """cos/sin of psi and beta and the blade's unit vectors e_r, e_t, u, w, h (module docstring)."""
-    cp = math.cos(psi)
-    sp = math.sin(psi)
+    return blade_axes_cs(math.cos(psi), math.sin(psi), beta, dirn)
+
+
+@njit(cache=True, inline="always")
+def blade_axes_cs(cp, sp, beta, dirn):
+    """:func:`blade_axes` from cos(psi) = ``cp`` and sin(psi) = ``sp``."""
     cb = math.cos(beta)
     sb = math.sin(beta)
     e_r = (-cp, dirn * sp, 0.0)
@@ -183,14 +187,15 @@ def blade_pitch(coll, a_s, a_c, pitch0, kp, flap, cp, sp):
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "nsz", "arcp"})
 def blade_element_sums(
-    j0, j1, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid, prandtl, tl
+    j0, j1, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid, tl
 ):
     """Integrate the section loads of stations ``j0 <= j < j1`` of one blade; returns sums of F_t, F_n,
     s F_t, s F_n and the pitching moment.
 
     ``U.e_t = a_t + s b_t - om (e + s cos(beta))`` and ``U.w = a_w + s (b_w - beta_dot)`` give the air
     velocity at a station s = r - e from the hinge (linear in s, so precomputed per blade). The lift of a
-    station is multiplied by its constant tip-loss weight, or with ``prandtl`` by ``tl[j]`` (Prandtl's F).
+    station is multiplied by its tip-loss weight ``tl[j]`` (the constant factor's lifting fraction, or
+    Prandtl's F).
     Compiled on its own (not inlined) so that its fastmath flags apply to this loop only.
     """
     sft = 0.0
@@ -213,7 +218,7 @@ def blade_element_sums(
         alpha = theta + stj[S_TWIST] - math.atan2(up, ut)
         cl, cd, cm = airfoil_coefficients(af_data, af_grid, int(stj[S_AF]), alpha, umag * inv_a)
         qc = half_rho * u2 * c * stj[S_DR]
-        lift = qc * cl * (tl[j] if prandtl else stj[S_WLIFT])
+        lift = qc * cl * tl[j]
         drag = qc * cd
         ft = (-lift * up - drag * ut) / umag
         fn = (lift * ut - drag * up) / umag
@@ -395,6 +400,44 @@ def hub_loads_on_body(rpi, f_hub, m_hub, r_h):
     return f_b, m_b
 
 
+# ------------------------------------------------------------- steps 3-5 for hub-arm stations and quasi-static discs
+
+
+@njit(cache=True, error_model="numpy")
+def hub_arm_loads(
+    cp, sp, precone, dirn, coll, a_s, a_c, pitch0, u0_hub, ws, e, v1, n_in, st_ib, om, rho, a_snd, af_data, af_grid, tl
+):
+    """Aerodynamic force and moment about the hub centre (shaft frame) of a blade's ``n_in`` stations inboard
+    of its hinge: on the hub arm at the precone, not flapping (steps 2 and 3 with beta = beta_p, beta' = 0).
+    Compiled on its own so that the main loop stays small where no rotor has such stations."""
+    cp0, sp0, cb0, sb0, e_r0, e_t0, u_0, w_0, h_0 = blade_axes_cs(cp, sp, precone, dirn)
+    theta0 = blade_pitch(coll, a_s, a_c, pitch0, 0.0, 0.0, cp0, sp0)
+    a_t0, b_t0, a_w0, b_w0 = blade_air_velocity(u0_hub, ws, cross(ws, u_0), e, e_r0, e_t0, w_0)
+    a_w0 -= cb0 * v1 * e
+    b_w0 -= cb0 * cb0 * v1
+    i_ft, i_fn, i_sft, i_sfn, i_mp = blade_element_sums(
+        0, n_in, st_ib, e, theta0, a_t0, b_t0, a_w0, b_w0, om, cb0, 0.0, rho, a_snd, af_data, af_grid, tl
+    )
+    return blade_aero_loads(i_ft, i_fn, i_sft, i_sfn, i_mp, e, e_r0, e_t0, u_0, w_0, dirn)
+
+
+@njit(cache=True, error_model="numpy")
+def quasi_static_sample(bpk, e, om, e_r, e_t, u, w, h, ws, wxu, ahub, gs, beta, beta_dot, beta_ddot, cb, sb, m_aero, m_stop):
+    """Steps 4 and 5 at one azimuth sample of a quasi-statically flapping disc: the flap-equation residual
+    (moments - I beta'') [N m] and the blade's relative momentum rate (force, moment about the hub centre)
+    with its known beta'' share (S w beta'', (e S e_r x w + I h) beta''). Compiled on its own (see above)."""
+    bm = bpk[B_M]
+    bs = bpk[B_S]
+    bi = bpk[B_I]
+    a0, t0, a1, t1 = blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb)
+    gen = flap_moment(bs, bi, bpk[B_K], beta, bpk[B_PRECONE], u, h, a0, t0, a1, t1, gs, m_aero) + m_stop
+    er_e = scale(e, e_r)
+    f_rel, m_rel = blade_relative_momentum_rate(bm, bs, bi, er_e, u, a0, a1)
+    f_rel = add(f_rel, scale(bs * beta_ddot, w))
+    m_rel = add(m_rel, scale(beta_ddot, add(scale(bs, cross(er_e, w)), scale(bi, h))))
+    return gen - bi * beta_ddot, f_rel, m_rel
+
+
 # ------------------------------------------------------------------------------------------------- the kernel
 
 
@@ -457,10 +500,12 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
     for j in range(nq):
         work[gen_off + j] = 0.0  # generalised flap force
         work[gen_off + nq + j] = 0.0  # generalised flap inertia
-    tl = work[gen_off + 2 * nb : gen_off + 2 * nb + n_st]
-    prandtl = rpi[R_PRANDTL] > 0.5
-    if prandtl:
+    tl = work[gen_off + 2 * nb : gen_off + 2 * nb + n_st]  # tip-loss weight of each station's lift
+    if rpi[R_PRANDTL] > 0.5:
         prandtl_tip_loss(rpi, st[i, 0], x, soff, vs, om, tl)
+    else:
+        for j in range(n_st):
+            tl[j] = st[i, 0, j, S_WLIFT]
     qs0 = x[qoff] if qsf else 0.0
     qs1c = x[qoff + 1] if qsf else 0.0
     qs1s = x[qoff + 2] if qsf else 0.0
@@ -485,14 +530,14 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
         q = 0.0 if quasi else x[soff + ni + dof]
         q_dot = 0.0 if quasi else x[soff + ni + nq + dof]
         psi, beta, beta_dot = blade_position(k, n_pos, az0, bpk[B_PRECONE], sign, q, q_dot)
+        cq = math.cos(psi)
+        sq = math.sin(psi)
         beta_ddot = 0.0
         if qsf:
-            cq = math.cos(psi)
-            sq = math.sin(psi)
             beta += qs0 + qs1c * cq + qs1s * sq
             beta_dot = om * (qs1s * cq - qs1c * sq)
             beta_ddot = -om * om * (qs1c * cq + qs1s * sq)
-        cp, sp, cb, sb, e_r, e_t, u, w, h = blade_axes(psi, beta, dirn)
+        cp, sp, cb, sb, e_r, e_t, u, w, h = blade_axes_cs(cq, sq, beta, dirn)
         wxu = cross(ws, u)
         # 2. blade pitch
         theta = blade_pitch(coll, a_s, a_c, bpk[B_PITCH0], kp, beta - bpk[B_PRECONE], cp, sp)
@@ -503,24 +548,17 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
         b_w -= cb * cb * v1
         sft, sfn, ssft, ssfn, smp = blade_element_sums(
             n_in, n_st, st[i, kb], e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid,
-            prandtl, tl,
+            tl,
         )
         f_blade, m_blade = blade_aero_loads(sft, sfn, ssft, ssfn, smp, e, e_r, e_t, u, w, dirn)
         fa = add(fa, scale(weight, f_blade))
         ma = add(ma, scale(weight, m_blade))
         if n_in > 0:
             # stations inboard of the hinge: on the hub arm, at the precone, not flapping
-            b0 = bpk[B_PRECONE]
-            cp0, sp0, cb0, sb0, e_r0, e_t0, u_0, w_0, h_0 = blade_axes(psi, b0, dirn)
-            theta0 = blade_pitch(coll, a_s, a_c, bpk[B_PITCH0], 0.0, 0.0, cp0, sp0)
-            a_t0, b_t0, a_w0, b_w0 = blade_air_velocity(u0_hub, ws, cross(ws, u_0), e, e_r0, e_t0, w_0)
-            a_w0 -= cb0 * v1 * e
-            b_w0 -= cb0 * cb0 * v1
-            i_ft, i_fn, i_sft, i_sfn, i_mp = blade_element_sums(
-                0, n_in, st[i, kb], e, theta0, a_t0, b_t0, a_w0, b_w0, om, cb0, 0.0, rho, a_snd, af_data, af_grid,
-                prandtl, tl,
+            f_in, m_in = hub_arm_loads(
+                cq, sq, bpk[B_PRECONE], dirn, coll, a_s, a_c, bpk[B_PITCH0], u0_hub, ws, e, v1, n_in, st[i, kb], om,
+                rho, a_snd, af_data, af_grid, tl,
             )
-            f_in, m_in = blade_aero_loads(i_ft, i_fn, i_sft, i_sfn, i_mp, e, e_r0, e_t0, u_0, w_0, dirn)
             fa = add(fa, scale(weight, f_in))
             ma = add(ma, scale(weight, m_in))
         beta_sum += beta
@@ -546,20 +584,12 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
             store_flap_share(work, W_BLADE * k, dof, sign, bs, bi, er_e, w, h)
         elif qsf:
             # 4. inertial loads and 5. the flap equation of the quasi-statically flapping disc sample
-            bm = bpk[B_M]
-            bs = bpk[B_S]
-            bi = bpk[B_I]
-            a0, t0, a1, t1 = blade_accelerations(e, om, e_r, e_t, u, w, ws, wxu, ahub, beta_dot, cb, sb)
-            gen = flap_moment(bs, bi, bpk[B_K], beta, bpk[B_PRECONE], u, h, a0, t0, a1, t1, gs, ssfn) + m_stop
-            res = gen - bi * beta_ddot
+            res, f_rel, m_rel = quasi_static_sample(
+                bpk, e, om, e_r, e_t, u, w, h, ws, wxu, ahub, gs, beta, beta_dot, beta_ddot, cb, sb, ssfn, m_stop
+            )
             res0 += res / n_pos
             res1c += 2.0 * res * cp / n_pos
             res1s += 2.0 * res * sp / n_pos
-            er_e = scale(e, e_r)
-            f_rel, m_rel = blade_relative_momentum_rate(bm, bs, bi, er_e, u, a0, a1)
-            # with beta'' known: S w beta'' and (e S e_r x w + I h) beta'' join the relative parts
-            f_rel = add(f_rel, scale(bs * beta_ddot, w))
-            m_rel = add(m_rel, scale(beta_ddot, add(scale(bs, cross(er_e, w)), scale(bi, h))))
             fin = sub(fin, scale(weight, f_rel))
             mi = sub(mi, scale(weight, m_rel))
 
