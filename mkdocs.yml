@@ -19,10 +19,13 @@ nav:
   - Command line: cli.md
   - Aircraft definitions: aircraft.md
   - Models we did not write (JSBSim, FMI): adapters.md
+  - Validation: validation.md
   - Sources of the built-in numbers:
       - sources/README.md
       - Bell 206-like: sources/bell206.md
       - UH-1H: sources/uh1h.md
+      - Bo 105: sources/bo105.md
+      - Bo 105 parameter sheet: sources/bo105_sheet.md
   - API reference:
       - Front door: api/front-door.md
       - Vocabulary (signals): api/signals.md

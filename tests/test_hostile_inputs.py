@@ -37,6 +37,8 @@ from rotortrim.sim.simulator import Simulator, controls_array
 
 BELL = resources.files("rotortrim.aircraft").joinpath("builtin/bell206.toml").read_text(encoding="utf-8")
 C81 = resources.files("rotortrim.airfoils").joinpath("data/naca0012.c81").read_text(encoding="utf-8")
+# the line of bell206's mass_kg (a message names it)
+_BELL_MASS_LINE = next(n for n, line in enumerate(BELL.splitlines(), 1) if line.startswith("mass_kg = "))
 SRC = str(Path(rotortrim.__file__).resolve().parents[1])
 
 
@@ -191,7 +193,7 @@ DEFINITIONS = [
     (r"^radius_m = 5.08.*$", "radius_m = 1e30", "rotor[0] (main).radius_m", "0.01..50 m"),
     (r"^chord_m = 0.33.*$", "chord_m = 1e30", "rotor[0] (main).blade.chord_m", "0.001..5 m"),
     (r"^engine_torque_Nm = .*$", "engine_torque_Nm = -1e300", "drivetrain.engine_torque_Nm", "-1e+08..1e+08"),
-    (r"^mass_kg = 1451.*$", "mass_kg = " + "9" * 5000, "line 15: mass_kg: TOML value cannot be read",
+    (r"^mass_kg = 1451.*$", "mass_kg = " + "9" * 5000, f"line {_BELL_MASS_LINE}: mass_kg: TOML value cannot be read",
      "at most 1e+09"),
     (r"^cg_m = .*$", "cg_m = " + "[" * 5000 + "]" * 5000, "TOML nested too deeply", "two levels"),
     (r'^name = "bell206"', 'name = "bell\\u001b[31mRED"', "name = ", "U+001B"),

@@ -169,6 +169,8 @@ AIRFOIL: dict[str, Limit] = _table(
     Limit("airfoil.cd", "", -0.1, 5.0, "a section's drag coefficient is about 0.006..2.1, the "
           "most for a flat plate broadside"),
     Limit("airfoil.cm", "", -2.0, 2.0, "section pitching-moment coefficients stay within about -0.6..0.6"),
+    Limit("fuselage.coefficient", "", -50.0, 50.0, "fuselage force and moment coefficients on its reference "
+          "area and length are of order 1 (a bluff body broadside about 1.2, Padfield's Bo 105 up to about 5)"),
 )
 
 #: Controls, attitudes, initial guesses, solver options and run lengths.

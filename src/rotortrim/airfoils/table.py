@@ -162,6 +162,10 @@ class AirfoilTable:
         Mach breakpoints [-], strictly increasing.
     cl, cd, cm : numpy.ndarray
         Coefficient values [-], shape ``(n_alpha, n_mach)``.
+    kind : str
+        ``"airfoil"`` (a section: the coefficients' physical ranges are :data:`rotortrim.limits.AIRFOIL`'s
+        ``airfoil.*``) or ``"fuselage"`` (a fuselage's coefficient tables in the same form, any of its force
+        and moment coefficients within ``fuselage.coefficient``).
     """
 
     name: str
@@ -175,6 +179,7 @@ class AirfoilTable:
     cm_alpha_deg: np.ndarray
     cm_mach: np.ndarray
     cm: np.ndarray
+    kind: str = "airfoil"
 
     def __post_init__(self) -> None:
         src = str(self.source)
@@ -217,7 +222,7 @@ class AirfoilTable:
                 )
             _check_range(mach, limits.AIRFOIL["airfoil.mach"], f"{coef.upper()} Mach number", src)
             _check_range(alpha, limits.AIRFOIL["airfoil.alpha_deg"], f"{coef.upper()} alpha", src)
-            lim = limits.AIRFOIL[f"airfoil.{coef}"]
+            lim = limits.AIRFOIL["fuselage.coefficient" if self.kind == "fuselage" else f"airfoil.{coef}"]
             if not (np.all(vals >= lim.lo) and np.all(vals <= lim.hi)):
                 k = int(np.flatnonzero((vals < lim.lo) | (vals > lim.hi))[0])
                 ia, im = divmod(k, mach.size)
