@@ -184,3 +184,17 @@ def test_bad_initial_guess_names(bell):
         trim(bell, FlightCondition(), initial_deg={"colective": 5})
     with pytest.raises(ValueError, match="finite"):
         trim(bell, FlightCondition(), initial_deg={"pitch": float("nan")})
+
+
+def test_cold_start_seeds_the_lifting_rotors_inflow(bell):
+    """A cold run starts with the main rotor's inflow at Glauert's value for the weight (hover: momentum
+    theory's sqrt(W / (2 rho A))), the tail rotor's (thrust sideways, not lifting) at zero."""
+    from rotortrim.problems.rotorcraft import RotorcraftTrim
+
+    p = RotorcraftTrim(bell, FlightCondition())
+    x = p.cold_state(0.0, 0.0)
+    names = p.simulator.state_names
+    weight = bell.mass.mass_kg * G
+    area = math.pi * bell.rotors[0].radius_m ** 2
+    assert x[names.index("main.inflow")] == pytest.approx(math.sqrt(weight / (2 * 1.225 * area)), rel=1e-6)
+    assert x[names.index("tail.inflow")] == 0.0

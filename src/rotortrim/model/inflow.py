@@ -51,7 +51,12 @@ from rotortrim.model.vec import add, cross, mat_t_vec
 _K_SKEW = 15.0 * math.pi / 64.0
 _M0 = 8.0 / (3.0 * math.pi)
 _M1 = 16.0 / (45.0 * math.pi)
-WASH_EDGE = 0.1  # half-width of the wake edge as a fraction of R (smooth switch, see rotor_wash)
+# Half-width of the wake edge as a fraction of R (smooth switch, see rotor_wash). A surface or the fuselage is
+# washed at one point but spans 0.2-0.4 R (bell206's fin 1.2 m, stabiliser 2 m, R = 5.08 m), and the wake's
+# edge is a shear layer that thickens downstream: 0.3 R covers that extent. Measured: with 0.1 R the wash
+# switched over so short a range of attitude that bell206's zero-guess trim failed at 26 m/s (max iterations,
+# norm 0.24) and took 7 iterations at 25 m/s; with 0.3 R every speed 0..65 m/s converges in at most 6.
+WASH_EDGE = 0.3
 
 
 @njit(cache=True, inline="always")

@@ -335,7 +335,7 @@ class RotorcraftTrim(TrimProblem):
         rho = self.environment[L.E_RHO]
         weight = p.mp[L.M_MASS] * self.environment[L.E_G]
         vb = x[0:3]
-        lifting = [i for i in range(p.rp.shape[0]) if -p.rp[i, L.R_C + 8] > math.cos(math.radians(30.0))]
+        lifting = [i for i in range(p.rp.shape[0]) if p.rp[i, L.R_C + 8] > math.cos(math.radians(30.0))]
         for i in lifting:
             c_bs = p.rp[i, L.R_C : L.R_C + 9].reshape(3, 3)
             vs = c_bs.T @ vb
