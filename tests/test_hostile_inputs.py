@@ -374,6 +374,22 @@ def test_chunked_runs_give_the_same_bits(monkeypatch):
     np.testing.assert_array_equal(one_b.finite, cut_b.finite)
 
 
+def test_chunked_flights_give_the_same_bits(monkeypatch):
+    """A free flight from a trim with the SCAS (its rate filter carried across chunks) and a pilot doublet,
+    cut in chunks of 7 steps, equals the flight in one call, bit for bit."""
+    from rotortrim.flight.free import Doublet, Scas
+
+    trimmed = rotortrim.trim("bell206", speed_m_s=20.0)
+    kw = {"duration_s": 1.0, "hold_s": 0.2, "scas": Scas.paper(), "inputs": [Doublet("longitudinal_cyclic", 0.5, 0.2, 0.2)]}
+    one = rotortrim.fly(trimmed, **kw)
+    monkeypatch.setattr(_longrun, "SINGLE_CHUNK_STEPS", 0)
+    monkeypatch.setattr(_longrun, "FIRST_CHUNK_STEPS", 7)
+    monkeypatch.setattr(_longrun, "CHUNK_SECONDS", 0.0)
+    cut = rotortrim.fly(trimmed, **kw)
+    assert one.history.tobytes() == cut.history.tobytes() and one.controls.tobytes() == cut.controls.tobytes()
+    assert one.rhs_evaluations == cut.rhs_evaluations
+
+
 class _Tty(io.StringIO):
     def isatty(self):
         return True

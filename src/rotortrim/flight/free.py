@@ -30,6 +30,7 @@ import numpy as np
 
 from rotortrim import signals as S
 from rotortrim._io import atomic_write
+from rotortrim._longrun import run_in_chunks
 from rotortrim.model import layout as L
 from rotortrim.sim.condition import FlightCondition, real_number
 from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, flight_kernel
@@ -444,11 +445,16 @@ def fly(
     s = np.zeros((N_STAGES_MAX + 1, nx))
     announce_compile(flight_kernel)
     n_filt = simulator.steps_per_rev if scas.notch else 1
-    n_rhs = flight_kernel(
-        x, np.ascontiguousarray(sched), scas.matrix(), np.array(x_trim[3:6], dtype=float), condition.environment(),
-        n_hold, METHODS[simulator.method], dt, simulator.model, rec, u_rec, s[:N_STAGES_MAX], s[N_STAGES_MAX],
-        np.zeros(ny), np.zeros(simulator.n_work), np.zeros(L.N_U), np.zeros((n_filt, 3)), np.zeros(3),
-    )
+    sched = np.ascontiguousarray(sched)
+    gains, rates_ref, en = scas.matrix(), np.array(x_trim[3:6], dtype=float), condition.environment()
+    y, work, u, rate_buf, rates = np.zeros(ny), np.zeros(simulator.n_work), np.zeros(L.N_U), np.zeros((n_filt, 3)), np.zeros(3)
+
+    def chunk(begin: int, end: int) -> int:
+        return flight_kernel(x, sched, gains, rates_ref, en, n_hold, METHODS[simulator.method], dt, simulator.model,
+                             rec, u_rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work, u, rate_buf, rates, begin, end)
+
+    # in chunks of about 0.1 s of computing: Ctrl-C and SIGTERM reach Python between them (same bits)
+    n_rhs = run_in_chunks(chunk, n + 1, simulator.steps_per_rev, "revolutions")
     return FlightResult(
         time_s=t, history=rec, controls=u_rec, x_trim=np.array(x_trim, dtype=float), u_trim=u0.copy(), dt_s=dt,
         hold_s=n_hold * dt, duration_s=n_free * dt, state_signals=simulator.state_signals,

@@ -164,7 +164,7 @@ def feedback_controls(rates, u_pilot, gains, rates_ref, u):
 
 @njit(cache=True, error_model="numpy")
 def flight_kernel(x, u_sched, gains, rates_ref, en, n_hold, method, dt, model, rec, u_rec, k, xt, y, work, u,
-                  rate_buf, rates):
+                  rate_buf, rates, step_begin, step_end):
     """Hold for ``n_hold`` steps, then fly free, for ``u_sched.shape[0]`` steps of ``dt`` seconds in all.
 
     The same explicit Runge-Kutta loop as :func:`run_kernel`, with controls that change within the run:
@@ -175,20 +175,24 @@ def flight_kernel(x, u_sched, gains, rates_ref, en, n_hold, method, dt, model, r
     n/rev vibration of the rates does not reach the cyclic (the buffer starts filled with the trim's rates,
     ``rates_ref``). ``rates`` is scratch (3). ``rec`` (``(n_steps + 1, n_x + n_y)``) receives the state and
     outputs at the start of every step and the final state, ``u_rec`` (``(n_steps + 1, N_U)``) the controls
-    applied there. ``u`` is scratch for the controls. Returns the number of right-hand-side evaluations,
-    negated if the state became non-finite (the run then stops; the rows of ``rec`` not reached are left as
+    applied there. ``u`` is scratch for the controls. Only the loop's iterations ``step_begin`` to
+    ``step_end - 1`` of ``0 .. n_steps`` run (the last one only records the final state), so that the caller
+    can run it in chunks with the same bits as one call (:func:`rotortrim._longrun.run_in_chunks`);
+    ``rate_buf`` carries the controller's samples from one chunk to the next. Returns the number of
+    right-hand-side evaluations of the chunk, negated if the state became non-finite (the run then stops; the rows of ``rec`` not reached are left as
     they were).
     """
     nx = x.shape[0]
     ny = y.shape[0]
     n_steps = u_sched.shape[0]
     n_filt = rate_buf.shape[0]
-    for i in range(n_filt):
-        for c in range(3):
-            rate_buf[i, c] = rates_ref[c]
+    if step_begin == 0:
+        for i in range(n_filt):
+            for c in range(3):
+                rate_buf[i, c] = rates_ref[c]
     n_rhs = 0
     n_stages = RK_STAGES[method]
-    for step in range(n_steps + 1):
+    for step in range(step_begin, min(step_end, n_steps + 1)):
         # the controller's sample: this step's rates into the moving average
         slot = step % n_filt
         for c in range(3):
