@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 # optional extras a notebook needs (skipped with the reason when missing)
-REQUIRES = {"02_jsbsim_ah1s": ["jsbsim"]}
+REQUIRES = {"02_jsbsim_ah1s": ["jsbsim"], "03_speed_sweep_power": ["xarray"]}
 EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples").glob("*.ipynb"))
 
 
