@@ -20,6 +20,7 @@ nav:
   - Aircraft definitions: aircraft.md
   - Models we did not write (JSBSim, FMI): adapters.md
   - Validation: validation.md
+  - Gallery: gallery.md
   - Sources of the built-in numbers:
       - sources/README.md
       - Bell 206-like: sources/bell206.md
@@ -33,6 +34,8 @@ nav:
       - Generic solver: api/solver.md
       - Simulation: api/sim.md
       - Aircraft definitions: api/aircraft.md
+hooks:
+  - docs_hooks/gallery.py
 plugins:
   - search
   - mkdocstrings:

@@ -24,6 +24,9 @@ def test_site_builds_strict(tmp_path):
     assert out.returncode == 0, out.stderr[-3000:]
     page = (tmp_path / "site" / "api" / "problems" / "index.html").read_text(encoding="utf-8")
     assert "TrimFailure" in page and "RotorcraftTrimResult" in page  # the reference is generated
+    # the gallery's figures are drawn by this version's code at build time (docs_hooks/gallery.py)
+    for name in ("fig1", "fig2", "fig3", "fig4", "fig5", "fig7"):
+        assert (tmp_path / "site" / "gallery" / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
 
 
 def test_every_docs_page_is_in_the_nav():
