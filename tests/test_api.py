@@ -341,3 +341,16 @@ def test_stale_cache_folders_are_pruned(tmp_path):
     removed = prune(tmp_path, current, keep=4)
     assert sorted(p.name for p in removed) == ["old0", "old1", "old2"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["current", "old3", "old4", "old5", "old6"]
+
+
+def test_residuals_are_declared_by_name(fwd):
+    """The residuals are named outputs: the same six in another order give the same trim, rows exchanged;
+    a count that does not match the variables, or an unknown name, is refused before any run."""
+    order = ("wdot", "udot", "vdot", "rdot", "pdot", "qdot")
+    r = rotortrim.trim("bell206", speed_m_s=30, residuals=order)
+    assert r.success and list(r.residuals) == [f"{n}_{'m_s2' if n[0] in 'uvw' else 'rad_s2'}" for n in order]
+    np.testing.assert_allclose(r.x, fwd.x, rtol=0, atol=1e-3 * math.pi / 180)
+    with pytest.raises(ValueError, match=r"7 residuals for 6 trim variables"):
+        rotortrim.trim("bell206", residuals=(*order, "omega_dot"))
+    with pytest.raises(KeyError, match="'wdott': no such signal"):
+        rotortrim.trim("bell206", residuals=("wdott", *order[1:]))

@@ -274,6 +274,12 @@ class RotorcraftTrim(TrimProblem):
         self.variables = axis_variables(self.axes, max_step_deg)
         out = self.simulator.output_signals
         self.residual_signals = tuple(S.find(out, n) for n in residuals)
+        if len(self.residual_signals) != len(self.axes):
+            raise ValueError(
+                f"trim residuals {[s.name for s in self.residual_signals]}: {len(self.residual_signals)} residuals "
+                f"for {len(self.axes)} trim variables ({', '.join(a.variable for a in self.axes)}); give as many "
+                "residuals as variables"
+            )
         self.residuals = tuple(Residual(s.name, unit=s.unit) for s in self.residual_signals)
         self._residual_index = np.array([s.index for s in self.residual_signals], dtype=int)
         # the reported outputs: every output that is not a residual, in display units (computed once)
@@ -787,6 +793,7 @@ def trim(
     cg_m: Sequence[float] | None = None,
     max_step_deg: float = 5.0,
     axes: Sequence[TrimAxis] = DEFAULT_AXES,
+    residuals: Sequence[str] = DEFAULT_RESIDUALS,
     controls_deg: Mapping[str, float] | None = None,
     raise_on_failure: bool = False,
     **options,
@@ -816,6 +823,10 @@ def trim(
         Limiter for angle variables per iteration [deg] (the paper's 5).
     axes : sequence of TrimAxis, optional
         The trim variables and what they drive (default the paper's six, :data:`DEFAULT_AXES`).
+    residuals : sequence of str, optional
+        The averaged outputs driven to zero, as many as there are axes (default the six body accelerations,
+        :data:`DEFAULT_RESIDUALS`; add ``omega_dot`` for a free rotor, e.g. autorotation with the descent
+        rate as a seventh, ``condition`` axis).
     controls_deg : dict, optional
         Fixed values [deg] of the controls that no axis drives (default 0).
     raise_on_failure : bool, optional
@@ -844,7 +855,8 @@ def trim(
     if controls_deg is not None and not isinstance(controls_deg, Mapping):
         raise TypeError(f"controls_deg = {controls_deg!r}: expected a dict {{control: deg}}")
     fixed = {k: math.radians(real_number(v, f"controls_deg {k}")) for k, v in (controls_deg or {}).items()}
-    problem = RotorcraftTrim(ac, cond, settings=settings, max_step_deg=max_step_deg, axes=axes, controls_rad=fixed)
+    problem = RotorcraftTrim(ac, cond, settings=settings, max_step_deg=max_step_deg, axes=axes, residuals=residuals,
+                             controls_rad=fixed)
     x0 = initial_vector(problem.axes, initial if initial is not None else initial_deg)
     for key, value in SOLVER_DEFAULTS.items():
         options.setdefault(key, value)
