@@ -194,8 +194,12 @@ class TrimSettings:
         Start warm runs from the first-order prediction of their settled state.
     """
 
-    cold_revolutions: int = 4  # measured: 4, 5, 6 gave 73, 76, 80 iterations over 20 zero-guess cases
-    warm_revolutions: int = 3
+    # measured on bell206 over 69 zero-guess cases (0..60 m/s by 1 m/s and the 8 robustness cases), all
+    # converged: cold/warm 4/3 revolutions 10,114 rhs evaluations and 3.81 iterations per trim, 3/3 9,330 and
+    # 3.80, 3/2 7,252 and 3.96, 2/2 6,399 and 3.90 (at most 5 iterations in each); 3/2 keeps a margin over the
+    # shortest, reaches 1e-10 in 9 (hover) and 6 (50 m/s) iterations, and trims bo105 0..70 m/s in at most 6
+    cold_revolutions: int = 3
+    warm_revolutions: int = 2
     average_revolutions: int = 1
     integrator: str = "rk3"
     steps_per_rev: int = 36
