@@ -14,6 +14,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - The method: method.md
+  - The model: model.md
   - Defining your own aircraft: own-aircraft.md
   - Conventions: conventions.md
   - Command line: cli.md
@@ -21,6 +22,7 @@ nav:
   - Models we did not write (JSBSim, FMI): adapters.md
   - Validation: validation.md
   - Gallery: gallery.md
+  - Performance: performance.md
   - Sources of the built-in numbers:
       - sources/README.md
       - Bell 206-like: sources/bell206.md
