@@ -53,12 +53,12 @@ def test_free_drivetrain_with_engine_at_demand_equals_governed(bell206, speed):
     xd_gov, y_gov = _rhs(gov, x, u, fc)
     j = 1100.0
     probe = Simulator(_with_drivetrain(bell206, mode="free", polar_inertia_kgm2=j, engine_torque_Nm=0.0))
-    xd0, _ = _rhs(probe, x, u, fc)
-    demand = -j * xd0[L.X_OMEGA]  # J dOmega/dt = 0 - demand
+    _, y0 = _rhs(probe, x, u, fc)
+    demand = -j * y0[L.Y_OMEGA_DOT]  # J dOmega/dt = 0 - demand (hold mode holds the speed, reports dOmega/dt)
     assert demand > 0.0
     free = Simulator(_with_drivetrain(bell206, mode="free", polar_inertia_kgm2=j, engine_torque_Nm=demand))
     xd_free, y_free = _rhs(free, x, u, fc)
-    assert abs(xd_free[L.X_OMEGA]) < 1e-12
+    assert abs(y_free[L.Y_OMEGA_DOT]) < 1e-12 and xd_free[L.X_OMEGA] == 0.0  # held in hold mode
     # round-off: the accelerations are sums of loads of order 1e4 N, 1e4 N m
     np.testing.assert_allclose(y_free[:6], y_gov[:6], rtol=1e-12, atol=1e-12)
 
@@ -83,7 +83,7 @@ def test_engine_off_yaw_moment_is_the_rotors_own_torques(bell206):
     names = [s.name for s in sim.output_signals]
     rotors_m = sum(np.array([y[names.index(f"{r}.m{a}")] for a in "xyz"]) for r in ("main", "tail"))
     n0 = -p.rp[0, L.R_DIR] * p.rp[0, L.R_C : L.R_C + 9].reshape(3, 3)[:, 2]  # rotation vector of the main shaft
-    np.testing.assert_allclose(m_body, rotors_m - j * xdot[L.X_OMEGA] * n0, rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(m_body, rotors_m - j * y[L.Y_OMEGA_DOT] * n0, rtol=1e-10, atol=1e-9)
     # the main rotor's own torque reaches the body about its shaft: its body yaw moment equals its shaft torque
     # (aerodynamic plus the Coriolis torque of flapping) projected on body z, within its in-plane hub forces'
     # lever arm (hub 1.65 m above the CG, shaft tilted 5 deg: |r x F|_z <= 1.65 sin 5 deg |F_xy|)

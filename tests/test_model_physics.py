@@ -629,7 +629,13 @@ def test_free_drivetrain_speed_equation(bell206):
     rhs = (q_engine - q_main - gear_tail * q_tail) / ac.drivetrain.polar_inertia_kgm2
     np.testing.assert_allclose(y[:, out("omega_dot")], rhs, rtol=1e-12, atol=1e-12)
     omega = r.history[:, r.state_names.index("omega")]
-    assert omega[-1] < omega[0]  # engine torque below the rotors' demand: the rotor slows down
+    # hold mode holds the rotor speed with the body (the trim's residual is dOmega/dt at the given speed) ...
+    assert np.all(omega == omega[0]) and r.average("omega_dot") < 0.0
+    # ... free flight integrates it: engine torque below the rotors' demand, the rotor slows down
+    free = sim.run(sim.initial_state(fc), {"collective": 8, "pedal": 5}, fc, revolutions=1, average_revolutions=1,
+                   hold=False, record=True)
+    omega_free = free.history[:, free.state_names.index("omega")]
+    assert omega_free[-1] < omega_free[0]
     # the main rotor's own torque reaches the body: its shaft torque is within 2 % of its aerodynamic torque
     # (the rest is the Coriolis torque of flapping, zero on average)
     np.testing.assert_allclose(q_main.mean(), y[:, out("main.torque")].mean(), rtol=0.02)

@@ -66,7 +66,8 @@ def add_parser(subparsers) -> None:
     s.add_argument("--max-iterations", type=C.number("iterations", ge=1, integer=True),
                    default=_TRIM_DEFAULTS["max_iterations"], metavar="N",
                    help=f"most Newton iterations (default {_TRIM_DEFAULTS['max_iterations']})")
-    s.add_argument("--initial", type=C.assignment([v.name for v in VARIABLES], "deg"), nargs="+",
+    s.add_argument("--initial", type=C.assignment([v.name for v in VARIABLES] + ["climb"], "deg; climb in m/s"),
+                   nargs="+",
                    action="extend", metavar="NAME=VALUE", default=[],
                    help="initial guess [deg], e.g. --initial collective=8 pitch=-2; names: "
                    f"{', '.join(v.name for v in VARIABLES)} (default: all zero)")
@@ -82,6 +83,10 @@ def add_parser(subparsers) -> None:
                    f"(default {_TRIM_DEFAULTS['max_step_deg']:g})")
     s.add_argument("--globalization", choices=GLOBALIZATIONS, default=None,
                    help=f"step-length control (default {_SOLVER_DEFAULTS['globalization']})")
+    s.add_argument("--autorotation", action="store_true",
+                   help="trim in autorotation: engine off, the descent rate a seventh variable ('climb', m/s; "
+                   "its guess --initial climb=V) balancing the rotor-speed acceleration at the nominal speed "
+                   "(Friedman & Rand, section IV.E); the guess starts from climb=-12, collective=2")
     s.add_argument("--no-warm-start", dest="warm_start", action="store_false", default=True,
                    help="start every run cold instead of from the last iterate's settled state")
     r = p.add_argument_group("hold-mode runs")
@@ -149,7 +154,7 @@ def run(args: argparse.Namespace) -> int:
             result = trim(
                 aircraft, condition, initial_deg=initial, epsilon=args.epsilon, max_iterations=args.max_iterations,
                 settings=settings, max_step_deg=args.max_step, warm_start=args.warm_start,
-                callback=_progress(args.max_iterations), **options,
+                callback=_progress(args.max_iterations), autorotation=args.autorotation, **options,
             )
     except ValueError as exc:
         raise C.CliError(C.flagify(str(exc), FLAGS)) from None

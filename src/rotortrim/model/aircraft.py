@@ -124,5 +124,8 @@ def aircraft_rhs(x, u_ctrl, en, hold, model, xdot, y, work):
     for k in range(6):
         y[k] = xdot[k]
     if hold:
+        # hold mode: the body states and the rotor speed are held (a trim's accelerations, the rotor's
+        # included, at the given speed: Friedman & Rand's autorotation residual); azimuth, flap, inflow evolve
         for k in range(N_BODY_STATES):
             xdot[k] = 0.0
+        xdot[X_OMEGA] = 0.0

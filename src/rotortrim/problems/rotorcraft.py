@@ -113,6 +113,22 @@ DEFAULT_AXES: tuple[TrimAxis, ...] = (
 #: The paper's six residuals: the averaged body accelerations.
 DEFAULT_RESIDUALS: tuple[str, ...] = tuple(s.name for s in S.ACCELERATIONS)
 
+#: Autorotation (Friedman & Rand 2008, section IV.E): engine off, the descent rate a seventh trim variable
+#: and the rotor-speed acceleration at the nominal speed (hold mode holds it) the seventh residual.
+AUTOROTATION_AXES: tuple[TrimAxis, ...] = (*DEFAULT_AXES, TrimAxis("climb", "condition", "climb_m_s", "omega_dot"))
+AUTOROTATION_RESIDUALS: tuple[str, ...] = (*DEFAULT_RESIDUALS, "omega_dot")
+#: Its documented initial guess (display units): a descent of 12 m/s and 2 deg of collective, the rest zero.
+AUTOROTATION_GUESS = {"climb": -12.0, "collective": 2.0}
+
+
+def autorotating(aircraft: Aircraft) -> Aircraft:
+    """``aircraft`` with its engine off: a free drivetrain (rotor speed a state; its polar inertia [kg m^2]
+    as defined) with zero engine torque [N m]."""
+    import dataclasses
+
+    return dataclasses.replace(aircraft, drivetrain=dataclasses.replace(aircraft.drivetrain, mode="free",
+                                                                        engine_torque_Nm=0.0))
+
 VARIABLE_NAMES = tuple(a.variable for a in DEFAULT_AXES)
 RESIDUAL_NAMES = DEFAULT_RESIDUALS
 
@@ -799,6 +815,7 @@ def trim(
     axes: Sequence[TrimAxis] = DEFAULT_AXES,
     residuals: Sequence[str] = DEFAULT_RESIDUALS,
     controls_deg: Mapping[str, float] | None = None,
+    autorotation: bool = False,
     raise_on_failure: bool = False,
     **options,
 ) -> RotorcraftTrimResult:
@@ -833,6 +850,12 @@ def trim(
         rate as a seventh, ``condition`` axis).
     controls_deg : dict, optional
         Fixed values [deg] of the controls that no axis drives (default 0).
+    autorotation : bool, optional
+        Trim in autorotation (Friedman & Rand, section IV.E): the engine off (:func:`autorotating`), the
+        descent rate a seventh variable (``climb``, m/s) balancing the rotor-speed acceleration ``omega_dot``
+        at the nominal rotor speed; ``axes`` and ``residuals`` get :data:`AUTOROTATION_AXES` and
+        :data:`AUTOROTATION_RESIDUALS`, and the initial guess starts from :data:`AUTOROTATION_GUESS` (entries
+        of ``initial`` replace its).
     raise_on_failure : bool, optional
         Raise :class:`TrimFailure` (carrying the result and its best iterate) when not converged.
     **options
@@ -856,6 +879,16 @@ def trim(
         ac = with_overrides(ac, mass_kg=mass_kg, cg_m=cg_m)
     if initial is not None and initial_deg is not None:
         raise TypeError("give initial or initial_deg, not both")
+    if not isinstance(autorotation, bool):
+        raise TypeError(f"autorotation = {autorotation!r}: must be True or False")
+    if autorotation:
+        if axes is not DEFAULT_AXES or residuals is not DEFAULT_RESIDUALS:
+            raise TypeError("autorotation=True sets the axes and residuals: leave axes and residuals out")
+        ac, axes, residuals = autorotating(ac), AUTOROTATION_AXES, AUTOROTATION_RESIDUALS
+        given = dict((initial if initial is not None else initial_deg) or {})
+        named = {str(k).removesuffix("_deg").removesuffix("_m_s") for k in given}
+        initial = {**{k: v for k, v in AUTOROTATION_GUESS.items() if k not in named}, **given}
+        initial_deg = None
     if controls_deg is not None and not isinstance(controls_deg, Mapping):
         raise TypeError(f"controls_deg = {controls_deg!r}: expected a dict {{control: deg}}")
     fixed = {k: math.radians(real_number(v, f"controls_deg {k}")) for k, v in (controls_deg or {}).items()}
@@ -872,6 +905,9 @@ def trim(
 
 
 __all__ = [
+    "AUTOROTATION_AXES",
+    "AUTOROTATION_GUESS",
+    "AUTOROTATION_RESIDUALS",
     "DEFAULT_AXES",
     "DEFAULT_RESIDUALS",
     "RESIDUAL_NAMES",
@@ -886,6 +922,7 @@ __all__ = [
     "TrimAxis",
     "TrimFailure",
     "TrimSettings",
+    "autorotating",
     "glauert_inflow",
     "resolve_aircraft",
     "resolve_condition",

@@ -373,8 +373,8 @@ class Simulator:
             The last revolutions over which the outputs are averaged (same rule, at most
             ``revolutions``). Default 2.
         hold : bool, optional
-            Hold mode (default True): the 12 body states stay fixed and their accelerations are reported;
-            rotor azimuth, flapping, inflow and rotor speed evolve. False: free flight.
+            Hold mode (default True): the 12 body states and the rotor speed stay fixed and their
+            accelerations are reported; rotor azimuth, flapping and inflow evolve. False: free flight.
         record : bool, optional
             Whether to keep the time history (:attr:`SimulationResult.history`). Default False.
 
