@@ -354,3 +354,29 @@ def test_residuals_are_declared_by_name(fwd):
         rotortrim.trim("bell206", residuals=(*order, "omega_dot"))
     with pytest.raises(KeyError, match="'wdott': no such signal"):
         rotortrim.trim("bell206", residuals=("wdott", *order[1:]))
+
+
+def test_atomic_write_path_for_writers_that_want_a_path(tmp_path):
+    """The same rules for writers that take a path (NetCDF, Parquet): the umask, nothing left on an error,
+    a special file refused rather than replaced."""
+    from rotortrim._io import atomic_write_path
+
+    old = os.umask(0o077)
+    try:
+        p = atomic_write_path(tmp_path / "a.nc", lambda tmp: Path(tmp).write_bytes(b"data"))
+    finally:
+        os.umask(old)
+    assert p.read_bytes() == b"data" and stat.S_IMODE(p.stat().st_mode) == 0o600
+
+    def boom(tmp):
+        Path(tmp).write_bytes(b"half")
+        raise RuntimeError("writer failed")
+
+    with pytest.raises(RuntimeError):
+        atomic_write_path(p, boom)
+    assert p.read_bytes() == b"data" and sorted(x.name for x in tmp_path.iterdir()) == ["a.nc"]
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    with pytest.raises(IsADirectoryError, match="not a regular file"):
+        atomic_write_path(fifo, lambda tmp: None)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)

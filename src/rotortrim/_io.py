@@ -6,16 +6,17 @@ imports nothing from the package: every layer may use it.
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import os
 import stat
 import tempfile
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
-__all__ = ["atomic_write", "atomic_write_text"]
+__all__ = ["atomic_write", "atomic_write_path", "atomic_write_text"]
 
 _umask_lock = threading.Lock()
 
@@ -54,9 +55,50 @@ def atomic_write(path: str | os.PathLike, write: Callable[[IO[Any]], Any], binar
     Path
         The path written (the symlink's target where ``path`` is a link).
     """
-    path = Path(os.path.realpath(Path(path).expanduser()))
+    path, st = _target(path)
     mode = "wb" if binary else "w"
     kwargs = {} if binary else {"encoding": "utf-8", "newline": ""}
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        with open(path, mode, **kwargs) as fh:  # a character device or a FIFO: write into it, never replace it
+            write(fh)
+        return path
+    with _replacing(path, st) as (fd, _):
+        with os.fdopen(fd, mode, **kwargs) as fh:
+            write(fh)
+    return path
+
+
+def atomic_write_path(path: str | os.PathLike, write: Callable[[str], Any]) -> Path:
+    """Call ``write(tmp_path)`` (a writer that wants a path: NetCDF, Parquet) on a temporary file beside
+    ``path`` and rename it onto ``path``, with the rules of :func:`atomic_write`, except that an existing
+    file that is not a regular file is refused (``IsADirectoryError``): such writers cannot stream into it.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to write.
+    write : callable
+        ``write(tmp_path)`` writes the whole file at ``tmp_path`` (a str).
+
+    Returns
+    -------
+    Path
+        The path written (the symlink's target where ``path`` is a link).
+    """
+    path, st = _target(path)
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        raise IsADirectoryError(errno.EISDIR, "is not a regular file: this format is written whole (refused)",
+                                str(path))
+    with _replacing(path, st) as (fd, tmp):
+        os.close(fd)
+        write(tmp)
+    return path
+
+
+def _target(path: str | os.PathLike) -> tuple[Path, os.stat_result | None]:
+    """The file to write (a symlink followed) and its status (``None`` if it does not exist); a folder, a
+    block device or a socket is refused."""
+    path = Path(os.path.realpath(Path(path).expanduser()))
     try:
         st = os.stat(path)
     except FileNotFoundError:
@@ -64,15 +106,17 @@ def atomic_write(path: str | os.PathLike, write: Callable[[IO[Any]], Any], binar
     if st is not None and (stat.S_ISDIR(st.st_mode) or stat.S_ISBLK(st.st_mode) or stat.S_ISSOCK(st.st_mode)):
         kind = "a folder" if stat.S_ISDIR(st.st_mode) else ("a block device" if stat.S_ISBLK(st.st_mode) else "a socket")
         raise IsADirectoryError(errno.EISDIR, f"is {kind}, not a file to write (refused)", str(path))
-    if st is not None and not stat.S_ISREG(st.st_mode):
-        with open(path, mode, **kwargs) as fh:  # a character device or a FIFO: write into it, never replace it
-            write(fh)
-        return path
+    return path, st
+
+
+@contextlib.contextmanager
+def _replacing(path: Path, st: os.stat_result | None) -> Iterator[tuple[int, str]]:
+    """A temporary file beside ``path`` (its descriptor and path) with the permissions the result must have,
+    renamed onto ``path`` when the block ends, removed on any exception."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         os.fchmod(fd, stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask())
-        with os.fdopen(fd, mode, **kwargs) as fh:
-            write(fh)
+        yield fd, tmp
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -80,7 +124,6 @@ def atomic_write(path: str | os.PathLike, write: Callable[[IO[Any]], Any], binar
         except FileNotFoundError:
             pass
         raise
-    return path
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> Path:

@@ -18,8 +18,8 @@ loader would reject them) and raise ``ValueError``.
 from __future__ import annotations
 
 import os
-import tempfile
-from pathlib import Path
+
+from rotortrim._io import atomic_write_text
 
 from .definition import Aircraft
 from .loader import _builtin_dir, _toml_str, aircraft_to_toml, builtin_aircraft, load_aircraft_toml
@@ -71,14 +71,4 @@ def dump_aircraft_toml(ac: Aircraft) -> str:
 def write_aircraft_toml(ac: Aircraft, path: str | os.PathLike) -> None:
     """Write :func:`dump_aircraft_toml` of ``ac`` to ``path`` (UTF-8). The text goes to a temporary file in
     the same folder, renamed onto ``path``: the file is either the old one or the complete new one."""
-    text = dump_aircraft_toml(ac)
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_write_text(path, dump_aircraft_toml(ac))

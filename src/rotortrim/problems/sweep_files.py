@@ -19,14 +19,11 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from rotortrim._io import atomic_write
+from rotortrim._io import atomic_write, atomic_write_path
 
 __all__ = ["FORMATS", "check_resume", "file_format", "read_results", "write_results"]
 
@@ -44,27 +41,6 @@ def file_format(path: str | os.PathLike) -> str:
         raise ValueError(f"{str(path)!r}: unknown results format {ext or '(no extension)'!r}; allowed: "
                          f"{', '.join(FORMATS)}")
     return FORMATS[ext]
-
-
-def _atomic_path(path: str | os.PathLike, write: Callable[[str], Any]) -> Path:
-    """``write(tmp_path)`` to a temporary file beside ``path``, then rename it onto ``path``; the temporary
-    file is removed on any exception (KeyboardInterrupt included)."""
-    target = Path(os.path.realpath(Path(path).expanduser()))
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        write(tmp)
-        mask = os.umask(0o022)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return target
 
 
 def _units(ds) -> dict[str, dict[str, str]]:
@@ -99,7 +75,7 @@ def write_results(ds, path: str | os.PathLike) -> Path:
         out = ds.copy()
         for k in _TEXT:  # NetCDF-3 has no variable-length strings: fixed-width characters
             out[k] = out[k].astype(str)
-        return _atomic_path(path, lambda tmp: out.to_netcdf(tmp, engine="scipy", format="NETCDF3_64BIT"))
+        return atomic_write_path(path, lambda tmp: out.to_netcdf(tmp, engine="scipy", format="NETCDF3_64BIT"))
     meta = {"attrs": {k: v for k, v in ds.attrs.items()}, "columns": _units(ds), "dims": list(ds.dims),
             "shape": [int(ds.sizes[d]) for d in ds.dims]}
     df = _table(ds)
@@ -116,7 +92,7 @@ def write_results(ds, path: str | os.PathLike) -> Path:
         schema = pa.schema(fields, metadata={**(table.schema.metadata or {}),
                                              b"rotortrim_sweep": json.dumps(meta).encode()})
         table = table.cast(schema)
-        return _atomic_path(path, lambda tmp: pq.write_table(table, tmp))
+        return atomic_write_path(path, lambda tmp: pq.write_table(table, tmp))
     text = _CSV_MAGIC + json.dumps(meta, separators=(",", ":")) + "\n"
     return atomic_write(path, lambda fh: (fh.write(text), df.to_csv(fh, index=False, float_format="%.17g",
                                                                     lineterminator="\n")))
