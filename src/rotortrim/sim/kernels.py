@@ -49,6 +49,32 @@ def _stack_tableaux():
 RK_A, RK_B, RK_STAGES = _stack_tableaux()
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def rk_advance(x, u, en, hold, method, dt, model, k, xt, y, work):
+    """The rest of one explicit Runge-Kutta step of tableau ``method`` once ``k[0]`` holds the derivative at
+    ``x``: the later stages into ``k[1:]`` (trial states in ``xt``), then ``x += dt sum_m b_m k_m``, in place.
+    Returns the right-hand-side evaluations made (the stages after the first) and whether ``x`` stayed finite.
+    The one stage loop of every run (:func:`run_chunk`, :func:`flight_kernel`)."""
+    nx = x.shape[0]
+    n_stages = RK_STAGES[method]
+    for i in range(1, n_stages):
+        for j in range(nx):
+            dx = 0.0
+            for m in range(i):
+                dx += (dt * RK_A[method, i, m]) * k[m, j]
+            xt[j] = x[j] + dx
+        aircraft_rhs(xt, u, en, hold, model, k[i], y, work)  # y was sampled at the first stage
+    for j in range(nx):
+        dx = 0.0
+        for m in range(n_stages):
+            dx += RK_B[method, m] * k[m, j]
+        x[j] += dt * dx
+    for j in range(nx):
+        if not math.isfinite(x[j]):
+            return n_stages - 1, False
+    return n_stages - 1, True
+
+
 @njit(cache=True, error_model="numpy")
 def run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_end, model, y_sum, rec, k, xt, y,
               work):
@@ -67,7 +93,6 @@ def run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_
     record = rec.shape[0] > 0
     n_rhs = 0
     first_avg = n_steps - n_avg
-    n_stages = RK_STAGES[method]
     for step in range(step_begin, step_end):
         aircraft_rhs(x, u_ctrl, en, hold, model, k[0], y, work)
         n_rhs += 1
@@ -79,24 +104,8 @@ def run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_
         if step >= first_avg:
             for j in range(ny):
                 y_sum[j] += y[j]
-        for i in range(1, n_stages):
-            for j in range(nx):
-                dx = 0.0
-                for m in range(i):
-                    dx += (dt * RK_A[method, i, m]) * k[m, j]
-                xt[j] = x[j] + dx
-            aircraft_rhs(xt, u_ctrl, en, hold, model, k[i], y, work)  # y was sampled at the first stage
-            n_rhs += 1
-        for j in range(nx):
-            dx = 0.0
-            for m in range(n_stages):
-                dx += RK_B[method, m] * k[m, j]
-            x[j] += dt * dx
-        finite = True
-        for j in range(nx):
-            if not math.isfinite(x[j]):
-                finite = False
-                break
+        n_more, finite = rk_advance(x, u_ctrl, en, hold, method, dt, model, k, xt, y, work)
+        n_rhs += n_more
         if not finite:
             for j in range(ny):
                 y_sum[j] = np.nan
@@ -191,7 +200,6 @@ def flight_kernel(x, u_sched, gains, rates_ref, en, n_hold, method, dt, model, r
             for c in range(3):
                 rate_buf[i, c] = rates_ref[c]
     n_rhs = 0
-    n_stages = RK_STAGES[method]
     for step in range(step_begin, min(step_end, n_steps + 1)):
         # the controller's sample: this step's rates into the moving average
         slot = step % n_filt
@@ -215,22 +223,10 @@ def flight_kernel(x, u_sched, gains, rates_ref, en, n_hold, method, dt, model, r
         if step == n_steps:
             break
         n_rhs += 1
-        for i in range(1, n_stages):
-            for j in range(nx):
-                dx = 0.0
-                for m in range(i):
-                    dx += (dt * RK_A[method, i, m]) * k[m, j]
-                xt[j] = x[j] + dx
-            aircraft_rhs(xt, u, en, hold, model, k[i], y, work)
-            n_rhs += 1
-        for j in range(nx):
-            dx = 0.0
-            for m in range(n_stages):
-                dx += RK_B[method, m] * k[m, j]
-            x[j] += dt * dx
-        for j in range(nx):
-            if not math.isfinite(x[j]):
-                return -n_rhs
+        n_more, finite = rk_advance(x, u, en, hold, method, dt, model, k, xt, y, work)
+        n_rhs += n_more
+        if not finite:
+            return -n_rhs
     return n_rhs
 
 
