@@ -317,7 +317,7 @@ def test_cli_files_are_readable_under_the_umask(tmp_path):
 
 def test_numba_cache_does_not_leak_into_the_environment():
     code = (
-        "import os, rotortrim, rotortrim.model; from numba.core import config; "
+        "import os, rotortrim, rotortrim.model, rotortrim._jit; rotortrim._jit.load(); from numba.core import config; "
         "print(os.environ.get('NUMBA_CACHE_DIR')); print(config.CACHE_DIR)"
     )
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}

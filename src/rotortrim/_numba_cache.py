@@ -2,10 +2,11 @@
 
 numba checks only the timestamp of the file that defines a cached function, not of the functions it calls
 in other modules, so an edit to ``model/rotor.py`` would leave a stale ``aircraft_rhs`` in the cache.
-Keying the cache folder by the content of all kernel sources makes every edit start a fresh cache.
+Keying the cache folder by the content of all kernel sources makes every edit of one start a fresh cache
+(the kernels compiled ahead of time, :mod:`rotortrim.sim.aot`, live in the same folder).
 
-:func:`configure` runs when the first kernel module is imported (``rotortrim/model/__init__.py``), before
-any kernel is defined: numba reads its cache folder when a cached function is decorated. It sets numba's
+:func:`configure` runs when numba is loaded for the kernels (:func:`rotortrim._jit.load`), before any
+numba dispatcher is made: numba reads its cache folder when a cached function is decorated. It sets numba's
 own configuration (``numba.core.config.CACHE_DIR``), never ``os.environ``, so the user's other code and
 subprocesses see their own environment unchanged. A user's ``NUMBA_CACHE_DIR`` is respected. Folders of
 other kernel versions are pruned: the :data:`KEEP` most recently used are kept (another installed version
@@ -20,10 +21,14 @@ import shutil
 import time
 from pathlib import Path
 
-_KERNEL_DIRS = ("model", "sim")  # every compiled kernel and the packed-array layout they read
+#: Every source file of a compiled kernel, and the packed-array layout they read (``tests/test_aot.py`` checks
+#: that every module decorating a kernel is here). The simulator and the rest of ``sim/`` are not: editing
+#: them recompiles nothing.
+KERNEL_SOURCES = ("model/*.py", "sim/kernels.py")
 #: Cache folders (kernel versions) kept besides the current one.
 KEEP = 4
 _configured: Path | None = None
+_hash: str | None = None
 
 
 def cache_root() -> Path:
@@ -32,14 +37,19 @@ def cache_root() -> Path:
 
 
 def kernel_hash() -> str:
-    """First 16 hex digits of the SHA-256 of every kernel source file (names and contents)."""
+    """First 16 hex digits of the SHA-256 of every kernel source file (:data:`KERNEL_SOURCES`: names and
+    contents); computed once per process."""
+    global _hash
+    if _hash is not None:
+        return _hash
     root = Path(__file__).resolve().parent
     h = hashlib.sha256()
-    files = [p for d in _KERNEL_DIRS for p in sorted((root / d).glob("*.py"))]
+    files = [p for pattern in KERNEL_SOURCES for p in sorted(root.glob(pattern))]
     for p in files:
         h.update(p.name.encode())
         h.update(p.read_bytes())
-    return h.hexdigest()[:16]
+    _hash = h.hexdigest()[:16]
+    return _hash
 
 
 def prune(base: Path, current: Path, keep: int = KEEP) -> list[Path]:

@@ -1,4 +1,5 @@
-"""The ``rotortrim`` command: ``aircraft``, ``simulate``, ``trim``, ``sweep``, ``linearize``, ``export``, ``paper``.
+"""The ``rotortrim`` command: ``aircraft``, ``simulate``, ``trim``, ``sweep``, ``linearize``, ``export``, ``paper``,
+``compile``.
 
 Exit codes: 0 success (trim converged), 1 failure (trim not converged, simulation non-finite, paper checks
 failed), 2 bad input (a flag or value, an aircraft or airfoil definition, an output that cannot be
@@ -8,6 +9,7 @@ written), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM). See docs/cli.md.
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 
@@ -15,10 +17,23 @@ from rotortrim import __version__
 from rotortrim._longrun import Terminated, terminate_raises
 from rotortrim.aircraft import DefinitionError
 from rotortrim.airfoils import AirfoilError
-from rotortrim.cli import aircraft_cmd, export_cmd, linearize_cmd, simulate_cmd, sweep_cmd, trim_cmd
 from rotortrim.cli.common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, CliError, CliParser
 
 EXIT_TERMINATED = 143  # 128 + SIGTERM, as a shell reports a process killed by it
+
+#: Each command and the module of ``rotortrim.cli`` that defines it, in the order ``--help`` lists them.
+#: Only the command being run is imported (:func:`build_parser`): a trim does not import the flight,
+#: linearisation or sweep code.
+COMMANDS = {
+    "aircraft": "aircraft_cmd",
+    "simulate": "simulate_cmd",
+    "trim": "trim_cmd",
+    "sweep": "sweep_cmd",
+    "linearize": "linearize_cmd",
+    "export": "export_cmd",  # rotortrim export jsbsim / jsbsim-ic (models through rotortrim.adapters)
+    "paper": "paper_cmd",
+    "compile": "compile_cmd",
+}
 
 
 def _add_paper(subparsers) -> None:
@@ -41,7 +56,19 @@ def _add_paper(subparsers) -> None:
     paper_cmd.add_parser(subparsers)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _command_in(argv: list[str] | None) -> str | None:
+    """The command named in ``argv`` (its first word that is not an option; the top level's options take
+    no value), or None."""
+    for word in sys.argv[1:] if argv is None else argv:
+        if not word.startswith("-"):
+            return word
+    return None
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The ``rotortrim`` parser. With ``only`` a command of :data:`COMMANDS`, only that command's parser is
+    added (and only its module imported); otherwise every command's (``--help`` lists them all, and an
+    unknown command is reported with the known ones)."""
     parser = CliParser(
         prog="rotortrim",
         description="Robust hold-mode trim of time-domain rotorcraft simulations (Friedman & Rand, AIAA "
@@ -49,15 +76,15 @@ def build_parser() -> argparse.ArgumentParser:
         "2 bad input, 130 interrupted, 143 terminated.",
     )
     parser.add_argument("--version", action="version", version=f"rotortrim {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="{aircraft,simulate,trim,sweep,linearize,export,paper}")
+    sub = parser.add_subparsers(dest="command", metavar="{" + ",".join(COMMANDS) + "}")
     sub.required = True
-    aircraft_cmd.add_parser(sub)
-    simulate_cmd.add_parser(sub)
-    trim_cmd.add_parser(sub)
-    sweep_cmd.add_parser(sub)
-    linearize_cmd.add_parser(sub)
-    export_cmd.add_parser(sub)  # rotortrim export jsbsim / jsbsim-ic (models through rotortrim.adapters)
-    _add_paper(sub)
+    for command, module in COMMANDS.items():
+        if only is not None and command != only:
+            continue
+        if command == "paper":
+            _add_paper(sub)
+        else:
+            importlib.import_module(f"rotortrim.cli.{module}").add_parser(sub)
     return parser
 
 
@@ -67,7 +94,8 @@ def _command(args) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code (the console script exits with it)."""
-    parser = build_parser()
+    command = _command_in(argv)
+    parser = build_parser(only=command if command in COMMANDS else None)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, parse errors (already reported on stderr)

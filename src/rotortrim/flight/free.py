@@ -40,9 +40,10 @@ from rotortrim._io import atomic_write
 from rotortrim._longrun import run_in_chunks
 from rotortrim.model import layout as L
 from rotortrim.model.aircraft import aircraft_rhs
+from rotortrim.sim.aot import announce_compile
 from rotortrim.sim.condition import FlightCondition, real_number
 from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, flight_kernel
-from rotortrim.sim.simulator import Simulator, announce_compile
+from rotortrim.sim.simulator import Simulator
 
 #: Longest free flight accepted [s] (the time history is kept in memory: about 1 MB per simulated second).
 MAX_DURATION_S = 600.0

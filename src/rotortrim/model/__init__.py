@@ -1,6 +1,3 @@
-"""Compiled model kernels (numba). Importing this package first points numba's cache at the folder keyed
-by the kernel sources (:mod:`rotortrim._numba_cache`)."""
-
-from rotortrim import _numba_cache
-
-_numba_cache.configure()
+"""Compiled model kernels. They are decorated with :func:`rotortrim._jit.njit`, so importing this package
+imports no numba: numba is loaded, and its cache pointed at the folder keyed by the kernel sources
+(:mod:`rotortrim._numba_cache`), when a kernel is first needed."""

@@ -34,8 +34,7 @@ with J up to 0.41 changed the coupled dynamics; docs/validation.md has the measu
 body does not accelerate, so a = 0 there, one evaluation.
 """
 
-from numba import njit
-
+from rotortrim._jit import njit
 from rotortrim.model.fuselage import fuselage_loads
 from rotortrim.model.layout import (
     CO_F,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from rotortrim._jit import njit
 
 __all__ = ["airfoil_coefficients"]
 

@@ -25,8 +25,7 @@ The tables are packed as airfoil tables (one Mach number) and read with the same
 
 import math
 
-from numba import njit
-
+from rotortrim._jit import njit
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
 from rotortrim.model.inflow import rotor_wash
 from rotortrim.model.layout import (

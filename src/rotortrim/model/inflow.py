@@ -74,8 +74,7 @@ inflow per rotor reproduces it with the factor f = 0.921 (docs/aircraft.md, roto
 
 import math
 
-from numba import njit
-
+from rotortrim._jit import njit
 from rotortrim.model.layout import R_AREA, R_C, R_KAPPA, R_NB, R_NI, R_POS, R_RADIUS, R_SOFF, S_R
 from rotortrim.model.vec import add, cross, mat_t_vec
 

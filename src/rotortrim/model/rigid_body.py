@@ -9,8 +9,7 @@
 
 import math
 
-from numba import njit
-
+from rotortrim._jit import njit
 from rotortrim.model.layout import M_I, M_IINV, M_MASS
 from rotortrim.model.vec import cross, mat_vec
 

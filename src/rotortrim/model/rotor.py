@@ -92,8 +92,7 @@ sums), 4. inertial loads, 5. flap equation, 6. thrust and inflow, 7. hub loads o
 
 import math
 
-from numba import njit
-
+from rotortrim._jit import njit
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
 from rotortrim.model.inflow import inflow_rates, prandtl_tip_loss, rotor_wash
 from rotortrim.model.layout import (

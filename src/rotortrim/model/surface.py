@@ -17,8 +17,7 @@ same as ``delta`` more incidence.
 
 import math
 
-from numba import njit
-
+from rotortrim._jit import njit
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
 from rotortrim.model.inflow import rotor_wash
 from rotortrim.model.layout import (

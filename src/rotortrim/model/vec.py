@@ -1,6 +1,6 @@
 """Three-vectors as tuples for the compiled kernels (no allocation; numba keeps them in registers)."""
 
-from numba import njit
+from rotortrim._jit import njit
 
 
 @njit(cache=True, inline="always")

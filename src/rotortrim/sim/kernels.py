@@ -18,8 +18,8 @@ revolution is the exact mean over whole revolutions of every harmonic below the 
 import math
 
 import numpy as np
-from numba import njit, prange
 
+from rotortrim._jit import njit, prange
 from rotortrim.model.aircraft import aircraft_rhs
 
 # name: (A, B), A lower-triangular rows of the stages after the first

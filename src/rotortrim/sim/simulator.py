@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import math
 import numbers
-import os
-import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,23 +24,9 @@ from rotortrim._longrun import run_in_chunks
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.model import layout as L
 from rotortrim.model.pack import PackedModel, pack
+from rotortrim.sim import aot
 from rotortrim.sim.condition import FlightCondition, real_number
-from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, batch_chunk, run_chunk
-
-_announced: set = set()
-
-
-def announce_compile(kernel) -> None:
-    """Say once per kernel, on stderr, that it is being compiled when numba's cache does not hold it yet."""
-    if kernel in _announced:
-        return
-    _announced.add(kernel)
-    try:  # numba internals; absence of the index file = not cached yet
-        cached = os.path.exists(kernel._cache._cache_file._index_path)
-    except AttributeError:
-        cached = True
-    if not cached and not kernel.signatures:
-        print("rotortrim: compiling the model kernels (first run only, cached afterwards; ~1 min)...", file=sys.stderr)
+from rotortrim.sim.kernels import METHODS, N_STAGES_MAX
 
 
 def controls_array(controls: Mapping[str, float] | np.ndarray | None) -> np.ndarray:
@@ -408,9 +392,8 @@ class Simulator:
         x = np.array(x0, dtype=float)
         self._check_states(x)
         dt = self.dt_for(x[L.X_OMEGA])
-        announce_compile(run_chunk)
         u = controls_array(controls)
-        en = condition.environment()
+        en = np.array(condition.environment(), dtype=float)  # writeable: the kernels' argument types
         nx, ny = self.n_states, self.n_outputs
         if record:
             check_history(n_steps, nx + ny, self.steps_per_rev)
@@ -420,8 +403,8 @@ class Simulator:
         y, work, method, model = np.zeros(ny), np.zeros(self.n_work), METHODS[self.method], self.model
 
         def chunk(begin: int, end: int) -> int:  # steps begin..end-1 (Ctrl-C between chunks)
-            return run_chunk(x, u, en, hold, method, dt, n_steps, n_avg, begin, end, model,
-                             y_avg, rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work)
+            return aot.call("run_chunk", (x, u, en, hold, method, dt, n_steps, n_avg, begin, end, model,
+                                          y_avg, rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work))
 
         n = run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")
         if n >= 0:
@@ -471,11 +454,11 @@ class Simulator:
         x = np.array(x0, dtype=float, order="C", ndmin=2)
         self._check_states(x)
         dt = np.ascontiguousarray(self.dt_for(x[:, L.X_OMEGA]), dtype=float).reshape(-1)
-        announce_compile(batch_chunk if x.shape[0] > 1 else run_chunk)
         n = x.shape[0]
         try:
-            u = np.ascontiguousarray(np.broadcast_to(np.asarray(controls, dtype=float), (n, L.N_U)))
-            en = np.ascontiguousarray(np.broadcast_to(np.asarray(environment, dtype=float), (n, L.N_EN)))
+            # copies (C order, writeable): every run passes the kernels the same argument types
+            u = np.array(np.broadcast_to(np.asarray(controls, dtype=float), (n, L.N_U)), order="C")
+            en = np.array(np.broadcast_to(np.asarray(environment, dtype=float), (n, L.N_EN)), order="C")
         except ValueError as exc:
             raise ValueError(
                 f"controls must be (n, {L.N_U}) rad and environment (n, {L.N_EN}) for {n} runs: {exc}"
@@ -493,15 +476,16 @@ class Simulator:
             s = scratch[0]
 
             def chunk(begin: int, end: int) -> int:  # steps begin..end-1 (Ctrl-C between chunks)
-                return run_chunk(x[0], u[0], en[0], hold, method, dt[0], n_steps, n_avg, begin, end, model,
-                                 y[0, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y[0, ny:], work[0])
+                return aot.call("run_chunk", (x[0], u[0], en[0], hold, method, dt[0], n_steps, n_avg, begin, end,
+                                              model, y[0, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y[0, ny:],
+                                              work[0]))
 
             n_rhs[0] = run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")
         else:
             def chunk(begin: int, end: int) -> int:
                 before = np.abs(n_rhs).sum()
-                batch_chunk(x, u, en, hold, method, dt, n_steps, n_avg, begin, end, model, y, n_rhs,
-                            scratch, work)
+                aot.call("batch_chunk", (x, u, en, hold, method, dt, n_steps, n_avg, begin, end, model, y,
+                                         n_rhs, scratch, work))
                 return int(np.abs(n_rhs).sum() - before)  # never negative: each run stops on its own
 
             run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")

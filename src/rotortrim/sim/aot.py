@@ -1,0 +1,305 @@
+"""The run kernels compiled ahead of time, so that a process that trims starts without numba.
+
+A trim from the command line spends about 0.05 s in its kernels and, with numba's just-in-time kernels,
+about 0.6 s more importing numba and loading them from its cache. :func:`build` (``rotortrim compile``,
+run by ``make setup``) compiles the two kernels every hold-mode run goes through,
+:func:`rotortrim.sim.kernels.run_chunk` and :func:`rotortrim.sim.kernels.batch_chunk`, into an ordinary
+CPython extension module (``numba.pycc``) that needs only numpy at run time: the same Python source, the
+same LLVM, code for this CPU, and the same bits as the just-in-time kernels (``tests/test_aot.py``). Every
+run goes through :func:`call`, which follows these rules:
+
+1. The extension lives in the kernel-keyed cache folder (:func:`folder`), with a manifest of the numpy
+   version, the CPU and the argument types it was compiled for. An extension of other kernel sources (the
+   folder is keyed by their hash), of another numpy or for another CPU is never loaded.
+2. An entry of the extension is called only with arguments of exactly the types it was compiled for
+   (:func:`type_key`, numba's ``typeof``: dtype, dimensions, layout, writeability); any other arguments go to
+   numba's kernel, which compiles for them.
+3. The extension runs a batch's runs one after the other (a parallel loop needs numba's threading layer).
+   A process with more than one kernel thread rents the serial kernel and buys numba's parallel one: its
+   batches go to numba once numba's kernels are loaded (:func:`rotortrim._jit.loaded`: something else paid
+   for them) or once its serial batches have taken :data:`SWITCH_S` seconds, about what loading numba's
+   kernels costs (rent or buy: never more than twice the time of choosing right in advance). A single run
+   costs the same either way and always takes the extension.
+4. Without the extension (not built yet, built for other sources, no C compiler), or with the
+   environment variable ``ROTORTRIM_AOT=0``, every call goes to numba's kernels, with the same results.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import json
+import os
+import platform
+import shutil
+import sys
+import sysconfig
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from rotortrim import _jit, _numba_cache
+from rotortrim._io import atomic_write_text
+from rotortrim.sim import kernels
+
+#: The kernels compiled ahead of time (every hold-mode run of :class:`~rotortrim.sim.simulator.Simulator`).
+ENTRIES = ("run_chunk", "batch_chunk")
+#: Serial batch time [s] after which a process with several kernel threads loads numba's parallel kernels.
+SWITCH_S = 1.0
+MODULE_NAME = "_rotortrim_aot"
+MANIFEST = "manifest.json"
+
+_state = {"loaded": False, "module": None, "manifest": None, "serial_s": 0.0, "calls": {"aot": 0, "jit": 0}}
+_tuple_keys: dict[int, tuple[object, str]] = {}
+_announced: set[str] = set()
+_recorder: dict[str, tuple] | None = None  # while :func:`build` records the simulator's arguments
+
+
+class BuildError(RuntimeError):
+    """The extension could not be compiled (the reason in the message); numba's kernels still serve."""
+
+
+# ------------------------------------------------------------------------------------------- identity
+def folder() -> Path:
+    """``<numba cache root>/<kernel hash>/aot``: pruned with the just-in-time cache of the same sources."""
+    return _numba_cache.cache_root() / _numba_cache.kernel_hash() / "aot"
+
+
+def kernel_hash() -> str:
+    """The hash of the kernel sources that names the cache folder (:func:`rotortrim._numba_cache.kernel_hash`)."""
+    return _numba_cache.kernel_hash()
+
+
+def extension_path() -> Path:
+    """The extension module's file (its name carries the Python ABI, e.g. ``.cpython-311-x86_64-linux-gnu.so``)."""
+    return folder() / (MODULE_NAME + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
+
+
+def cpu_id() -> str:
+    """A short hash naming this CPU and its instruction-set extensions (code for the host CPU is only
+    loaded on the same kind of CPU: a cache folder shared between machines stays safe)."""
+    text = platform.machine() + platform.processor()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as f:
+            seen = set()
+            for line in f:
+                key = line.split(":", 1)[0].strip()
+                if key in ("model name", "flags", "Features", "CPU implementer", "CPU part") and key not in seen:
+                    seen.add(key)
+                    text += line
+    except OSError:
+        pass
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def type_key(value) -> str:
+    """numba's type of ``value``, a kernel argument, as a short string (``<f82C``: float64, 2-D,
+    C-contiguous; ``r`` read-only, ``u`` unaligned; ``?`` bool, ``i8`` int, ``f8`` float; tuples in
+    parentheses)."""
+    if isinstance(value, np.ndarray):
+        f = value.flags
+        layout = "C" if f.c_contiguous else ("F" if f.f_contiguous else "A")
+        return f"{value.dtype.str}{value.ndim}{layout}{'' if f.writeable else 'r'}{'' if f.aligned else 'u'}"
+    if isinstance(value, bool | np.bool_):
+        return "?"
+    if isinstance(value, int | np.int64):
+        return "i8"
+    if isinstance(value, float | np.float64):  # numba types a Python float and a numpy float64 alike
+        return "f8"
+    if isinstance(value, np.generic):
+        return value.dtype.str
+    if isinstance(value, tuple):
+        return "(" + ",".join(type_key(v) for v in value) + ")"
+    return type(value).__name__
+
+
+def _key(value) -> str:
+    if isinstance(value, tuple):  # the packed model: the same tuple on every call of a simulator
+        hit = _tuple_keys.get(id(value))
+        if hit is not None and hit[0] is value:
+            return hit[1]
+        k = type_key(value)
+        if len(_tuple_keys) > 64:
+            _tuple_keys.clear()
+        _tuple_keys[id(value)] = (value, k)
+        return k
+    return type_key(value)
+
+
+# ------------------------------------------------------------------------------------------ loading
+def load():
+    """The extension module, or ``None`` (rule 1); looked for once per process."""
+    if _state["loaded"]:
+        return _state["module"]
+    _state["loaded"] = True
+    if os.environ.get("ROTORTRIM_AOT", "").strip() == "0":
+        return None
+    path, mpath = extension_path(), folder() / MANIFEST
+    try:
+        manifest = json.loads(mpath.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if (manifest.get("numpy") != np.__version__ or manifest.get("cpu") != cpu_id()
+            or manifest.get("kernel_hash") != _numba_cache.kernel_hash() or not path.is_file()):
+        return None
+    try:
+        spec = importlib.util.spec_from_file_location(MODULE_NAME, path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    except (ImportError, OSError):
+        return None
+    try:  # "most recently used" for the pruning of other kernel versions' folders
+        now = time.time()
+        os.utime(folder().parent, (now, now))
+    except OSError:
+        pass
+    _state["module"], _state["manifest"] = module, manifest
+    return module
+
+
+def _threads() -> int:
+    """Kernel threads numba would use in this process (without loading numba when it is not loaded)."""
+    if _jit.loaded():
+        return int(_jit.load().get_num_threads())
+    env = os.environ.get("NUMBA_NUM_THREADS")
+    if env and env.strip().isdigit():
+        return max(1, int(env))
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def announce_compile(kernel) -> None:
+    """Say once per kernel, on stderr, that numba is compiling it when its cache does not hold it yet."""
+    name = getattr(kernel, "__name__", str(kernel))
+    if name in _announced:
+        return
+    _announced.add(name)
+    try:  # numba internals; absence of the index file = not cached yet
+        cached = os.path.exists(kernel._cache._cache_file._index_path)
+    except AttributeError:
+        cached = True
+    if not cached and not kernel.signatures:
+        print("rotortrim: compiling the model kernels (first run only, cached afterwards; ~1 min)...", file=sys.stderr)
+
+
+def call(name: str, args: tuple):
+    """Run kernel ``name`` of :data:`ENTRIES` on ``args``: the extension's when the module's rules allow,
+    numba's otherwise. Returns what the kernel returns."""
+    if _recorder is not None:
+        _recorder.setdefault(name, args)
+    module = load()
+    batch = name == "batch_chunk"
+    if module is not None and _key_matches(name, args) and (
+        not batch or _threads() == 1 or not (_jit.loaded() or _state["serial_s"] >= SWITCH_S)
+    ):
+        _state["calls"]["aot"] += 1
+        if not batch:
+            return getattr(module, name)(*args)
+        t0 = time.perf_counter()
+        out = getattr(module, name)(*args)
+        _state["serial_s"] += time.perf_counter() - t0
+        return out
+    _state["calls"]["jit"] += 1
+    kernel = getattr(kernels, name)
+    kernel = getattr(kernel, "dispatcher", kernel)  # the stand-in before numba is loaded
+    announce_compile(kernel)
+    return kernel(*args)
+
+
+def _key_matches(name: str, args: tuple) -> bool:
+    want = _state["manifest"]["entries"].get(name)
+    return want is not None and len(want) == len(args) and all(_key(a) == w for a, w in zip(args, want, strict=True))
+
+
+def counts() -> dict[str, int]:
+    """How many kernel calls of this process went to the extension (``aot``) and to numba (``jit``)."""
+    return dict(_state["calls"])
+
+
+def reset() -> None:
+    """Forget the extension looked for and the serial time counted (tests; after :func:`build`)."""
+    _state.update(loaded=False, module=None, manifest=None, serial_s=0.0)
+    _tuple_keys.clear()
+
+
+# ---------------------------------------------------------------------------------------- building
+def _exemplar_arguments() -> dict[str, tuple]:
+    """The arguments of each entry as the simulator passes them: recorded from a short single run and a
+    short batch of the default aircraft (so that the signatures come from the code that calls them)."""
+    from rotortrim.aircraft import load_aircraft
+    from rotortrim.sim.condition import FlightCondition
+    from rotortrim.sim.simulator import Simulator
+
+    global _recorder
+    recorded: dict[str, tuple] = {}
+    sim = Simulator(load_aircraft("bell206"))
+    cond = FlightCondition(speed_m_s=10.0)
+    x0 = sim.initial_state(cond)
+    _recorder = recorded
+    try:
+        sim.run(x0, None, cond, revolutions=1, average_revolutions=1)
+        sim.run_batch(np.stack([x0, x0]), np.zeros(4), cond.environment(), revolutions=1,
+                      average_revolutions=1)
+    finally:
+        _recorder = None
+    missing = set(ENTRIES) - set(recorded)
+    if missing:
+        raise BuildError(f"the simulator did not call {sorted(missing)}: the entries and the simulator disagree")
+    return recorded
+
+
+def build(verbose: bool = False) -> Path:
+    """Compile :data:`ENTRIES` into the extension (:func:`extension_path`) and write its manifest; returns
+    the extension's path. Takes about 10-20 s (and loads numba's kernels, compiling them if their cache is
+    cold); ``verbose`` shows the C compiler's commands. Raises :class:`BuildError` with the reason (no C compiler, no Python headers ...); whatever was
+    there before stays."""
+    numba = _jit.load()
+    from numba.core import types
+
+    args = _exemplar_arguments()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # numba.pycc's pending-deprecation notice
+        try:
+            from numba.pycc import CC
+        except ImportError as exc:  # a numba without pycc
+            raise BuildError(f"numba {numba.__version__} has no numba.pycc ({exc})") from None
+        out = folder()
+        out.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=".build-", dir=out))
+        try:
+            cc = CC(MODULE_NAME)
+            cc.output_dir = str(tmp)
+            cc.target_cpu = "host"  # the just-in-time kernels' target: the same code, the same bits
+            cc.verbose = verbose
+            for name, a in args.items():
+                dispatcher = getattr(kernels, name)
+                sig = tuple(numba.typeof(v) for v in a)
+                ret = types.int64 if name == "run_chunk" else types.void
+                cc.export(name, ret(*sig))(dispatcher.py_func)
+            try:
+                cc.compile()
+            except Exception as exc:  # distutils/compiler errors have no common base class
+                raise BuildError(f"compiling the extension failed: {type(exc).__name__}: {exc}") from None
+            built = [p for p in tmp.iterdir() if p.name.startswith(MODULE_NAME) and p.suffix in (".so", ".pyd")]
+            if not built:
+                raise BuildError(f"the compiler wrote no extension module into {tmp}")
+            target = extension_path()
+            os.replace(built[0], target)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+    manifest = {
+        "kernel_hash": _numba_cache.kernel_hash(),
+        "numpy": np.__version__,
+        "numba": numba.__version__,
+        "cpu": cpu_id(),
+        "python": sys.version.split()[0],
+        "entries": {name: [type_key(v) for v in a] for name, a in args.items()},
+    }
+    atomic_write_text(folder() / MANIFEST, json.dumps(manifest, indent=1) + "\n")
+    reset()
+    return target
