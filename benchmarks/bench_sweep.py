@@ -9,7 +9,8 @@ against the best. Targets:
   converged, <= 0.6 s wall (serial, in one process);
 * the same from zero guesses: <= 8,000 rhs evaluations per point on average;
 * 61 speeds x 9 altitudes x 3 masses (1,647 points) on the local cores: <= 30 s;
-* ``rotortrim trim --speed 30`` as a whole process: <= 0.5 s.
+* ``rotortrim trim --speed 30`` as a whole process: <= 0.5 s (median; needs ``rotortrim compile``, which
+  ``make setup`` runs: without the compiled-ahead kernels a process loads numba, about 1 s).
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ def bench_envelope() -> dict:
     return {**_summary(ds), "wall_s": time.perf_counter() - t0, "executor": ds.attrs["executor"]}
 
 
-def bench_trim_process(repeat: int = 7) -> dict:
+def bench_trim_process(repeat: int = 11) -> dict:
     env = dict(os.environ)
     src = os.path.join(os.path.dirname(__file__), "..", "src")
     env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
@@ -62,12 +63,14 @@ def bench_trim_process(repeat: int = 7) -> dict:
         subprocess.run(cmd, env=env, capture_output=True, check=False)
         times.append(time.perf_counter() - t0)
     floor = []
-    for _ in range(repeat):  # what every process pays before any of our code: numba and the BLAS it loads
+    for _ in range(repeat):  # what every process pays before any of our code: Python and numpy
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-c", "import numba, scipy.linalg.cython_blas"], check=False)
+        subprocess.run([sys.executable, "-c", "import numpy"], check=False)
         floor.append(time.perf_counter() - t0)
+    status = subprocess.run(cmd[:3] + ["compile", "--status"], env=env, capture_output=True, text=True, check=False)
     return {"wall_s_best": min(times), "wall_s_median": statistics.median(times),
-            "numba_import_floor_s_best": min(floor), "numba_import_floor_s_median": statistics.median(floor)}
+            "numpy_import_floor_s_best": min(floor), "numpy_import_floor_s_median": statistics.median(floor),
+            "extension": status.stdout.strip() or status.stderr.strip()}
 
 
 def main(quick: bool = False) -> dict:
@@ -84,8 +87,9 @@ def main(quick: bool = False) -> dict:
           f"(<= 8,000: {'PASS' if z['rhs_per_point'] <= 8000 else 'FAIL'}), {z['iterations_per_point']:.2f} it/point, "
           f"wall best {z['wall_s_best']:.3f} s")
     print(f"rotortrim trim --speed 30 (whole process): best {t['wall_s_best']:.3f} s, median {t['wall_s_median']:.3f} s "
-          f"(<= 0.5 s: {'PASS' if t['wall_s_best'] <= 0.5 else 'FAIL'}); floor 'import numba, scipy.linalg.cython_blas' "
-          f"best {t['numba_import_floor_s_best']:.3f} s, median {t['numba_import_floor_s_median']:.3f} s")
+          f"(<= 0.5 s: {'PASS' if t['wall_s_median'] <= 0.5 else 'FAIL'}, on the median); floor 'import numpy' "
+          f"best {t['numpy_import_floor_s_best']:.3f} s, median {t['numpy_import_floor_s_median']:.3f} s; "
+          f"{t['extension']}")
     if not quick:
         e = out["envelope"] = bench_envelope()
         print(f"envelope 61 x 9 x 3 = {e['points']} points, {e['executor']}: {e['converged']} converged, "

@@ -12,8 +12,7 @@ from __future__ import annotations
 import statistics
 import time
 
-import numba
-
+from rotortrim import _jit
 from rotortrim.aircraft import load_aircraft
 from rotortrim.problems.rotorcraft import trim
 from rotortrim.sim.condition import FlightCondition
@@ -52,13 +51,15 @@ def bench_case(aircraft, condition: FlightCondition, repeat: int = 9) -> dict:
 def main(repeat: int = 9, aircraft: str = "bell206") -> dict:
     """Benchmark the trims of ``aircraft`` (a built-in name), ``repeat`` times each; prints and returns them."""
     ac = load_aircraft(aircraft)
+    numba = _jit.load()  # numba's parallel kernels (a process with several threads buys them; rotortrim.sim.aot)
     threads = numba.get_num_threads()
     out: dict = {"targets": {"wall_s": TARGET_WALL_S, "rhs_evaluations": TARGET_RHS}, "threads": threads,
                  "cases": {}, "single_thread_s": {}}
     for name, fc in CASES:
         out["cases"][name] = bench_case(ac, fc, repeat=repeat)
-    # for reference: the same trims with the batch kernel on one thread (on a busy machine a parallel batch
-    # waits for its slowest thread, so one thread can be faster)
+    # for reference: the same trims with the batch kernel on one thread, i.e. on the kernels compiled ahead of
+    # time when they are built (a one-thread process uses them; on a busy machine a parallel batch waits for
+    # its slowest thread, so one thread can be faster)
     if threads > 1:
         numba.set_num_threads(1)
         try:
@@ -74,7 +75,7 @@ def main(repeat: int = 9, aircraft: str = "bell206") -> dict:
               f"{r['rhs_evaluations']:>9} {r['wall_s_best']:>8.4f} {r['wall_s_median']:>8.4f}  "
               f"time {'PASS' if r['wall_pass'] else 'FAIL'}, rhs {'PASS' if r['rhs_pass'] else 'FAIL'}")
     if out["single_thread_s"]:
-        print("one numba thread (for reference): " + ", ".join(
+        print("one thread (the compiled-ahead kernels when built; for reference): " + ", ".join(
             f"{name} {t:.4f} s" for name, t in out["single_thread_s"].items()))
     out["passed"] = all(r["converged"] and r["wall_pass"] and r["rhs_pass"] for r in out["cases"].values())
     print(f"trim targets: {'PASS' if out['passed'] else 'FAIL'} (best of {repeat}, {threads} numba threads, "

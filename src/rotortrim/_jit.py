@@ -23,15 +23,17 @@ This module imports only :mod:`rotortrim._numba_cache` (when it loads numba): ev
 
 from __future__ import annotations
 
+import os
 import sys
 import threading
 from typing import Any
 
-__all__ = ["Kernel", "njit", "prange", "load", "loaded"]
+__all__ = ["Kernel", "njit", "prange", "load", "loaded", "set_threads", "threads"]
 
 _lock = threading.RLock()
 _kernels: list[Kernel] = []
 _numba: Any = None  # the numba module once loaded
+_threads_wanted: int | None = None  # set_threads() before numba is loaded
 
 
 class _PRange:
@@ -123,6 +125,31 @@ def loaded() -> bool:
     return _numba is not None
 
 
+def set_threads(n: int) -> None:
+    """Run parallel kernels on ``n`` threads (at most numba's ``NUMBA_NUM_THREADS``): at once if numba is
+    loaded, else when it is (so that a process whose kernels never need numba does not load it for this)."""
+    global _threads_wanted
+    _threads_wanted = max(1, int(n))
+    if _numba is not None:
+        _numba.set_num_threads(min(_threads_wanted, _numba.config.NUMBA_NUM_THREADS))
+
+
+def threads() -> int:
+    """The threads a parallel kernel of this process runs on (numba's count once loaded; before, the count
+    :func:`set_threads` asked for, else ``NUMBA_NUM_THREADS`` or the CPUs this process may use)."""
+    if _numba is not None:
+        return int(_numba.get_num_threads())
+    if _threads_wanted is not None:
+        return _threads_wanted
+    env = os.environ.get("NUMBA_NUM_THREADS", "").strip()
+    if env.isdigit() and int(env) > 0:
+        return int(env)
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
 def load():
     """Import numba and make every kernel numba's dispatcher (rule 2); returns the numba module. Idempotent
     and thread-safe."""
@@ -151,4 +178,6 @@ def load():
                 elif value is stand_in:
                     namespace[key] = numba.prange
         _numba = numba
+        if _threads_wanted is not None:
+            numba.set_num_threads(min(_threads_wanted, numba.config.NUMBA_NUM_THREADS))
         return numba

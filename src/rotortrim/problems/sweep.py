@@ -46,7 +46,7 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim import __version__
+from rotortrim import __version__, _jit
 from rotortrim import signals as S
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import with_overrides
@@ -494,9 +494,7 @@ _WORKER: _ChainRunner | None = None
 
 def _set_threads(threads: int | None) -> None:
     if threads:
-        import numba
-
-        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+        _jit.set_threads(threads)  # without loading numba: a one-thread worker may never need it
 
 
 def _init_worker(ctx: _Context) -> None:

@@ -160,19 +160,6 @@ def load():
     return module
 
 
-def _threads() -> int:
-    """Kernel threads numba would use in this process (without loading numba when it is not loaded)."""
-    if _jit.loaded():
-        return int(_jit.load().get_num_threads())
-    env = os.environ.get("NUMBA_NUM_THREADS")
-    if env and env.strip().isdigit():
-        return max(1, int(env))
-    try:
-        return len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        return os.cpu_count() or 1
-
-
 def announce_compile(kernel) -> None:
     """Say once per kernel, on stderr, that numba is compiling it when its cache does not hold it yet."""
     name = getattr(kernel, "__name__", str(kernel))
@@ -195,7 +182,7 @@ def call(name: str, args: tuple):
     module = load()
     batch = name == "batch_chunk"
     if module is not None and _key_matches(name, args) and (
-        not batch or _threads() == 1 or not (_jit.loaded() or _state["serial_s"] >= SWITCH_S)
+        not batch or _jit.threads() == 1 or not (_jit.loaded() or _state["serial_s"] >= SWITCH_S)
     ):
         _state["calls"]["aot"] += 1
         if not batch:

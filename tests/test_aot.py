@@ -1,0 +1,299 @@
+"""The kernels compiled ahead of time (rotortrim.sim.aot) and the lazy njit (rotortrim._jit): same bits as
+numba's kernels, no numba in a process that only trims, and each rule of the two modules' docstrings."""
+
+from __future__ import annotations
+
+import ast
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rotortrim
+from rotortrim import _jit, _numba_cache
+from rotortrim.cli.main import main
+from rotortrim.problems.rotorcraft import trim
+from rotortrim.sim import aot
+from rotortrim.sim.condition import FlightCondition
+
+ROOT = Path(rotortrim.__file__).parent
+SRC = str(ROOT.parent)
+
+
+def _env() -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = SRC + os.pathsep + env.get("PYTHONPATH", "")
+    env.pop("ROTORTRIM_AOT", None)
+    return env
+
+
+@pytest.fixture(scope="module")
+def extension():
+    """The extension for today's kernel sources (``make setup`` builds it; built here when it is not)."""
+    aot.reset()
+    if aot.load() is None:
+        if shutil.which(os.environ.get("CC", "cc")) is None and shutil.which("gcc") is None:
+            pytest.skip("no C compiler on this machine: the kernels cannot be compiled ahead of time")
+        aot.build()
+    module = aot.load()
+    assert module is not None, "built, but not loadable"
+    yield module
+    aot.reset()
+
+
+@pytest.fixture
+def one_thread(monkeypatch):
+    """A one-thread process: every batch may take the extension (rule 3)."""
+    monkeypatch.setattr(_jit, "threads", lambda: 1)
+
+
+def _snapshot(res) -> tuple:
+    r = res.result
+    return (r.x.tobytes(), r.residuals.tobytes(), res.state.tobytes(), r.nit, r.nsim, r.nrhs)
+
+
+CASES = [
+    ("bell206", FlightCondition()),
+    ("bell206", FlightCondition(speed_m_s=30.0)),
+    ("bo105", FlightCondition(speed_m_s=50.0)),
+    ("coaxial", FlightCondition(speed_m_s=20.0)),
+    ("tandem", FlightCondition(speed_m_s=10.0)),
+    ("autogyro", FlightCondition(speed_m_s=25.0)),  # seven variables, rotor speed among them
+]
+
+
+@pytest.mark.parametrize("name, condition", CASES, ids=[f"{n}-{c.speed_m_s:g}" for n, c in CASES])
+def test_the_extension_trims_bit_for_bit_as_numba(extension, one_thread, monkeypatch, name, condition):
+    before = aot.counts()
+    ahead = trim(name, condition)
+    after = aot.counts()
+    assert after["aot"] > before["aot"] and after["jit"] == before["jit"], (before, after)
+    monkeypatch.setenv("ROTORTRIM_AOT", "0")
+    aot.reset()
+    try:
+        jit = trim(name, condition)
+        assert aot.counts()["jit"] > after["jit"]
+    finally:
+        monkeypatch.delenv("ROTORTRIM_AOT")
+        aot.reset()
+    assert ahead.success and jit.success
+    assert _snapshot(ahead) == _snapshot(jit)
+
+
+def test_a_trim_from_the_command_line_never_imports_numba(extension, tmp_path):
+    out = tmp_path / "t.json"
+    code = (
+        "import sys; from rotortrim.cli.main import main; "
+        f"code = main(['trim', '--speed', '30', '--json', {str(out)!r}]); "
+        "from rotortrim.sim import aot; "
+        "print(code, 'numba' in sys.modules, aot.counts()['aot'], aot.counts()['jit'])"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
+    code, numba_loaded, n_aot, n_jit = run.stdout.splitlines()[-1].split()
+    assert (code, numba_loaded, n_jit) == ("0", "False", "0"), run.stdout + run.stderr
+    assert int(n_aot) >= 3  # every batch of the trim and its final run
+    assert json.loads(out.read_text())["converged"]
+
+
+def test_importing_the_package_and_its_commands_does_not_import_numba():
+    code = (
+        "import sys, rotortrim.problems.rotorcraft, rotortrim.problems.sweep, rotortrim.flight.free, "
+        "rotortrim.flight.linear, rotortrim.cli.main, rotortrim.api; print('numba' in sys.modules)"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
+    assert run.stdout.strip() == "False"
+
+
+def test_the_cli_imports_only_the_command_it_runs():
+    code = (
+        "import sys; from rotortrim.cli.main import build_parser; build_parser(only='trim'); "
+        "print(sorted(m for m in sys.modules if m.startswith('rotortrim.cli.') and m.endswith('_cmd')))"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
+    # trim_cmd reads export_cmd's --model flags; no flight, linearisation, sweep or paper code
+    assert run.stdout.strip() == "['rotortrim.cli.export_cmd', 'rotortrim.cli.trim_cmd']"
+
+
+# --------------------------------------------------------------------------------- rule 2: argument types
+def _recorded_run_args():
+    from rotortrim.aircraft import load_aircraft
+    from rotortrim.sim.simulator import Simulator
+
+    sim = Simulator(load_aircraft("bell206"))
+    cond = FlightCondition(speed_m_s=10.0)
+    x0 = sim.initial_state(cond)
+    got = {}
+    aot._recorder = got
+    try:
+        sim.run(x0, None, cond, revolutions=1, average_revolutions=1)
+    finally:
+        aot._recorder = None
+    return got["run_chunk"]
+
+
+def _fresh(args):
+    return tuple(a.copy() if isinstance(a, np.ndarray) else a for a in args)
+
+
+def test_arguments_of_other_types_go_to_numba_with_the_same_result(extension):
+    args = _recorded_run_args()
+    a_ahead, a_jit = _fresh(args), _fresh(args)
+    before = aot.counts()
+    n_ahead = aot.call("run_chunk", a_ahead)
+    assert aot.counts()["aot"] == before["aot"] + 1
+    # the same run with its state in a strided (non-contiguous) array: not the compiled type
+    x_strided = np.zeros(2 * a_jit[0].size)[::2]
+    x_strided[:] = a_jit[0]
+    a_jit = (x_strided, *a_jit[1:])
+    assert aot.type_key(x_strided) == "<f81A"
+    n_jit = aot.call("run_chunk", a_jit)
+    assert aot.counts()["jit"] == before["jit"] + 1
+    assert n_ahead == n_jit
+    assert a_ahead[0].tobytes() == np.ascontiguousarray(a_jit[0]).tobytes()
+    assert a_ahead[11].tobytes() == a_jit[11].tobytes()  # the averaged outputs
+
+
+@pytest.mark.parametrize("value, key", [
+    (np.zeros((2, 3)), "<f82C"), (np.zeros((2, 3), order="F"), "<f82F"), (np.zeros(3, dtype=np.int64), "<i81C"),
+    (True, "?"), (np.bool_(False), "?"), (3, "i8"), (np.int64(3), "i8"), (0.5, "f8"), (np.float64(0.5), "f8"),
+    (np.float32(0.5), "<f4"), ((np.zeros(1), 2), "(<f81C,i8)"),
+])
+def test_type_keys_follow_numbas_typeof(value, key):
+    assert aot.type_key(value) == key
+
+
+def test_a_read_only_array_is_another_type():
+    a = np.zeros(3)
+    a.setflags(write=False)
+    assert aot.type_key(a) == "<f81Cr"
+
+
+# ------------------------------------------------------------------------------------------ rule 3: rent or buy
+def test_batches_buy_numbas_parallel_kernels_after_the_switch_time(extension, monkeypatch):
+    from rotortrim.aircraft import load_aircraft
+    from rotortrim.sim.simulator import Simulator
+
+    sim = Simulator(load_aircraft("bell206"))
+    cond = FlightCondition(speed_m_s=10.0)
+    x0 = np.stack([sim.initial_state(cond)] * 2)
+    monkeypatch.setattr(_jit, "threads", lambda: 2)
+    monkeypatch.setattr(_jit, "loaded", lambda: False)
+    aot._state["serial_s"] = 0.0
+    c0 = aot.counts()
+    first = sim.run_batch(x0, np.zeros(4), cond.environment(), revolutions=1, average_revolutions=1)
+    c1 = aot.counts()
+    assert c1["aot"] > c0["aot"] and c1["jit"] == c0["jit"]  # renting: the serial extension
+    assert aot._state["serial_s"] > 0.0
+    aot._state["serial_s"] = aot.SWITCH_S
+    second = sim.run_batch(x0, np.zeros(4), cond.environment(), revolutions=1, average_revolutions=1)
+    c2 = aot.counts()
+    assert c2["jit"] > c1["jit"] and c2["aot"] == c1["aot"]  # bought: numba's parallel kernel
+    assert first.averages.tobytes() == second.averages.tobytes()
+    sim.run(x0[0], None, cond, revolutions=1, average_revolutions=1)
+    assert aot.counts()["aot"] > c2["aot"]  # a single run always takes the extension
+
+
+# ------------------------------------------------------------------------------------ rule 1: never a stranger's
+@pytest.mark.parametrize("field, value", [("numpy", "0.0.1"), ("cpu", "another-cpu"), ("kernel_hash", "0" * 16)])
+def test_an_extension_of_another_numpy_cpu_or_source_is_not_loaded(extension, tmp_path, monkeypatch, field, value):
+    copy = tmp_path / "aot"
+    shutil.copytree(aot.folder(), copy)
+    manifest = json.loads((copy / aot.MANIFEST).read_text())
+    manifest[field] = value
+    (copy / aot.MANIFEST).write_text(json.dumps(manifest))
+    monkeypatch.setattr(aot, "folder", lambda: copy)
+    aot.reset()
+    assert aot.load() is None
+    monkeypatch.undo()
+    aot.reset()
+
+
+def test_the_environment_switch_turns_the_extension_off(extension, monkeypatch):
+    monkeypatch.setenv("ROTORTRIM_AOT", "0")
+    aot.reset()
+    assert aot.load() is None
+    monkeypatch.delenv("ROTORTRIM_AOT")
+    aot.reset()
+    assert aot.load() is not None
+
+
+def test_a_failed_build_says_why_and_keeps_the_extension(extension, monkeypatch, capsys):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # numba.pycc's pending-deprecation notice
+        from numba.pycc import CC
+
+    before = aot.extension_path().read_bytes()
+
+    def no_compiler(self):
+        raise OSError("cc: command not found")
+
+    monkeypatch.setattr(CC, "compile", no_compiler)
+    with pytest.raises(aot.BuildError, match="compiling the extension failed: OSError: cc: command not found"):
+        aot.build()
+    assert main(["compile"]) == 1
+    err = capsys.readouterr().err
+    assert "cc: command not found" in err and "numba's kernels serve every command" in err
+    assert aot.extension_path().read_bytes() == before
+    assert not [p for p in aot.folder().iterdir() if p.name.startswith(".build-")]  # no half-built folder left
+
+
+def test_compile_status(extension, capsys):
+    assert main(["compile", "--status", "--json"]) == 0
+    status = json.loads(capsys.readouterr().out)
+    assert status["usable"] and status["extension"] == str(aot.extension_path())
+    assert status["kernel_hash"] == _numba_cache.kernel_hash() and status["entries"] == list(aot.ENTRIES)
+
+
+# ------------------------------------------------------------------------------------------------ _jit
+def test_every_module_that_defines_a_kernel_is_in_the_kernel_hash():
+    hashed = {p.resolve() for pattern in _numba_cache.KERNEL_SOURCES for p in ROOT.glob(pattern)}
+    defining = set()
+    for path in ROOT.rglob("*.py"):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module in ("rotortrim._jit", "numba") and any(
+                    a.name == "njit" for a in node.names):
+                defining.add(path.resolve())
+    assert defining, "no kernel module found"
+    assert defining <= hashed, sorted(str(p) for p in defining - hashed)
+
+
+def test_stand_ins_become_numbas_dispatchers_and_work_from_other_jit_code():
+    code = (
+        "import sys, pickle; from rotortrim.model.vec import add; import rotortrim.model.rotor as rotor; "
+        "from rotortrim import _jit; assert isinstance(add, _jit.Kernel) and not _jit.loaded(); "
+        "assert 'numba' not in sys.modules; "
+        "import numba\n"
+        "@numba.njit\n"
+        "def twice(a):\n"
+        "    return add(a, a)\n"
+        "print(twice((1.0, 2.0, 3.0)), _jit.loaded(), type(rotor.blade_flap_terms).__name__, "
+        "type(rotor.add).__name__, pickle.loads(pickle.dumps(add)) is rotor.add)"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
+    assert run.stdout.split() == ["(2.0,", "4.0,", "6.0)", "True", "CPUDispatcher", "CPUDispatcher", "True"]
+
+
+def test_threads_asked_for_before_numba_is_loaded_apply_when_it_is():
+    code = (
+        "import sys; from rotortrim import _jit; _jit.set_threads(1); "
+        "assert 'numba' not in sys.modules and _jit.threads() == 1; numba = _jit.load(); "
+        "print(numba.get_num_threads(), _jit.threads())"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
+    assert run.stdout.split() == ["1", "1"]
+
+
+def test_the_pure_python_prange_stand_in_is_range():
+    from rotortrim._jit import _PRANGE
+
+    assert list(_PRANGE(2, 5)) == [2, 3, 4]
+    with pytest.raises(TypeError, match="keyword options only"):
+        _jit.njit("f8(f8)")
