@@ -23,6 +23,7 @@ import time
 
 import numpy as np
 
+from rotortrim import _jit
 from rotortrim.problems.sweep import sweep
 
 SPEEDS = np.arange(0.0, 61.0)
@@ -36,6 +37,7 @@ def _summary(ds) -> dict:
 
 
 def bench_speed_sweep(repeat: int = 5, **kw) -> dict:
+    _jit.load()  # numba's parallel kernels, as a long-running process ends up with (rotortrim.sim.aot, rule 3)
     sweep("bell206", speed=SPEEDS[:3], **kw)  # warm-up: kernels from the cache
     times, ds = [], None
     for _ in range(repeat):

@@ -209,6 +209,7 @@ def test_an_extension_of_another_numpy_cpu_or_source_is_not_loaded(extension, tm
     monkeypatch.setattr(aot, "folder", lambda: copy)
     aot.reset()
     assert aot.load() is None
+    assert aot.why_not().startswith(f"compiled for {field} {value!r}") and "rotortrim compile" in aot.why_not()
     monkeypatch.undo()
     aot.reset()
 
@@ -216,7 +217,7 @@ def test_an_extension_of_another_numpy_cpu_or_source_is_not_loaded(extension, tm
 def test_the_environment_switch_turns_the_extension_off(extension, monkeypatch):
     monkeypatch.setenv("ROTORTRIM_AOT", "0")
     aot.reset()
-    assert aot.load() is None
+    assert aot.load() is None and aot.why_not() == "turned off (ROTORTRIM_AOT=0)"
     monkeypatch.delenv("ROTORTRIM_AOT")
     aot.reset()
     assert aot.load() is not None
@@ -247,7 +248,7 @@ def test_a_failed_build_says_why_and_keeps_the_extension(extension, monkeypatch,
 def test_compile_status(extension, capsys):
     assert main(["compile", "--status", "--json"]) == 0
     status = json.loads(capsys.readouterr().out)
-    assert status["usable"] and status["extension"] == str(aot.extension_path())
+    assert status["usable"] and status["why_not"] == "" and status["extension"] == str(aot.extension_path())
     assert status["kernel_hash"] == _numba_cache.kernel_hash() and status["entries"] == list(aot.ENTRIES)
 
 

@@ -42,6 +42,7 @@ def _status() -> dict:
     return {
         "extension": str(aot.extension_path()),
         "usable": module is not None,
+        "why_not": aot.why_not(),
         "kernel_hash": aot.kernel_hash(),
         "entries": list(aot.ENTRIES),
     }
@@ -65,6 +66,6 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(status, indent=1))
     elif args.status:
-        state = "usable" if status["usable"] else "not built for these kernel sources, this numpy or this CPU"
+        state = "usable" if status["usable"] else f"not usable: {status['why_not']}"
         print(f"extension {status['extension']}: {state}")
     return C.EXIT_OK if status["usable"] else C.EXIT_FAILED

@@ -52,7 +52,8 @@ SWITCH_S = 1.0
 MODULE_NAME = "_rotortrim_aot"
 MANIFEST = "manifest.json"
 
-_state = {"loaded": False, "module": None, "manifest": None, "serial_s": 0.0, "calls": {"aot": 0, "jit": 0}}
+_state = {"loaded": False, "module": None, "manifest": None, "why_not": "", "serial_s": 0.0,
+          "calls": {"aot": 0, "jit": 0}}
 _tuple_keys: dict[int, tuple[object, str]] = {}
 _announced: set[str] = set()
 _recorder: dict[str, tuple] | None = None  # while :func:`build` records the simulator's arguments
@@ -131,33 +132,50 @@ def _key(value) -> str:
 
 # ------------------------------------------------------------------------------------------ loading
 def load():
-    """The extension module, or ``None`` (rule 1); looked for once per process."""
+    """The extension module, or ``None`` (rule 1; :func:`why_not` says why); looked for once per process."""
     if _state["loaded"]:
         return _state["module"]
     _state["loaded"] = True
+    module, why = _find()
+    _state["module"], _state["why_not"] = module, why
+    return module
+
+
+def why_not() -> str:
+    """Why :func:`load` found no usable extension (empty when it did)."""
+    load()
+    return _state["why_not"]
+
+
+def _find():
     if os.environ.get("ROTORTRIM_AOT", "").strip() == "0":
-        return None
+        return None, "turned off (ROTORTRIM_AOT=0)"
     path, mpath = extension_path(), folder() / MANIFEST
     try:
         manifest = json.loads(mpath.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    if (manifest.get("numpy") != np.__version__ or manifest.get("cpu") != cpu_id()
-            or manifest.get("kernel_hash") != _numba_cache.kernel_hash() or not path.is_file()):
-        return None
+    except OSError:
+        return None, "not compiled for these kernel sources (run 'rotortrim compile')"
+    except ValueError:
+        return None, f"{mpath}: not a manifest (run 'rotortrim compile')"
+    for field, here in (("kernel_hash", kernel_hash()), ("numpy", np.__version__), ("cpu", cpu_id())):
+        if manifest.get(field) != here:
+            return None, (f"compiled for {field} {manifest.get(field)!r}, this process has {here!r} (run "
+                          "'rotortrim compile')")
+    if not path.is_file():
+        return None, f"{path}: missing (run 'rotortrim compile')"
     try:
         spec = importlib.util.spec_from_file_location(MODULE_NAME, path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
-    except (ImportError, OSError):
-        return None
+    except (ImportError, OSError) as exc:
+        return None, f"{path}: cannot be loaded ({exc})"
     try:  # "most recently used" for the pruning of other kernel versions' folders
         now = time.time()
         os.utime(folder().parent, (now, now))
     except OSError:
         pass
-    _state["module"], _state["manifest"] = module, manifest
-    return module
+    _state["manifest"] = manifest
+    return module, ""
 
 
 def announce_compile(kernel) -> None:
@@ -210,7 +228,7 @@ def counts() -> dict[str, int]:
 
 def reset() -> None:
     """Forget the extension looked for and the serial time counted (tests; after :func:`build`)."""
-    _state.update(loaded=False, module=None, manifest=None, serial_s=0.0)
+    _state.update(loaded=False, module=None, manifest=None, why_not="", serial_s=0.0)
     _tuple_keys.clear()
 
 
