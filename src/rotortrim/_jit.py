@@ -7,8 +7,8 @@ its typing and lowering registries then). A process that runs only the kernels c
 
 1. ``njit(**options)`` (numba's options, passed on unchanged) records the Python function and returns a
    :class:`Kernel` that stands for it; nothing of numba is imported.
-2. The first use of any kernel that needs numba (a call from Python, or any attribute of numba's dispatcher
-   other than ``py_func``) calls :func:`load`: it imports numba, points numba's cache at the folder keyed
+2. The first use of any kernel that needs numba (a call from Python, or a public attribute of numba's
+   dispatcher other than ``py_func``, ``signatures`` for one) calls :func:`load`: it imports numba, points numba's cache at the folder keyed
    by the kernel sources (:func:`rotortrim._numba_cache.configure`, which must run before any cached
    dispatcher is made), makes every recorded function a numba dispatcher, in the order they were
    decorated, and puts each dispatcher, and ``numba.prange`` for :data:`prange`, in place of its stand-in
@@ -75,8 +75,10 @@ class Kernel:
         return self.dispatcher(*args, **kwargs)
 
     def __getattr__(self, name: str):
-        if name.startswith("__") or name == "_dispatcher":
-            raise AttributeError(name)
+        # only numba's public dispatcher attributes (signatures, overloads, inspect_types ...): a probe for a
+        # private or special name (pytest's, pickle's, copy's) must not load numba
+        if name.startswith("_"):
+            raise AttributeError(f"{self!r} has no attribute {name!r}")
         return getattr(self.dispatcher, name)
 
     @property

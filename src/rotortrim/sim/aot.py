@@ -184,6 +184,7 @@ def announce_compile(kernel) -> None:
     if name in _announced:
         return
     _announced.add(name)
+    kernel = getattr(kernel, "dispatcher", kernel)  # a stand-in (rotortrim._jit.Kernel) before numba is loaded
     try:  # numba internals; absence of the index file = not cached yet
         cached = os.path.exists(kernel._cache._cache_file._index_path)
     except AttributeError:
@@ -211,7 +212,6 @@ def call(name: str, args: tuple):
         return out
     _state["calls"]["jit"] += 1
     kernel = getattr(kernels, name)
-    kernel = getattr(kernel, "dispatcher", kernel)  # the stand-in before numba is loaded
     announce_compile(kernel)
     return kernel(*args)
 
