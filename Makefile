@@ -3,12 +3,13 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
+# Setting up ends by compiling the model kernels: numba's cache, and the compiled-ahead extension a trim
+# starts with (rotortrim compile exits 1 without a C compiler: every command still runs, on numba's
+# kernels, about 0.6 s slower to start).
 $(BIN)/rotortrim: pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -e '.[dev,docs,jsbsim,fmi,control,sweep,dask]'
-	# compile the model kernels now: numba's cache, and the compiled-ahead extension a trim starts with
-	# (exit 1 without a C compiler: every command still runs, on numba's kernels, about 0.6 s slower to start)
 	$(BIN)/rotortrim compile || echo "make: rotortrim compile failed (see above); commands use numba's kernels"
 	touch $@
 
