@@ -182,3 +182,72 @@ def test_an_autorotation_sweep_on_processes_is_the_serial_one_bit_for_bit():
         if k != "elapsed_s":
             x, y = a[k].values, b[k].values
             assert (x == y).all() if x.dtype == object else np.array_equal(x, y, equal_nan=True), k
+
+
+# ------------------------------------------------------------------ model sweeps: Ctrl-C, checkpoints, resume
+@pytest.fixture(scope="module")
+def ah1s_full():
+    pytest.importorskip("jsbsim", reason="the JSBSim adapter needs jsbsim (pip install 'rotortrim[jsbsim]')")
+    from rotortrim.analysis.model_sweep import sweep_model
+
+    return sweep_model("ah1s", {"speed": [10.0, 20.0]})
+
+
+def _interrupted_after_first(**kw):
+    from rotortrim.analysis.model_sweep import ModelSweepInterrupted, sweep_model
+
+    def ctrl_c(done, total, _):
+        if done == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(ModelSweepInterrupted) as info:
+        sweep_model("ah1s", {"speed": [10.0, 20.0]}, progress=ctrl_c, **kw)
+    return info.value.dataset
+
+
+def test_an_interrupted_model_sweep_keeps_its_points_and_resumes_bit_for_bit(ah1s_full):
+    from rotortrim.analysis.model_sweep import sweep_model
+
+    part = _interrupted_after_first()
+    assert list(part["status"].values) == [ah1s_full["status"].values[0], SW.MISSING]
+    assert part.attrs["interrupted"] == "interrupted" and part.attrs["points_finished"] == 1
+    calls = []
+    done = sweep_model("ah1s", {"speed": [10.0, 20.0]}, resume=part, progress=lambda *a: calls.append(a))
+    assert len(calls) == 1  # only the missing point was trimmed ...
+    assert list(done["start"].values) == ["zero", "continued"]  # ... continued from the kept neighbour
+    for k in done.data_vars:
+        if k != "elapsed_s":
+            x, y = done[k].values, ah1s_full[k].values
+            assert (x == y).all() if x.dtype == object else np.array_equal(x, y, equal_nan=True), k
+
+
+def test_a_model_sweep_checkpoints_while_it_runs():
+    pytest.importorskip("jsbsim", reason="the JSBSim adapter needs jsbsim (pip install 'rotortrim[jsbsim]')")
+    from rotortrim.analysis.model_sweep import sweep_model
+
+    seen = []
+    sweep_model("ah1s", {"speed": [10.0, 20.0]}, checkpoint=seen.append, checkpoint_s=0.0)
+    assert len(seen) == 1  # after the first point; the last one is the result itself
+    assert seen[0].attrs["interrupted"] == "in progress" and seen[0].attrs["points_finished"] == 1
+    assert list(seen[0]["status"].values)[1] == SW.MISSING
+
+
+def test_cli_model_sweep_resume_finishes_the_file_and_refuses_another_sweeps(ah1s_full, tmp_path, capsys):
+    from rotortrim.problems.sweep_files import read_results, write_results
+
+    part = tmp_path / "part.nc"
+    write_results(_interrupted_after_first(), part)
+    rc = main(["sweep", "--model", "jsbsim:ah1s", "--speed", "10,20", "--resume", str(part), "--no-progress"])
+    assert rc == 0, capsys.readouterr().err
+    done = read_results(part)
+    assert int(done["converged"].sum()) == 2 and list(done["start"].values) == ["zero", "continued"]
+    np.testing.assert_array_equal(done["pitch_rad"].values, ah1s_full["pitch_rad"].values)
+    # other speeds, and a sweep of the built-in model: refused before any run, exit 2, naming --resume
+    assert main(["sweep", "--model", "jsbsim:ah1s", "--speed", "10,30", "--resume", str(part), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert f"--resume {part}: not a result of this sweep: other values of speed_m_s" in err
+    builtin = tmp_path / "b.nc"
+    assert main(["sweep", "--speed", "10,20", "--executor", "serial", "--out", str(builtin), "--no-progress"]) == 0
+    capsys.readouterr()
+    assert main(["sweep", "--model", "jsbsim:ah1s", "--speed", "10,20", "--resume", str(builtin), "--no-progress"]) == 2
+    assert "aircraft 'bell206' (this sweep: 'jsbsim:" in capsys.readouterr().err

@@ -7,6 +7,13 @@ serially in this process (a JSBSim exec loaded per point, as a single trim loads
 starts from its solved neighbour's variables (nothing else carried: the JSBSim state is reset per run); a
 continued trim that fails is repeated from the mapping's initial values, as in the built-in sweep.
 
+As the built-in sweep does, it never loses a finished point: Ctrl-C (or SIGTERM) between or during points
+raises :class:`ModelSweepInterrupted` with the Dataset of every point finished (the others ``missing``);
+``checkpoint`` receives that Dataset every ``checkpoint_s`` seconds while it runs; and ``resume``, the
+Dataset of an earlier run of the same sweep (same aircraft, axes and values, base condition, mapped
+variables and residuals, epsilon), keeps its finished points and trims only the missing ones, continuing
+from a kept neighbour.
+
 The results are a Dataset of the built-in sweep's form (:func:`rotortrim.problems.sweep.to_dataset`):
 dimensions the axes, one column per mapped trim variable and residual (their SI keys, ``units``,
 ``description``, ``role``), then ``status``, ``converged``, ``message``, ``start``, ``iterations``,
@@ -21,6 +28,7 @@ import json
 import math
 import time
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -30,7 +38,7 @@ from rotortrim import signals as S
 from rotortrim.problems.sweep import MISSING, SweepAxis, axis, plan
 from rotortrim.sim.condition import FlightCondition
 
-__all__ = ["sweep_model"]
+__all__ = ["ModelSweepInterrupted", "check_resume", "sweep_model"]
 
 #: The default altitude [m] of a JSBSim sweep (1000 ft: at sea level its aircraft stand on their gear).
 DEFAULT_ALTITUDE_M = 304.8
@@ -38,6 +46,87 @@ DEFAULT_ALTITUDE_M = 304.8
 
 def _signal(name: str, unit: str, description: str) -> S.Signal:
     return S.Signal(name, unit, description)
+
+
+class ModelSweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or SIGTERM) during :func:`sweep_model`: :attr:`dataset` holds every point finished, the others
+    ``missing``, and its ``interrupted`` attribute says so."""
+
+    def __init__(self, dataset):
+        super().__init__("model sweep interrupted")
+        self.dataset = dataset
+
+
+@dataclass(frozen=True)
+class _Kept:
+    """A point finished by an earlier run of the same sweep (``resume``), as the Dataset holds it."""
+
+    x: np.ndarray
+    residuals: np.ndarray
+    reason: str
+    success: bool
+    nit: int
+    nsim: int
+    residual_norm: float
+
+
+def _mapping_signals(mapping) -> tuple[list[S.Signal], list[S.Signal]]:
+    variables = [_signal(v.name, v.to_variable().unit, f"trim variable {v.name} of the {mapping.name} mapping")
+                 for v in mapping.variables]
+    residuals = [_signal(r.name, r.to_residual().unit, f"residual {r.name} of the {mapping.name} mapping (averaged)")
+                 for r in mapping.residuals]
+    return variables, residuals
+
+
+def check_resume(ds, mapping, pl, condition: FlightCondition, epsilon: float, source: str = "resume") -> None:
+    """Raise ``ValueError`` (naming ``source``) unless ``ds`` is a result of this model sweep: the same JSBSim
+    aircraft, axes and values (plan ``pl``), base ``condition``, mapped variables and residuals, and
+    ``epsilon``."""
+    a = ds.attrs
+    problems = []
+    want = f"jsbsim:{mapping.model['aircraft']}"
+    if a.get("model") != "jsbsim" or a.get("aircraft") != want:
+        problems.append(f"aircraft {a.get('aircraft')!r} (this sweep: {want!r})")
+    axes = [x.key for x in pl.axes]
+    if list(ds.dims) != axes:
+        problems.append(f"axes {', '.join(ds.dims)} (this sweep: {', '.join(axes)})")
+    else:
+        for x in pl.axes:
+            vals = np.asarray(ds[x.key].values, dtype=float)
+            if vals.shape != (len(x.values),) or not np.array_equal(vals, np.array(x.values)):
+                problems.append(f"other values of {x.key}")
+    variables, residuals = _mapping_signals(mapping)
+    for what, sigs in (("trim_variables", variables), ("trim_residuals", residuals)):
+        had = json.loads(a.get(what) or "null")
+        if had != [sig.key for sig in sigs]:
+            problems.append(f"{what.replace('_', ' ')} {', '.join(had or [])} (this sweep: "
+                            f"{', '.join(sig.key for sig in sigs)})")
+    if json.loads(a.get("condition") or "null") != condition.to_dict():
+        problems.append("another base flight condition")
+    if float(a.get("epsilon", math.nan)) != float(epsilon):
+        problems.append(f"epsilon {a.get('epsilon')} (this sweep: {epsilon:g})")
+    if problems:
+        raise ValueError(f"{source}: not a result of this sweep: " + "; ".join(problems))
+
+
+def _kept_points(ds, mapping) -> dict[int, tuple]:
+    """The finished points of ``ds`` (checked by :func:`check_resume`) as :func:`sweep_model` holds them."""
+    variables, residuals = _mapping_signals(mapping)
+    status = np.asarray(ds["status"].values, dtype=object).reshape(-1)
+    flat = {k: np.asarray(ds[k].values).reshape(-1) for k in ("converged", "message", "start", "iterations",
+                                                             "simulations", "residual_norm", "elapsed_s")}
+    xs = np.stack([np.asarray(ds[sig.key].values, dtype=float).reshape(-1) for sig in variables], axis=1)
+    rs = np.stack([np.asarray(ds[sig.key].values, dtype=float).reshape(-1) for sig in residuals], axis=1)
+    kept = {}
+    for i, st in enumerate(status):
+        if str(st) == MISSING:
+            continue
+        ok = bool(int(flat["converged"][i]))
+        item = None if str(st) == "error" else _Kept(
+            x=xs[i].copy(), residuals=rs[i].copy(), reason=str(st), success=ok, nit=int(flat["iterations"][i]),
+            nsim=int(flat["simulations"][i]), residual_norm=float(flat["residual_norm"][i]))
+        kept[i] = (item, str(flat["message"][i]), str(flat["start"][i]), float(flat["elapsed_s"][i]))
+    return kept
 
 
 def sweep_model(
@@ -50,6 +139,9 @@ def sweep_model(
     epsilon: float = 1e-3,
     max_iterations: int = 20,
     progress: Callable[[int, int, Any], Any] | None = None,
+    resume=None,
+    checkpoint: Callable[[Any], Any] | None = None,
+    checkpoint_s: float = 60.0,
 ):
     """Trim a JSBSim aircraft at every point of ``axes``; returns an :class:`xarray.Dataset`.
 
@@ -74,12 +166,26 @@ def sweep_model(
         Most Newton iterations per point. Default 20.
     progress : callable, optional
         ``progress(done, total, None)`` after each point.
+    resume : xarray.Dataset, optional
+        An earlier result of this sweep (:func:`rotortrim.problems.sweep_files.read_results`): its finished
+        points are kept and only the missing ones trimmed; ``ValueError`` (before any run) when it is of
+        another sweep (:func:`check_resume`).
+    checkpoint : callable, optional
+        ``checkpoint(dataset)`` with the points finished so far, at most every ``checkpoint_s`` seconds
+        while points remain (the command line writes its ``--out`` file with it).
+    checkpoint_s : float, optional
+        Seconds between checkpoints. Default 60.
 
     Returns
     -------
     xarray.Dataset
+
+    Raises
+    ------
+    ModelSweepInterrupted
+        On Ctrl-C or SIGTERM, with the Dataset of every point finished.
     """
-    import xarray as xr
+    import xarray  # noqa: F401  (the result needs it: missing, it stops the sweep before any run)
 
     from rotortrim.adapters.jsbsim import JSBSimTrimProblem, jsbsim_mapping
     from rotortrim.solver import solve
@@ -100,46 +206,66 @@ def sweep_model(
             except ValueError as exc:
                 raise ValueError(f"sweep axis {a.name}: {exc}") from None
     mapping = jsbsim_mapping(model)
+    kept: dict[int, tuple] = {}
+    if resume is not None:
+        check_resume(resume, mapping, pl, base, epsilon)
+        kept = _kept_points(resume, mapping)
     t_start = time.perf_counter()
     n = pl.size
-    results: dict[int, tuple] = {}
-    names = units = rnames = runits = None
-    for chain in pl.chains:
-        prev = None
-        for flat in chain:
-            cond = base.replace(**{AX.key: val for AX, val in zip(pl.axes, _values(pl, flat), strict=True)})
-            t0 = time.perf_counter()
-            start = "zero"
-            try:
-                # a fresh exec per point: one exec reset and reused gives trims 1e-5 apart from the single
-                # trim's (measured on the AH-1S: its reset does not clear every state), a fresh one is exact
-                problem = JSBSimTrimProblem(mapping, cond)
-                x0 = None
-                if continuation and prev is not None:
-                    x0, start = prev, "continued"
-                res = solve(problem, x0, epsilon=epsilon, max_iterations=max_iterations)
-                if not res.success and start == "continued" and retry_from_zero:
-                    res = solve(problem, None, epsilon=epsilon, max_iterations=max_iterations)
-                    start = "zero_after_failure"
-            except Exception as exc:  # a point that cannot be trimmed never stops the others
-                results[flat] = (None, f"{type(exc).__name__}: {exc}", start, time.perf_counter() - t0)
-            else:
-                names, units = res.variable_names, res.variable_units
-                rnames, runits = res.residual_names, res.residual_units
-                results[flat] = (res, res.message, start, time.perf_counter() - t0)
-                if res.success:
-                    prev = np.array(res.x)
-            if progress is not None:
-                progress(len(results), n, None)
-    if names is None:  # no point got as far as a trim: the mapping still names the columns
-        names = tuple(v.name for v in mapping.variables)
-        units = tuple(v.to_variable().unit for v in mapping.variables)
-        rnames = tuple(r.name for r in mapping.residuals)
-        runits = tuple(r.to_residual().unit for r in mapping.residuals)
-    variables = [_signal(nm, u, f"trim variable {nm} of the {mapping.name} mapping")
-                 for nm, u in zip(names, units, strict=True)]
-    residuals = [_signal(nm, u, f"residual {nm} of the {mapping.name} mapping (averaged)")
-                 for nm, u in zip(rnames, runits, strict=True)]
+    results: dict[int, tuple] = dict(kept)
+    last_checkpoint = [time.perf_counter()]
+
+    def dataset(interrupted: str = ""):
+        return _dataset(results, mapping, pl, base, epsilon, continuation, retry_from_zero,
+                        time.perf_counter() - t_start, interrupted)
+
+    def trim_point(flat: int, prev: np.ndarray | None) -> tuple:
+        """(result or None, message, start, elapsed) of point ``flat``, continued from ``prev`` when given."""
+        cond = base.replace(**{AX.key: val for AX, val in zip(pl.axes, _values(pl, flat), strict=True)})
+        t0 = time.perf_counter()
+        start = "zero"
+        try:
+            # a fresh exec per point: one exec reset and reused gives trims 1e-5 apart from the single
+            # trim's (measured on the AH-1S: its reset does not clear every state), a fresh one is exact
+            problem = JSBSimTrimProblem(mapping, cond)
+            x0 = None
+            if continuation and prev is not None:
+                x0, start = prev, "continued"
+            res = solve(problem, x0, epsilon=epsilon, max_iterations=max_iterations)
+            if not res.success and start == "continued" and retry_from_zero:
+                res = solve(problem, None, epsilon=epsilon, max_iterations=max_iterations)
+                start = "zero_after_failure"
+        except Exception as exc:  # a point that cannot be trimmed never stops the others
+            return None, f"{type(exc).__name__}: {exc}", start, time.perf_counter() - t0
+        return res, res.message, start, time.perf_counter() - t0
+
+    try:
+        for chain in pl.chains:
+            prev = None  # the last solved point's variables along the chain (kept ones included)
+            for flat in chain:
+                if flat not in kept:
+                    results[flat] = trim_point(flat, prev)
+                    if progress is not None:
+                        progress(len(results), n, None)
+                    if checkpoint is not None and len(results) < n and \
+                            time.perf_counter() - last_checkpoint[0] > checkpoint_s:
+                        checkpoint(dataset("in progress"))
+                        last_checkpoint[0] = time.perf_counter()
+                item = results[flat][0]
+                if item is not None and item.success:
+                    prev = np.array(item.x)
+    except KeyboardInterrupt:
+        raise ModelSweepInterrupted(dataset("interrupted")) from None
+    return dataset()
+
+
+def _dataset(results, mapping, pl, base, epsilon, continuation, retry_from_zero, elapsed_s, interrupted=""):
+    """The Dataset of ``results`` (flat index -> (result or None, message, start, elapsed)); points not in it
+    are ``missing``."""
+    import xarray as xr
+
+    n = pl.size
+    variables, residuals = _mapping_signals(mapping)
     dims = tuple(a.key for a in pl.axes)
     shape = pl.shape
 
@@ -193,11 +319,11 @@ def sweep_model(
         "continuation": json.dumps({"enabled": bool(continuation), "predictor": "previous",
                                     "retry_from_zero": bool(retry_from_zero)}),
         "executor": "serial",
-        "elapsed_s": float(time.perf_counter() - t_start),
+        "elapsed_s": float(elapsed_s),
         "points": int(n),
         "points_finished": int(len(results)),
         "points_converged": int(sum(1 for r, *_ in results.values() if r is not None and r.success)),
-        "interrupted": "",
+        "interrupted": interrupted,
         "Conventions": "units and descriptions per variable; SI, angles in rad",
     }
     return xr.Dataset(data, coords=coords, attrs=ds_attrs)

@@ -305,9 +305,10 @@ def run(args: argparse.Namespace) -> int:
 
 def _run_model(args: argparse.Namespace, axes, flags) -> int:
     """``sweep --model jsbsim:...``: the trims of a JSBSim aircraft (:func:`rotortrim.analysis.model_sweep.
-    sweep_model`), serially; every flag the built-in model alone takes is refused before any run."""
-    from rotortrim.analysis.model_sweep import DEFAULT_ALTITUDE_M, sweep_model
-    from rotortrim.problems.sweep_files import write_results
+    sweep_model`), serially; every flag the built-in model alone takes is refused before any run. ``--out``
+    is written every ``--checkpoint`` seconds and on Ctrl-C; ``--resume`` finishes a file's missing points."""
+    from rotortrim.analysis.model_sweep import DEFAULT_ALTITUDE_M, ModelSweepInterrupted, sweep_model
+    from rotortrim.problems.sweep_files import read_results, write_results
     from rotortrim.sim.condition import FlightCondition
 
     spec = str(args.model)
@@ -315,7 +316,7 @@ def _run_model(args: argparse.Namespace, axes, flags) -> int:
     if scheme != "jsbsim" or not sep or not what:
         raise C.CliError(f"--model {spec!r}: expected jsbsim:NAME or jsbsim:MAPPING.toml")
     used = [flag for flag, bad in (("--aircraft", args.aircraft != C.DEFAULT_AIRCRAFT), ("--cg", args.cg is not None),
-                                   ("--autorotation", args.autorotation), ("--resume", args.resume is not None),
+                                   ("--autorotation", args.autorotation),
                                    ("--scheduler", args.scheduler is not None), ("--workers", args.workers is not None),
                                    ("--density", args.density is not None),
                                    ("--temperature", args.temperature is not None),
@@ -326,22 +327,46 @@ def _run_model(args: argparse.Namespace, axes, flags) -> int:
                          "serially in its own atmosphere")
     from rotortrim.adapters import AdapterUnavailable, MappingError, ModelError
 
+    out = args.out or args.resume
+    old = None
+    if args.resume is not None:
+        try:
+            old = read_results(args.resume)
+        except (ValueError, FileNotFoundError) as exc:
+            text = str(exc)
+            raise C.CliError(text if text.startswith("--resume") else f"--resume {text}") from None
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _Progress(show)
     t0 = time.perf_counter()
     try:
         ds = sweep_model(what, axes, condition=FlightCondition(altitude_m=DEFAULT_ALTITUDE_M),
                          continuation=not args.from_zero, epsilon=args.epsilon, max_iterations=args.max_iterations,
-                         progress=bar)
+                         progress=bar, resume=old, checkpoint=None if out is None else (lambda d: write_results(d, out)),
+                         checkpoint_s=args.checkpoint)
+    except ModelSweepInterrupted as exc:
+        if show:
+            sys.stderr.write("\n")
+        d = exc.dataset
+        n, total = int(d.attrs["points_finished"]), int(d.attrs["points"])
+        if out is not None:
+            write_results(d, out)
+            print(f"rotortrim sweep: interrupted: {n} of {total} points finished, written to {out}; finish them "
+                  f"with --resume {out}", file=sys.stderr)
+        else:
+            print(f"rotortrim sweep: interrupted: {n} of {total} points finished (no --out: not kept)",
+                  file=sys.stderr)
+        return C.EXIT_INTERRUPTED
     except (AdapterUnavailable, MappingError, ModelError) as exc:
         raise C.CliError(f"--model {spec}: {exc}") from None
     except ValueError as exc:
         msg = str(exc)
+        if msg.startswith("resume:"):
+            raise C.CliError(f"--resume {args.resume}{msg.removeprefix('resume')}") from None
         for name, flag in flags.items():
             msg = msg.replace(f"sweep axis {name}", flag)
         raise C.CliError(msg) from None
-    if args.out is not None:
-        write_results(ds, args.out)
+    if out is not None:
+        write_results(ds, out)
     files = []
     if args.plot is not None:
         from pathlib import Path
@@ -353,7 +378,7 @@ def _run_model(args: argparse.Namespace, axes, flags) -> int:
         folder.mkdir(parents=True, exist_ok=True)
         save_figure(draw_figure1(ds), folder / "fig1.png")
         files.append(str(folder / "fig1.png"))
-    print(report(ds, time.perf_counter() - t0, args.out, files))
+    print(report(ds, time.perf_counter() - t0, out, files))
     return C.EXIT_OK if int(ds["converged"].sum()) == int(ds.attrs["points"]) else C.EXIT_FAILED
 
 
