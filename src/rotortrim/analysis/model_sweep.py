@@ -80,8 +80,9 @@ def _mapping_signals(mapping) -> tuple[list[S.Signal], list[S.Signal]]:
 
 def check_resume(ds, mapping, pl, condition: FlightCondition, epsilon: float, source: str = "resume") -> None:
     """Raise ``ValueError`` (naming ``source``) unless ``ds`` is a result of this model sweep: the same JSBSim
-    aircraft, axes and values (plan ``pl``), base ``condition``, mapped variables and residuals, and
-    ``epsilon``."""
+    aircraft and ``mapping`` (its variables and residuals, by their SI keys such as ``pitch_rad``), the axes
+    and values of the plan ``pl`` (speeds in m/s, altitudes in m), the base ``condition`` and ``epsilon``
+    (the threshold on the norm of the SI residuals, m/s^2 and rad/s^2)."""
     a = ds.attrs
     problems = []
     want = f"jsbsim:{mapping.model['aircraft']}"
