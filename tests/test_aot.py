@@ -35,11 +35,13 @@ def _env() -> dict:
 @pytest.fixture(scope="module")
 def extension():
     """The extension for today's kernel sources (``make setup`` builds it; built here when it is not)."""
+    from rotortrim.cli.compile_cmd import build
+
     aot.reset()
-    if aot.load() is None:
+    if aot.load() is None or set(aot.compiled_entries()) != set(aot.ENTRIES):
         if shutil.which(os.environ.get("CC", "cc")) is None and shutil.which("gcc") is None:
             pytest.skip("no C compiler on this machine: the kernels cannot be compiled ahead of time")
-        aot.build()
+        build()
     module = aot.load()
     assert module is not None, "built, but not loadable"
     yield module
@@ -98,6 +100,37 @@ def test_a_trim_from_the_command_line_never_imports_numba(extension, tmp_path):
     assert (code, numba_loaded, n_jit) == ("0", "False", "0"), run.stdout + run.stderr
     assert int(n_aot) >= 3  # every batch of the trim and its final run
     assert json.loads(out.read_text())["converged"]
+
+
+def test_a_free_flight_is_bit_for_bit_the_same_with_the_extension(extension, monkeypatch):
+    res = trim("bell206", FlightCondition(speed_m_s=30.0))
+    before = aot.counts()
+    ahead = rotortrim.fly(res, duration_s=2.0, scas=(0.1, 1.0, 1.0))  # held 1 s: the release offset runs too
+    after = aot.counts()
+    assert after["aot"] > before["aot"] and after["jit"] == before["jit"]
+    monkeypatch.setenv("ROTORTRIM_AOT", "0")
+    aot.reset()
+    try:
+        jit = rotortrim.fly(res, duration_s=2.0, scas=(0.1, 1.0, 1.0))
+        assert aot.counts()["jit"] > after["jit"]
+    finally:
+        monkeypatch.delenv("ROTORTRIM_AOT")
+        aot.reset()
+    assert ahead.finite and jit.finite
+    assert ahead.history.tobytes() == jit.history.tobytes() and ahead.controls.tobytes() == jit.controls.tobytes()
+    assert ahead.meta["release_offset"] == jit.meta["release_offset"]
+
+
+def test_a_free_flight_from_the_command_line_never_imports_numba(extension, tmp_path):
+    code = (
+        "import sys; from rotortrim.cli.main import main; "
+        f"code = main(['simulate', '--from-trim', '--duration', '2', '--speed', '30', '--csv', {str(tmp_path / 'f.csv')!r}]); "
+        "from rotortrim.sim import aot; "
+        "print(code, 'numba' in sys.modules, aot.counts()['jit'])"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
+    assert run.stdout.splitlines()[-1].split() == ["0", "False", "0"], run.stdout + run.stderr
+    assert (tmp_path / "f.csv").stat().st_size > 0
 
 
 def test_importing_the_package_and_its_commands_does_not_import_numba():
@@ -250,6 +283,7 @@ def test_compile_status(extension, capsys):
     status = json.loads(capsys.readouterr().out)
     assert status["usable"] and status["why_not"] == "" and status["extension"] == str(aot.extension_path())
     assert status["kernel_hash"] == _numba_cache.kernel_hash() and status["entries"] == list(aot.ENTRIES)
+    assert status["entries"] == list(aot.compiled_entries())
 
 
 # ------------------------------------------------------------------------------------------------ _jit

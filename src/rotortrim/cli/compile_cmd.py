@@ -34,6 +34,15 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+def build(verbose: bool = False):
+    """Compile every entry of :data:`rotortrim.sim.aot.ENTRIES`: the exemplars are the hold-mode runs and a
+    short free flight. Returns the extension's path; raises :class:`rotortrim.sim.aot.BuildError`."""
+    from rotortrim.flight.free import flight_exemplar
+    from rotortrim.sim import aot
+
+    return aot.build(verbose=verbose, exemplars=(aot.simulator_exemplar, flight_exemplar))
+
+
 def _status() -> dict:
     from rotortrim.sim import aot
 
@@ -44,7 +53,7 @@ def _status() -> dict:
         "usable": module is not None,
         "why_not": aot.why_not(),
         "kernel_hash": aot.kernel_hash(),
-        "entries": list(aot.ENTRIES),
+        "entries": list(aot.compiled_entries()),
     }
 
 
@@ -55,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.status:
         t0 = time.perf_counter()
         try:
-            path = aot.build(verbose=args.verbose)
+            path = build(verbose=args.verbose)
         except aot.BuildError as exc:
             print(f"rotortrim compile: error: {exc}; numba's kernels serve every command (start-up about "
                   "1 s instead of 0.4 s)", file=sys.stderr)

@@ -39,10 +39,9 @@ from rotortrim import signals as S
 from rotortrim._io import atomic_write
 from rotortrim._longrun import run_in_chunks
 from rotortrim.model import layout as L
-from rotortrim.model.aircraft import aircraft_rhs
-from rotortrim.sim.aot import announce_compile
+from rotortrim.sim import aot
 from rotortrim.sim.condition import FlightCondition, real_number
-from rotortrim.sim.kernels import METHODS, N_STAGES_MAX, flight_kernel
+from rotortrim.sim.kernels import METHODS, N_STAGES_MAX
 from rotortrim.sim.simulator import Simulator
 
 #: Longest free flight accepted [s] (the time history is kept in memory: about 1 MB per simulated second).
@@ -417,7 +416,7 @@ def release_offset(simulator: Simulator, held: np.ndarray, u: np.ndarray, en: np
     acc = np.zeros((n, 6))
     y, xd, work = np.zeros(simulator.n_outputs), np.zeros(nx), np.zeros(simulator.n_work)
     for k in range(n):
-        aircraft_rhs(np.ascontiguousarray(held[k, :nx]), u, en, False, simulator.model, xd, y, work)
+        aot.call("aircraft_rhs", (np.ascontiguousarray(held[k, :nx]), u, en, False, simulator.model, xd, y, work))
         acc[k] = y[:6]
     b = acc - acc.mean(axis=0)
     dt = simulator.dt_for(held[-1, L.X_OMEGA])  # the held revolution's own step (the rotor speed is held)
@@ -483,15 +482,15 @@ def fly(
     rec = np.full((n + 1, nx + ny), np.nan)
     u_rec = np.full((n + 1, L.N_U), np.nan)
     s = np.zeros((N_STAGES_MAX + 1, nx))
-    announce_compile(flight_kernel)
     n_filt = simulator.steps_per_rev if scas.notch else 1
     sched = np.ascontiguousarray(sched)
     gains, rates_ref, en = scas.matrix(), np.array(x_trim[3:6], dtype=float), condition.environment()
     y, work, u, rate_buf, rates = np.zeros(ny), np.zeros(simulator.n_work), np.zeros(L.N_U), np.zeros((n_filt, 3)), np.zeros(3)
 
     def kernel(begin: int, end: int) -> int:
-        return flight_kernel(x, sched, gains, rates_ref, en, n_hold, METHODS[simulator.method], dt, simulator.model,
-                             rec, u_rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work, u, rate_buf, rates, begin, end)
+        return aot.call("flight_kernel", (x, sched, gains, rates_ref, en, n_hold, METHODS[simulator.method], dt,
+                                          simulator.model, rec, u_rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work,
+                                          u, rate_buf, rates, begin, end))
 
     n_rev = simulator.steps_per_rev
     offset = np.zeros(6)
@@ -523,6 +522,19 @@ def fly(
     )
 
 
+def flight_exemplar() -> None:
+    """A short free flight of the default aircraft (one revolution held, so that the release offset runs, then
+    one step free, with the SCAS): the calls that give the compiled-ahead kernels' flight signatures
+    (:func:`rotortrim.sim.aot.build`, ``rotortrim compile``)."""
+    from rotortrim.aircraft import load_aircraft
+
+    sim = Simulator(load_aircraft("bell206"))
+    cond = FlightCondition(speed_m_s=10.0)
+    x0 = sim.initial_state(cond)
+    fly(sim, x0, np.zeros(L.N_U), cond, duration_s=sim.dt_for(x0[L.X_OMEGA]), hold_s=sim.dt_for(x0[L.X_OMEGA]) * sim.steps_per_rev,
+        scas=Scas(0.1, 1.0, 1.0))
+
+
 __all__ = [
     "DEFAULT_SCAS_SIGNS",
     "INPUT_COLUMNS",
@@ -536,5 +548,6 @@ __all__ = [
     "Scas",
     "Step",
     "fly",
+    "flight_exemplar",
     "release_offset",
 ]

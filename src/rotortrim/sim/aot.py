@@ -2,24 +2,27 @@
 
 A trim from the command line spends about 0.05 s in its kernels and, with numba's just-in-time kernels,
 about 0.6 s more importing numba and loading them from its cache. :func:`build` (``rotortrim compile``,
-run by ``make setup``) compiles the two kernels every hold-mode run goes through,
-:func:`rotortrim.sim.kernels.run_chunk` and :func:`rotortrim.sim.kernels.batch_chunk`, into an ordinary
-CPython extension module (``numba.pycc``) that needs only numpy at run time: the same Python source, the
-same LLVM, code for this CPU, and the same bits as the just-in-time kernels (``tests/test_aot.py``). Every
-run goes through :func:`call`, which follows these rules:
+run by ``make setup``) compiles the kernels that Python calls, :data:`ENTRIES` (every hold-mode run goes
+through :func:`rotortrim.sim.kernels.run_chunk` or :func:`rotortrim.sim.kernels.batch_chunk`, every free
+flight through :func:`rotortrim.sim.kernels.flight_kernel` and, for its release,
+:func:`rotortrim.model.aircraft.aircraft_rhs`), into an ordinary CPython extension module (``numba.pycc``)
+that needs only numpy at run time: the same Python source, the same LLVM, code for this CPU, and the same
+bits as the just-in-time kernels (``tests/test_aot.py``). Their signatures are recorded from real calls
+(the exemplars :func:`build` runs), never written by hand. Every call of an entry goes through
+:func:`call`, which follows these rules:
 
 1. The extension lives in the kernel-keyed cache folder (:func:`folder`), with a manifest of the numpy
    version, the CPU and the argument types it was compiled for. An extension of other kernel sources (the
    folder is keyed by their hash), of another numpy or for another CPU is never loaded.
 2. An entry of the extension is called only with arguments of exactly the types it was compiled for
-   (:func:`type_key`, numba's ``typeof``: dtype, dimensions, layout, writeability); any other arguments go to
-   numba's kernel, which compiles for them.
+   (:func:`type_key`, numba's ``typeof``: dtype, dimensions, layout, writeability); any other arguments, or
+   an entry the extension was built without (its exemplars did not call it), go to numba's kernel.
 3. The extension runs a batch's runs one after the other (a parallel loop needs numba's threading layer).
    A process with more than one kernel thread rents the serial kernel and buys numba's parallel one: its
    batches go to numba once numba's kernels are loaded (:func:`rotortrim._jit.loaded`: something else paid
    for them) or once its serial batches have taken :data:`SWITCH_S` seconds, about what loading numba's
-   kernels costs (rent or buy: never more than twice the time of choosing right in advance). A single run
-   costs the same either way and always takes the extension.
+   kernels costs (rent or buy: never more than twice the time of choosing right in advance). Every other
+   entry runs one run, which costs the same either way, and always takes the extension.
 4. Without the extension (not built yet, built for other sources, no C compiler), or with the
    environment variable ``ROTORTRIM_AOT=0``, every call goes to numba's kernels, with the same results.
 """
@@ -45,8 +48,13 @@ from rotortrim import _jit, _numba_cache
 from rotortrim._io import atomic_write_text
 from rotortrim.sim import kernels
 
-#: The kernels compiled ahead of time (every hold-mode run of :class:`~rotortrim.sim.simulator.Simulator`).
-ENTRIES = ("run_chunk", "batch_chunk")
+#: The kernels that may be compiled ahead of time, and the module that defines each.
+ENTRIES = {
+    "run_chunk": "rotortrim.sim.kernels",  # one hold-mode or free run (Simulator.run, one-run batches)
+    "batch_chunk": "rotortrim.sim.kernels",  # a batch of runs (Simulator.run_batch): the trims' Jacobians
+    "flight_kernel": "rotortrim.sim.kernels",  # a free flight with SCAS and pilot inputs (rotortrim.flight)
+    "aircraft_rhs": "rotortrim.model.aircraft",  # one right-hand side (the free flight's release offset)
+}
 #: Serial batch time [s] after which a process with several kernel threads loads numba's parallel kernels.
 SWITCH_S = 1.0
 MODULE_NAME = "_rotortrim_aot"
@@ -141,6 +149,13 @@ def load():
     return module
 
 
+def compiled_entries() -> tuple[str, ...]:
+    """The entries of :data:`ENTRIES` the usable extension holds (none without one)."""
+    load()
+    held = (_state["manifest"] or {}).get("entries", {}) if _state["module"] is not None else {}
+    return tuple(name for name in ENTRIES if name in held)
+
+
 def why_not() -> str:
     """Why :func:`load` found no usable extension (empty when it did)."""
     load()
@@ -194,8 +209,8 @@ def announce_compile(kernel) -> None:
 
 
 def call(name: str, args: tuple):
-    """Run kernel ``name`` of :data:`ENTRIES` on ``args``: the extension's when the module's rules allow,
-    numba's otherwise. Returns what the kernel returns."""
+    """Run kernel ``name`` of :data:`ENTRIES` on ``args`` (a tuple, in the kernel's order): the extension's
+    when the module's rules allow, numba's otherwise. Returns what the kernel returns."""
     if _recorder is not None:
         _recorder.setdefault(name, args)
     module = load()
@@ -211,9 +226,15 @@ def call(name: str, args: tuple):
         _state["serial_s"] += time.perf_counter() - t0
         return out
     _state["calls"]["jit"] += 1
-    kernel = getattr(kernels, name)
+    kernel = _kernel(name)
     announce_compile(kernel)
     return kernel(*args)
+
+
+def _kernel(name: str):
+    """numba's kernel ``name`` (its stand-in before numba is loaded)."""
+    return getattr(kernels, name) if ENTRIES[name] == kernels.__name__ else getattr(
+        importlib.import_module(ENTRIES[name]), name)
 
 
 def _key_matches(name: str, args: tuple) -> bool:
@@ -233,40 +254,54 @@ def reset() -> None:
 
 
 # ---------------------------------------------------------------------------------------- building
-def _exemplar_arguments() -> dict[str, tuple]:
-    """The arguments of each entry as the simulator passes them: recorded from a short single run and a
-    short batch of the default aircraft (so that the signatures come from the code that calls them)."""
+def simulator_exemplar() -> None:
+    """The runs whose calls give the signatures of ``run_chunk`` and ``batch_chunk``: a one-revolution run and
+    a two-run batch of the default aircraft through :class:`~rotortrim.sim.simulator.Simulator`, as every
+    trim makes them."""
     from rotortrim.aircraft import load_aircraft
     from rotortrim.sim.condition import FlightCondition
     from rotortrim.sim.simulator import Simulator
 
-    global _recorder
-    recorded: dict[str, tuple] = {}
     sim = Simulator(load_aircraft("bell206"))
     cond = FlightCondition(speed_m_s=10.0)
     x0 = sim.initial_state(cond)
+    sim.run(x0, None, cond, revolutions=1, average_revolutions=1)
+    sim.run_batch(np.stack([x0, x0]), np.zeros(4), cond.environment(), revolutions=1, average_revolutions=1)
+
+
+def record(exemplars) -> dict[str, tuple]:
+    """The first arguments each entry was called with while the callables ``exemplars`` ran (through numba's
+    kernels)."""
+    global _recorder
+    recorded: dict[str, tuple] = {}
     _recorder = recorded
+    saved = _state["loaded"], _state["module"]
+    _state["loaded"], _state["module"] = True, None  # numba's kernels: they compile for the recorded types
     try:
-        sim.run(x0, None, cond, revolutions=1, average_revolutions=1)
-        sim.run_batch(np.stack([x0, x0]), np.zeros(4), cond.environment(), revolutions=1,
-                      average_revolutions=1)
+        for exemplar in exemplars:
+            exemplar()
     finally:
         _recorder = None
-    missing = set(ENTRIES) - set(recorded)
-    if missing:
-        raise BuildError(f"the simulator did not call {sorted(missing)}: the entries and the simulator disagree")
+        _state["loaded"], _state["module"] = saved
     return recorded
 
 
-def build(verbose: bool = False) -> Path:
-    """Compile :data:`ENTRIES` into the extension (:func:`extension_path`) and write its manifest; returns
-    the extension's path. Takes about 10-20 s (and loads numba's kernels, compiling them if their cache is
-    cold); ``verbose`` shows the C compiler's commands. Raises :class:`BuildError` with the reason (no C compiler, no Python headers ...); whatever was
-    there before stays."""
+def build(verbose: bool = False, exemplars=None) -> Path:
+    """Compile the entries that the callables ``exemplars`` call (default :func:`simulator_exemplar`: the
+    hold-mode runs; ``rotortrim compile`` adds a free flight) into the extension (:func:`extension_path`) and
+    write its manifest; returns the extension's path. Takes about 10-20 s (and loads numba's kernels,
+    compiling them if their cache is cold); ``verbose`` shows the C compiler's commands. Raises
+    :class:`BuildError` with the reason (no C compiler, no Python headers ...); whatever was there before
+    stays."""
     numba = _jit.load()
-    from numba.core import types
 
-    args = _exemplar_arguments()
+    args = record((simulator_exemplar,) if exemplars is None else exemplars)
+    missing = {"run_chunk", "batch_chunk"} - set(args)
+    if missing:
+        raise BuildError(f"the exemplars did not call {sorted(missing)}: the entries and the simulator disagree")
+    unknown = set(args) - set(ENTRIES)
+    if unknown:  # pragma: no cover - call() refuses other names first
+        raise BuildError(f"unknown entries {sorted(unknown)}")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # numba.pycc's pending-deprecation notice
         try:
@@ -281,10 +316,12 @@ def build(verbose: bool = False) -> Path:
             cc.output_dir = str(tmp)
             cc.target_cpu = "host"  # the just-in-time kernels' target: the same code, the same bits
             cc.verbose = verbose
-            for name, a in args.items():
-                dispatcher = getattr(kernels, name)
-                sig = tuple(numba.typeof(v) for v in a)
-                ret = types.int64 if name == "run_chunk" else types.void
+            for name in ENTRIES:
+                if name not in args:
+                    continue
+                dispatcher = _kernel(name)
+                sig = tuple(numba.typeof(v) for v in args[name])
+                ret = dispatcher.overloads[sig].signature.return_type  # compiled by the exemplar's call
                 cc.export(name, ret(*sig))(dispatcher.py_func)
             try:
                 cc.compile()
@@ -303,7 +340,7 @@ def build(verbose: bool = False) -> Path:
         "numba": numba.__version__,
         "cpu": cpu_id(),
         "python": sys.version.split()[0],
-        "entries": {name: [type_key(v) for v in a] for name, a in args.items()},
+        "entries": {name: [type_key(v) for v in args[name]] for name in ENTRIES if name in args},
     }
     atomic_write_text(folder() / MANIFEST, json.dumps(manifest, indent=1) + "\n")
     reset()
