@@ -186,11 +186,19 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 # A full run of this suite has, in about 3 of 8 runs on 2026-12-15, aborted with glibc's "corrupted
 # double-linked list" (SIGABRT) during interpreter finalisation, after the last test had passed and the
 # summary had been printed (so make test failed with every test green). It was not reproduced in 36 CLI
-# processes (trims, harmonics, free flights, coaxial) nor in the JSBSim tests run alone; the extension that
-# corrupts the heap at exit (numba/llvmlite, JSBSim, fmpy's loaded FMUs, HDF5/netCDF, pyarrow, dask) is not
-# identified yet. Until it is, the process ends right after pytest has reported, with pytest's own exit
-# status, without running the extensions' exit-time destructors. Set ROTORTRIM_TEST_FINALIZE=1 to finalise
-# normally (to hunt the fault: PYTHONFAULTHANDLER=1 shows where it aborts).
+# processes (trims, harmonics, free flights, coaxial), nor in 24 runs of single test modules (JSBSim, FMI,
+# sweeps, the CLI sweeps, the notebooks, the docs site, the API, flight). Caught under gdb in 1 of 3 full
+# runs (ROTORTRIM_TEST_FINALIZE=1): the abort is in exit()'s library destructors, OpenBLAS's
+# blas_thread_shutdown_ joining its threads, where glibc frees the thread-local storage of a thread that
+# exited earlier (__nptl_free_stacks -> _dl_deallocate_tls) and finds the heap already corrupted: the
+# damage was done before, by something else. The likeliest suspect is the test FMUs: they are built with
+# pythonfmu, whose binaries drive the running interpreter from inside the FMU, and fmpy loads them into
+# this process. PythonFMU's tracker has the same abort after an FMU of its was used from fmpy
+# (NTNU-IHB/PythonFMU#228, "free(): corrupted unsorted chunks"; cppfmu#3). rotortrim.adapters.fmi
+# already never unloads an FMU's library for this reason. Until that is settled, the test process ends
+# right after pytest has reported, with pytest's own exit status, without running the extensions'
+# exit-time destructors. Set ROTORTRIM_TEST_FINALIZE=1 to finalise normally; to hunt it, run the suite
+# under `gdb -batch -ex run -ex bt --args python -m pytest`.
 _EXIT_STATUS: list[int] = []
 
 
