@@ -195,7 +195,9 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 # pythonfmu, whose binaries drive the running interpreter from inside the FMU, and fmpy loads them into
 # this process. PythonFMU's tracker has the same abort after an FMU of its was used from fmpy
 # (NTNU-IHB/PythonFMU#228, "free(): corrupted unsorted chunks"; cppfmu#3). rotortrim.adapters.fmi
-# already never unloads an FMU's library for this reason. Until that is settled, the test process ends
+# already never unloads an FMU's library for this reason. Evidence: with finalisation on, 2 of 4 full runs
+# aborted; without the FMU tests (--ignore=tests/test_adapter_fmi.py -k "not fmu and not fmi"), 0 of 4
+# did. Until the FMU tests run in a process of their own, the test process ends
 # right after pytest has reported, with pytest's own exit status, without running the extensions'
 # exit-time destructors. Set ROTORTRIM_TEST_FINALIZE=1 to finalise normally; to hunt it, run the suite
 # under `gdb -batch -ex run -ex bt --args python -m pytest`.
