@@ -59,6 +59,28 @@ def _snapshot(res) -> tuple:
     return (r.x.tobytes(), r.residuals.tobytes(), res.state.tobytes(), r.nit, r.nsim, r.nrhs)
 
 
+def _with_and_without_extension(monkeypatch, run):
+    """``run()`` on the extension, then on numba's kernels (``ROTORTRIM_AOT=0``); asserts which served each."""
+    before = aot.counts()
+    ahead = run()
+    after = aot.counts()
+    assert after["aot"] > before["aot"] and after["jit"] == before["jit"], (before, after)
+    monkeypatch.setenv("ROTORTRIM_AOT", "0")
+    aot.reset()
+    try:
+        jit = run()
+        assert aot.counts()["jit"] > after["jit"]
+    finally:
+        monkeypatch.delenv("ROTORTRIM_AOT")
+        aot.reset()
+    return ahead, jit
+
+
+def _python(code: str) -> str:
+    """The standard output of ``code`` run by this Python in a fresh process (the source tree first)."""
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True).stdout
+
+
 CASES = [
     ("bell206", FlightCondition()),
     ("bell206", FlightCondition(speed_m_s=30.0)),
@@ -71,18 +93,7 @@ CASES = [
 
 @pytest.mark.parametrize("name, condition", CASES, ids=[f"{n}-{c.speed_m_s:g}" for n, c in CASES])
 def test_the_extension_trims_bit_for_bit_as_numba(extension, one_thread, monkeypatch, name, condition):
-    before = aot.counts()
-    ahead = trim(name, condition)
-    after = aot.counts()
-    assert after["aot"] > before["aot"] and after["jit"] == before["jit"], (before, after)
-    monkeypatch.setenv("ROTORTRIM_AOT", "0")
-    aot.reset()
-    try:
-        jit = trim(name, condition)
-        assert aot.counts()["jit"] > after["jit"]
-    finally:
-        monkeypatch.delenv("ROTORTRIM_AOT")
-        aot.reset()
+    ahead, jit = _with_and_without_extension(monkeypatch, lambda: trim(name, condition))
     assert ahead.success and jit.success
     assert _snapshot(ahead) == _snapshot(jit)
 
@@ -95,27 +106,17 @@ def test_a_trim_from_the_command_line_never_imports_numba(extension, tmp_path):
         "from rotortrim.sim import aot; "
         "print(code, 'numba' in sys.modules, aot.counts()['aot'], aot.counts()['jit'])"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
-    code, numba_loaded, n_aot, n_jit = run.stdout.splitlines()[-1].split()
-    assert (code, numba_loaded, n_jit) == ("0", "False", "0"), run.stdout + run.stderr
+    stdout = _python(code)
+    code, numba_loaded, n_aot, n_jit = stdout.splitlines()[-1].split()
+    assert (code, numba_loaded, n_jit) == ("0", "False", "0"), stdout
     assert int(n_aot) >= 3  # every batch of the trim and its final run
     assert json.loads(out.read_text())["converged"]
 
 
 def test_a_free_flight_is_bit_for_bit_the_same_with_the_extension(extension, monkeypatch):
     res = trim("bell206", FlightCondition(speed_m_s=30.0))
-    before = aot.counts()
-    ahead = rotortrim.fly(res, duration_s=2.0, scas=(0.1, 1.0, 1.0))  # held 1 s: the release offset runs too
-    after = aot.counts()
-    assert after["aot"] > before["aot"] and after["jit"] == before["jit"]
-    monkeypatch.setenv("ROTORTRIM_AOT", "0")
-    aot.reset()
-    try:
-        jit = rotortrim.fly(res, duration_s=2.0, scas=(0.1, 1.0, 1.0))
-        assert aot.counts()["jit"] > after["jit"]
-    finally:
-        monkeypatch.delenv("ROTORTRIM_AOT")
-        aot.reset()
+    # held 1 s: the release offset (aircraft_rhs) runs too
+    ahead, jit = _with_and_without_extension(monkeypatch, lambda: rotortrim.fly(res, duration_s=2.0, scas=(0.1, 1.0, 1.0)))
     assert ahead.finite and jit.finite
     assert ahead.history.tobytes() == jit.history.tobytes() and ahead.controls.tobytes() == jit.controls.tobytes()
     assert ahead.meta["release_offset"] == jit.meta["release_offset"]
@@ -128,8 +129,8 @@ def test_a_free_flight_from_the_command_line_never_imports_numba(extension, tmp_
         "from rotortrim.sim import aot; "
         "print(code, 'numba' in sys.modules, aot.counts()['jit'])"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
-    assert run.stdout.splitlines()[-1].split() == ["0", "False", "0"], run.stdout + run.stderr
+    stdout = _python(code)
+    assert stdout.splitlines()[-1].split() == ["0", "False", "0"], stdout
     assert (tmp_path / "f.csv").stat().st_size > 0
 
 
@@ -138,8 +139,7 @@ def test_importing_the_package_and_its_commands_does_not_import_numba():
         "import sys, rotortrim.problems.rotorcraft, rotortrim.problems.sweep, rotortrim.flight.free, "
         "rotortrim.flight.linear, rotortrim.cli.main, rotortrim.api; print('numba' in sys.modules)"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
-    assert run.stdout.strip() == "False"
+    assert _python(code).strip() == "False"
 
 
 def test_the_cli_imports_only_the_command_it_runs():
@@ -147,9 +147,8 @@ def test_the_cli_imports_only_the_command_it_runs():
         "import sys; from rotortrim.cli.main import build_parser; build_parser(only='trim'); "
         "print(sorted(m for m in sys.modules if m.startswith('rotortrim.cli.') and m.endswith('_cmd')))"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
     # trim_cmd reads export_cmd's --model flags; no flight, linearisation, sweep or paper code
-    assert run.stdout.strip() == "['rotortrim.cli.export_cmd', 'rotortrim.cli.trim_cmd']"
+    assert _python(code).strip() == "['rotortrim.cli.export_cmd', 'rotortrim.cli.trim_cmd']"
 
 
 # --------------------------------------------------------------------------------- rule 2: argument types
@@ -160,13 +159,7 @@ def _recorded_run_args():
     sim = Simulator(load_aircraft("bell206"))
     cond = FlightCondition(speed_m_s=10.0)
     x0 = sim.initial_state(cond)
-    got = {}
-    aot._recorder = got
-    try:
-        sim.run(x0, None, cond, revolutions=1, average_revolutions=1)
-    finally:
-        aot._recorder = None
-    return got["run_chunk"]
+    return aot.record([lambda: sim.run(x0, None, cond, revolutions=1, average_revolutions=1)])["run_chunk"]
 
 
 def _fresh(args):
@@ -312,8 +305,7 @@ def test_stand_ins_become_numbas_dispatchers_and_work_from_other_jit_code():
         "print(twice((1.0, 2.0, 3.0)), _jit.loaded(), type(rotor.blade_flap_terms).__name__, "
         "type(rotor.add).__name__, pickle.loads(pickle.dumps(add)) is rotor.add)"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
-    assert run.stdout.split() == ["(2.0,", "4.0,", "6.0)", "True", "CPUDispatcher", "CPUDispatcher", "True"]
+    assert _python(code).split() == ["(2.0,", "4.0,", "6.0)", "True", "CPUDispatcher", "CPUDispatcher", "True"]
 
 
 def test_threads_asked_for_before_numba_is_loaded_apply_when_it_is():
@@ -322,8 +314,7 @@ def test_threads_asked_for_before_numba_is_loaded_apply_when_it_is():
         "assert 'numba' not in sys.modules and _jit.threads() == 1; numba = _jit.load(); "
         "print(numba.get_num_threads(), _jit.threads())"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), check=True)
-    assert run.stdout.split() == ["1", "1"]
+    assert _python(code).split() == ["1", "1"]
 
 
 def test_the_pure_python_prange_stand_in_is_range():

@@ -36,6 +36,7 @@ import numpy as np
 from rotortrim import __version__
 from rotortrim import signals as S
 from rotortrim.problems.sweep import MISSING, SweepAxis, axis, plan
+from rotortrim.problems.sweep_files import axes_problems
 from rotortrim.sim.condition import FlightCondition
 
 __all__ = ["ModelSweepInterrupted", "check_resume", "sweep_model"]
@@ -88,14 +89,7 @@ def check_resume(ds, mapping, pl, condition: FlightCondition, epsilon: float, so
     want = f"jsbsim:{mapping.model['aircraft']}"
     if a.get("model") != "jsbsim" or a.get("aircraft") != want:
         problems.append(f"aircraft {a.get('aircraft')!r} (this sweep: {want!r})")
-    axes = [x.key for x in pl.axes]
-    if list(ds.dims) != axes:
-        problems.append(f"axes {', '.join(ds.dims)} (this sweep: {', '.join(axes)})")
-    else:
-        for x in pl.axes:
-            vals = np.asarray(ds[x.key].values, dtype=float)
-            if vals.shape != (len(x.values),) or not np.array_equal(vals, np.array(x.values)):
-                problems.append(f"other values of {x.key}")
+    problems += axes_problems(ds, pl)
     variables, residuals = _mapping_signals(mapping)
     for what, sigs in (("trim_variables", variables), ("trim_residuals", residuals)):
         had = json.loads(a.get(what) or "null")

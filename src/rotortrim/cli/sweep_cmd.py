@@ -272,17 +272,7 @@ def run(args: argparse.Namespace) -> int:
     except SW.SweepInterrupted as exc:
         results = exc.results
         results.elapsed_s = time.perf_counter() - t0
-        if show:
-            sys.stderr.write("\n")
-        n = len(results.points)
-        if out is not None:
-            write_results(SW.to_dataset(results), out)
-            print(f"rotortrim sweep: interrupted: {n} of {ctx.plan.size} points finished, written to {out}; "
-                  f"finish them with --resume {out}", file=sys.stderr)
-        else:
-            print(f"rotortrim sweep: interrupted: {n} of {ctx.plan.size} points finished (no --out: not kept)",
-                  file=sys.stderr)
-        return C.EXIT_INTERRUPTED
+        return _interrupted(SW.to_dataset(results), out, show)
     finally:
         if client is not None:
             client.close()
@@ -301,6 +291,23 @@ def run(args: argparse.Namespace) -> int:
               + (f"; finish them with --resume {out}" if out else ""), file=sys.stderr)
         return C.EXIT_FAILED
     return C.EXIT_OK if int(ds["converged"].sum()) == ctx.plan.size else C.EXIT_FAILED
+
+
+def _interrupted(ds, out: str | None, show: bool) -> int:
+    """After Ctrl-C or SIGTERM: write the finished points of ``ds`` to ``out`` (if given), say how to finish
+    them, and return the exit code."""
+    from rotortrim.problems.sweep_files import write_results
+
+    if show:
+        sys.stderr.write("\n")
+    n, total = int(ds.attrs["points_finished"]), int(ds.attrs["points"])
+    if out is not None:
+        write_results(ds, out)
+        print(f"rotortrim sweep: interrupted: {n} of {total} points finished, written to {out}; finish them "
+              f"with --resume {out}", file=sys.stderr)
+    else:
+        print(f"rotortrim sweep: interrupted: {n} of {total} points finished (no --out: not kept)", file=sys.stderr)
+    return C.EXIT_INTERRUPTED
 
 
 def _run_model(args: argparse.Namespace, axes, flags) -> int:
@@ -344,18 +351,7 @@ def _run_model(args: argparse.Namespace, axes, flags) -> int:
                          progress=bar, resume=old, checkpoint=None if out is None else (lambda d: write_results(d, out)),
                          checkpoint_s=args.checkpoint)
     except ModelSweepInterrupted as exc:
-        if show:
-            sys.stderr.write("\n")
-        d = exc.dataset
-        n, total = int(d.attrs["points_finished"]), int(d.attrs["points"])
-        if out is not None:
-            write_results(d, out)
-            print(f"rotortrim sweep: interrupted: {n} of {total} points finished, written to {out}; finish them "
-                  f"with --resume {out}", file=sys.stderr)
-        else:
-            print(f"rotortrim sweep: interrupted: {n} of {total} points finished (no --out: not kept)",
-                  file=sys.stderr)
-        return C.EXIT_INTERRUPTED
+        return _interrupted(exc.dataset, out, show)
     except (AdapterUnavailable, MappingError, ModelError) as exc:
         raise C.CliError(f"--model {spec}: {exc}") from None
     except ValueError as exc:

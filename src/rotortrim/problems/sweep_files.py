@@ -169,6 +169,17 @@ def _from_table(df, meta: dict, path: Path):
     return ds
 
 
+def axes_problems(ds, plan) -> list[str]:
+    """What differs between the axes of the results ``ds`` and those of the sweep plan ``plan`` (their
+    order, and each axis's values in its SI unit): empty when they are the same."""
+    axes = [x.key for x in plan.axes]
+    if list(ds.dims) != axes:
+        return [f"axes {', '.join(ds.dims)} (this sweep: {', '.join(axes)})"]
+    return [f"other values of {x.key}" for x in plan.axes
+            if np.asarray(ds[x.key].values, dtype=float).shape != (len(x.values),)
+            or not np.array_equal(np.asarray(ds[x.key].values, dtype=float), np.array(x.values))]
+
+
 def check_resume(ds, ctx, source: str = "resume") -> None:
     """Raise ``ValueError`` (naming ``source``) unless the results ``ds`` belong to the sweep ``ctx``: the same
     aircraft (name, mass, centre of gravity), axes and values, trim variables and residuals, base condition and
@@ -181,14 +192,7 @@ def check_resume(ds, ctx, source: str = "resume") -> None:
     elif float(a.get("aircraft_mass_kg", np.nan)) != float(ac.mass.mass_kg) or \
             json.loads(a.get("aircraft_cg_m", "null")) != list(ac.mass.cg_m):
         problems.append("another mass or centre of gravity of the aircraft")
-    axes = [x.key for x in ctx.plan.axes]
-    if list(ds.dims) != axes:
-        problems.append(f"axes {', '.join(ds.dims)} (this sweep: {', '.join(axes)})")
-    else:
-        for x in ctx.plan.axes:
-            vals = np.asarray(ds[x.key].values, dtype=float)
-            if vals.shape != (len(x.values),) or not np.array_equal(vals, np.array(x.values)):
-                problems.append(f"other values of {x.key}")
+    problems += axes_problems(ds, ctx.plan)
     from rotortrim.problems.sweep import residual_signals
 
     # files written before sweeps took the aircraft's trim set have the paper's six
