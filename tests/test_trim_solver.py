@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -335,7 +336,9 @@ def test_backtracking_recovers_from_nan_and_overshoot():
     assert any(h.trials for h in res.history)
     # arctan: plain Newton from x0 = 2 diverges; halving the step makes it converge
     p = FunctionProblem(lambda x: [np.arctan(x[0])], ["x"], x0=[2.0])
-    plain = solve(p, epsilon=1e-10, max_iterations=8)
+    # (3 iterations: x = 2, -3.5, 14, -279; at 8 the iterate is about 1e5, where the difference quotient of
+    # arctan, h / (1 + x^2) against eps * pi / 2, rounds to zero or not: singular_jacobian by chance)
+    plain = solve(p, epsilon=1e-10, max_iterations=3)
     assert not plain.success and plain.reason == "max_iterations"
     assert abs(plain.x[0]) <= 2.0  # the best iterate, not the divergent last one
     bt = solve(p, epsilon=1e-10, globalization="backtracking")
@@ -800,13 +803,46 @@ def test_numpy_scalars_are_accepted():
 #
 # The iteration history of a small deterministic problem under every limiter x globalization x Jacobian
 # update x probe_convergence combination (and warm starts with a state-carrying variant), pinned to the
-# values the solver gave before its step logic was split into registered strategies. Regenerate (only
-# after a deliberate change of behaviour) with:  PYTHONPATH=src python tests/test_trim_solver.py --write-pins
+# values the solver gave before its step logic was split into registered strategies (the pins at epsilon
+# 1e-9 of that time are, on the machine that wrote them, a bit-for-bit extension of these at PIN_EPSILON).
+# Regenerate (only after a deliberate change of behaviour) with:
+#     PYTHONPATH=src python tests/test_trim_solver.py --write-pins
+#
+# What is pinned, and how (the rule that makes the pins hold on any IEEE-754 machine):
+#
+# * Decisions exactly: status, message (its numbers masked), iterations, runs, right-hand sides, calls, best
+#   iterate, Jacobian source, limited variables, backtracking alphas (powers of 1/2) and why each trial was
+#   rejected.
+# * Values to a tolerance derived from the problem. Nothing here is exact across machines: numpy's
+#   OpenBLAS picks its kernels at run time (OPENBLAS_CORETYPE, FMA or not), so the SVD of the Newton step
+#   differs in the last bits. What amplifies those bits is the forward-difference Jacobian: a residual
+#   evaluated with a rounding error eps |r| gives a column error eps |r| / h, which reaches the step
+#   multiplied by the condition number kappa of the scaled Jacobian. So iterates agree to
+#       tol_x = PIN_SAFETY * kappa_max * eps * |r|_max / h_min      (eps = 2.2e-16, double precision)
+#   (kappa_max the largest finite condition number of the history, |r|_max its largest residual norm,
+#   h_min the smallest perturbation), and residual norms, which move by |J| dx, to |J|_max tol_x. For a
+#   converging history tol_x is about 1e-7; the limiter-free histories without backtracking that bounce
+#   between two points (kappa to 4e4, norms to 850) are sensitive for real (0.02 apart between OpenBLAS
+#   kernels, tol_x 0.07): what they pin is their decisions, and their best iterate up to the ties of the
+#   cycle (its points' norms agree within tol_r, so which of them is the smallest is rounding).
+# * Every decision sits far from its threshold, so rounding cannot flip it: each pinned history keeps its
+#   norms a factor PIN_EPSILON_MARGIN from epsilon (converged: the last below, every earlier one above),
+#   each norm ratio between iterates, and of every trial to its iterate, further than PIN_DECISION_MARGIN
+#   from 1 (backtracking, stale-Jacobian retries) and from the refresh ratio, and each unlimited step
+#   component further than PIN_DECISION_MARGIN from its max_step (the limiter). The margins are many
+#   orders of magnitude above tol_x; :func:`test_pinned_decisions_sit_away_from_their_thresholds` checks
+#   them on the pins themselves, so a regenerated pin set cannot sit on a threshold either.
 
 PINS = Path(__file__).resolve().parent / "data" / "trim_solver_pins.json"
 PIN_LIMITERS = ("componentwise", "uniform", "box", "none")
 PIN_GLOBALIZATIONS = ("none", "backtracking")
 PIN_UPDATES = ("none", "reuse", "broyden")
+PIN_EPSILON = 7e-9  # every converged pinned history stays at least PIN_EPSILON_MARGIN away from it
+PIN_PERTURBATION = 1e-6
+PIN_SAFETY = 10.0
+PIN_EPSILON_MARGIN = 2.0
+PIN_DECISION_MARGIN = 1e-4
+PIN_REFRESH_RATIO = 0.5  # solve()'s default refresh_ratio
 
 
 def _pin_fun(x):
@@ -824,9 +860,9 @@ def _pin_fun(x):
 
 def _pin_variables():
     return [
-        Variable("a", max_step=1.5, perturbation=1e-6),
-        Variable("b", max_step=0.4, perturbation=1e-6, upper=2.0),
-        Variable("c", max_step=0.4, perturbation=1e-6, lower=-1.0),
+        Variable("a", max_step=1.5, perturbation=PIN_PERTURBATION),
+        Variable("b", max_step=0.4, perturbation=PIN_PERTURBATION, upper=2.0),
+        Variable("c", max_step=0.4, perturbation=PIN_PERTURBATION, lower=-1.0),
     ]
 
 
@@ -873,7 +909,7 @@ def _pin_run(options):
         problem = _StatefulPin()
     else:
         problem = FunctionProblem(_pin_fun, _pin_variables())
-    res = solve(problem, [4.0, 0.0, 0.0], epsilon=1e-9, max_iterations=25, **options)
+    res = solve(problem, [4.0, 0.0, 0.0], epsilon=PIN_EPSILON, max_iterations=25, **options)
     return {
         "status": res.reason,
         "message": res.message,
@@ -888,8 +924,32 @@ def _pin_run(options):
         "source": [h.jacobian_source for h in res.history],
         "limited": [None if h.limited is None else h.limited.tolist() for h in res.history],
         "trials": [[(t["alpha"], t["norm"], t["rejected"]) for t in h.trials] for h in res.history],
+        "condition": [None if not math.isfinite(h.condition) else h.condition for h in res.history],
+        "jacobian_norm": [None if h.jacobian is None else float(np.linalg.norm(h.jacobian, 2))
+                          for h in res.history],
+        "newton_step": [None if h.newton_step is None else h.newton_step.tolist() for h in res.history],
     }
 
+
+_NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
+
+
+def _pin_tolerances(run) -> tuple[float, float]:
+    """(tol_x, tol_r) of a pinned history: the rule in the comment at the head of this section."""
+    kappa = max([c for c in run["condition"] if c is not None] or [1.0])
+    r_max = max(n for n in run["norm"] if math.isfinite(n))
+    tol_x = PIN_SAFETY * kappa * np.finfo(float).eps * r_max / PIN_PERTURBATION
+    j_max = max([j for j in run["jacobian_norm"] if j is not None] or [1.0])
+    return tol_x, j_max * tol_x
+
+
+def _masked(message: str) -> str:
+    """A message with its numbers replaced by '#' (the numbers are values, compared to a tolerance)."""
+    return _NUMBER.sub("#", message)
+
+
+def _message_numbers(message: str) -> list[float]:
+    return [float(t) for t in _NUMBER.findall(message)]
 
 def _write_pins():  # pragma: no cover - maintenance helper
     PINS.parent.mkdir(exist_ok=True)
@@ -902,17 +962,60 @@ def _write_pins():  # pragma: no cover - maintenance helper
 def test_iteration_history_is_pinned(name, options):
     expected = json.loads(PINS.read_text())[name]
     got = json.loads(json.dumps(_pin_run(options)))  # same JSON round trip as the pins
-    for key in ("status", "message", "nit", "nsim", "nrhs", "ncalls", "best_iteration", "source", "limited"):
+    # decisions: exactly
+    for key in ("status", "nit", "nsim", "nrhs", "ncalls", "source", "limited", "alpha"):
         assert got[key] == expected[key], key
-    assert len(got["x"]) == len(expected["x"])
-    np.testing.assert_allclose(got["x"], expected["x"], rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(got["norm"], expected["norm"], rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(got["alpha"], expected["alpha"], rtol=1e-12, atol=0)
+    tol_x, tol_r = _pin_tolerances(expected)
+    # the best iterate: exactly, unless other iterates tie with it within tol_r (a cycle between two
+    # points), when any of the tied iterates is the right answer
+    best = expected["norm"][expected["best_iteration"]]
+    tied = [k for k, n in enumerate(expected["norm"]) if abs(n - best) <= tol_r]
+    assert got["best_iteration"] in tied, "best_iteration"
+    assert _masked(got["message"]) == _masked(expected["message"])
+    # (the message names the best iterate: the same up to the ties above)
+    got["message"] = got["message"].replace(f"best iterate ({got['best_iteration']},",
+                                            f"best iterate ({expected['best_iteration']},")
     assert [[(a, r) for a, _, r in t] for t in got["trials"]] == [
         [(a, r) for a, _, r in t] for t in expected["trials"]
     ]
+    # values: to the tolerance the problem sets (the rule above)
+    if expected["status"] == "converged":
+        assert tol_x < 1e-6  # the rule still makes a sharp test of a converging history
+    assert len(got["x"]) == len(expected["x"])
+    np.testing.assert_allclose(got["x"], expected["x"], rtol=0, atol=tol_x)
+    np.testing.assert_allclose(got["norm"], expected["norm"], rtol=0, atol=tol_r)
     for g, e in zip(got["trials"], expected["trials"], strict=True):
-        np.testing.assert_allclose([n for _, n, _ in g], [n for _, n, _ in e], rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose([n for _, n, _ in g], [n for _, n, _ in e], rtol=0, atol=tol_r)
+    # the message's numbers are norms, iteration counts and epsilon: within the norms' tolerance
+    np.testing.assert_allclose(_message_numbers(got["message"]), _message_numbers(expected["message"]),
+                               rtol=1e-3, atol=tol_r)
+
+
+@pytest.mark.parametrize(("name", "options"), list(_pin_cases()), ids=[n for n, _ in _pin_cases()])
+def test_pinned_decisions_sit_away_from_their_thresholds(name, options):
+    """Each decision of a pinned history is far from its threshold (see the rule above the pins)."""
+    pin = json.loads(PINS.read_text())[name]
+    norms = pin["norm"]
+    if pin["status"] == "converged":
+        assert norms[-1] * PIN_EPSILON_MARGIN <= PIN_EPSILON, "the converged norm is near epsilon"
+    else:
+        assert norms[-1] >= PIN_EPSILON * PIN_EPSILON_MARGIN
+    assert all(n >= PIN_EPSILON * PIN_EPSILON_MARGIN for n in norms[:-1]), "an earlier norm is near epsilon"
+    margin = PIN_DECISION_MARGIN
+    for a, b in zip(norms[:-1], norms[1:], strict=True):
+        rho = b / a
+        assert abs(rho - 1.0) > margin and abs(rho - PIN_REFRESH_RATIO) > margin * PIN_REFRESH_RATIO, rho
+    for n, trials in zip(norms, pin["trials"], strict=True):
+        for _, tn, _ in trials:
+            assert not math.isfinite(tn) or abs(tn / n - 1.0) > margin, (tn, n)
+    max_step = np.array([v.max_step for v in _pin_variables()])
+    for step in pin["newton_step"]:
+        if step is not None:
+            ratio = np.abs(step) / max_step
+            assert np.all(np.abs(ratio - 1.0) > margin), ratio
+    tol_x, _ = _pin_tolerances(pin)
+    if pin["status"] == "converged":  # the margins are far above what rounding moves
+        assert margin > 100 * tol_x / min(max_step)
 
 
 if __name__ == "__main__":  # pragma: no cover
