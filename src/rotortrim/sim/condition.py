@@ -70,6 +70,8 @@ class FlightCondition:
         Flight-path angle above the horizontal [deg], within -89..89, instead of ``climb_m_s``: the climb
         rate is V_h tan(angle) (V_h > 0).
 
+    Notes
+    -----
     Every field has a physical range (:data:`rotortrim.limits.CONDITION`: speeds within -150..150 m/s,
     climb within -50..50 m/s, density 0.05..2 kg/m^3, temperature 150..350 K ...); a value outside it is a
     ``ValueError`` naming the field, the range and why.
