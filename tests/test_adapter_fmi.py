@@ -7,15 +7,20 @@
    2/rev ripple, a 1/rev pitching-moment ripple (averaging over whole revolutions removes them exactly);
    trimmed to the closed form of the force and moment balance.
 3. Bad input and failures: a model-exchange-only FMU, FMI 1.0 / 3.0, a variable that does not exist, a
-   variable without range; an FMU that raises or returns NaN mid-trim, one that is too slow.
+   variable without range; an FMU that raises or returns NaN mid-trim, one that is too slow, one that
+   crashes its process (SIGSEGV), one whose step never returns, one that prints to standard output.
+4. The FMU runs in a process of its own: its binary is never loaded into this one (the pythonfmu FMUs
+   corrupted the heap of the process that loaded them), and `rotortrim trim --model fmu:` exits cleanly.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 import sys
 import textwrap
+import time
 import zipfile
 from pathlib import Path
 
@@ -134,12 +139,13 @@ class RotorBody(Fmi2Slave):
         self.mass, self.iyy, self.K, self.tau, self.h, self.Mf = 2000.0, 8000.0, 1.0e5, 0.2, 1.5, 300.0
         self.rho, self.f, self.Omega, self.ripple = 1.225, 2.0, 40.0, 0.3
         self.crash_above, self.nan_above, self.sleep_s = 1e9, 1e9, 0.0
+        self.segfault_above, self.hang_above, self.chatter = 1e9, 1e9, 0.0
         self.collective = self.cyclic = self.theta = self.u = self.w = self.q = 0.0
         self.udot = self.wdot = self.qdot = 0.0
         self.omega = self.Omega
         self.T = 0.0
         for name in ("mass", "iyy", "K", "tau", "h", "Mf", "rho", "f", "Omega", "ripple", "crash_above",
-                     "nan_above", "sleep_s"):
+                     "nan_above", "sleep_s", "segfault_above", "hang_above", "chatter"):
             self.register_variable(Real(name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.tunable))
         for name in ("collective", "cyclic", "theta", "u", "w", "q"):
             self.register_variable(Real(name, causality=Fmi2Causality.input))
@@ -153,6 +159,13 @@ class RotorBody(Fmi2Slave):
     def do_step(self, current_time, step_size):
         if self.collective > self.crash_above:
             raise RuntimeError("rotor model diverged")
+        if self.collective > self.segfault_above:  # native code that crashes: a read of address 0
+            import ctypes
+            ctypes.string_at(0)
+        if self.collective > self.hang_above:  # a step that never returns
+            time.sleep(3600.0)
+        if self.chatter:  # a model that prints to standard output
+            print("RotorBody: step", current_time, flush=True)
         if self.sleep_s:
             time.sleep(self.sleep_s)
         t = current_time + step_size
@@ -335,6 +348,84 @@ def test_slow_fmu_is_stopped_by_the_timeout(fmus):
     res = trim_fmu(parse_mapping(d), FlightCondition())
     assert res.reason == "error" and isinstance(res.exception, TimeoutError)
     res.problem.close()
+
+
+def test_fmu_that_crashes_its_process_ends_the_trim_with_error_and_best_iterate(fmus):
+    m = parse_mapping(rotor_mapping(fmus["rotor"], segfault_above=0.15))
+    res = trim_fmu(m, FlightCondition(speed_m_s=30.0))
+    assert not res.success and res.reason == "error"
+    assert "SIGSEGV" in res.message and "RotorBody.fmu" in res.message, res.message
+    assert res.x_named["collective"] <= 0.15 and math.isfinite(res.residual_norm)
+    # this process lives on, and the problem recovers: the next run starts a fresh FMU process
+    r, _ = res.problem.run([0.1, 0.0, 0.0])
+    assert np.all(np.isfinite(r))
+    res.problem.close()
+
+
+def test_fmu_step_that_never_returns_is_ended_after_the_timeout(fmus):
+    from rotortrim.adapters.fmi import HOST_GRACE_S
+
+    d = rotor_mapping(fmus["rotor"], hang_above=0.05)
+    d["timing"]["timeout_s"] = 0.5
+    p = FMUTrimProblem(parse_mapping(d), FlightCondition())
+    t0 = time.monotonic()
+    with pytest.raises(TimeoutError, match="never returns"):
+        p.run([0.1, 0.0, 0.0])
+    assert time.monotonic() - t0 < 0.5 + HOST_GRACE_S + 5.0
+    p.close()
+
+
+def _maps_with(text: str) -> list[str]:
+    with open("/proc/self/maps", encoding="utf-8") as fh:
+        return [line for line in fh if text in line]
+
+
+@pytest.mark.skipif(not Path("/proc/self/maps").exists(), reason="reads /proc/self/maps (Linux)")
+def test_no_fmu_binary_is_loaded_into_this_process(fmus):
+    res = trim_fmu(parse_mapping(rotor_mapping(fmus["rotor"])), FlightCondition(speed_m_s=10.0))
+    assert res.success, res.message
+    assert _maps_with("rotortrim-fmu-") == [] and _maps_with("pythonfmu") == []
+    res.problem.close()
+
+
+def _toml(mapping: dict) -> str:
+    """The mapping dict as a TOML mapping file (the shapes used here: tables, one nested table, arrays of
+    tables; values str, bool, int, float)."""
+
+    def value(v) -> str:
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        return repr(v)
+
+    lines: list[str] = []
+    for key, section in mapping.items():
+        if isinstance(section, list):
+            for item in section:
+                lines += [f"[[{key}]]", *(f"{k} = {value(v)}" for k, v in item.items())]
+        else:
+            lines.append(f"[{key}]")
+            lines += [f"{k} = {value(v)}" for k, v in section.items() if not isinstance(v, dict)]
+            for k, sub in section.items():
+                if isinstance(sub, dict):
+                    lines += [f"[{key}.{k}]", *(f"{kk} = {value(vv)}" for kk, vv in sub.items())]
+    return "\n".join(lines) + "\n"
+
+
+def test_cli_trim_of_an_fmu_that_prints_keeps_the_json_on_stdout_and_exits_cleanly(fmus, tmp_path):
+    mapping = tmp_path / "rotor.toml"
+    mapping.write_text(_toml(rotor_mapping(fmus["rotor"], chatter=1.0)), encoding="utf-8")
+    out = subprocess.run([sys.executable, "-m", "rotortrim.cli.main", "trim", "--model", f"fmu:{fmus['rotor']}",
+                          "--mapping", str(mapping), "--speed", "30", "--epsilon", "1e-9", "--json", "-"],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    d = json.loads(out.stdout)  # the FMU's prints went to standard error
+    assert d["converged"] is True
+    np.testing.assert_allclose([d["variables"][k] for k in ("collective", "cyclic", "pitch")],
+                               rotor_closed_form(30.0), atol=1e-6)
+    assert "RotorBody: step" in out.stderr
+    assert "corrupted" not in out.stderr and "Warning" not in out.stderr
 
 
 def _fake_fmu(path: Path, version: str, cs: bool, me: bool) -> Path:

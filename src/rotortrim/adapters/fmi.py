@@ -12,13 +12,18 @@ The mapping (:mod:`rotortrim.adapters.mapping`, ``kind = "fmu"``) says
 * the revolution period for averaging (``[timing] period_s`` or ``rotor_speed``) and the communication
   step ``dt_s`` (required; choose it so that a revolution is a whole number of steps).
 
+The FMU runs in a process of its own (:mod:`rotortrim.adapters.fmu_host`, started at the first run): its
+binary is never loaded into rotortrim's process, so an FMU that corrupts memory or crashes cannot take
+the trim (or the interpreter's exit) with it.
+
 One run (per row of ``X``): ``reset`` (or a first ``instantiate``), ``setupExperiment``, initialisation mode
 with the ``[set]`` values, hold switch, condition and trim variables, then ``doStep`` for ``settle_s`` and
 the averaging window(s) of whole revolutions. An FMU call that fails (an exception in a Python FMU, a
-status ``error``/``fatal``) raises, so the trim ends with status ``error`` and its best iterate; outputs that
-are NaN give NaN residuals (the trim ends with reason ``nan``); a run longer than ``timeout_s`` of wall
-time raises ``TimeoutError`` between two steps (a single ``doStep`` that never returns cannot be
-interrupted in-process).
+status ``error``/``fatal``), or an FMU process that dies (a crash), raises ``RuntimeError`` naming it, so
+the trim ends with status ``error`` and its best iterate; the failed instance's process is ended and the
+next run starts a fresh one. Outputs that are NaN give NaN residuals (the trim ends with reason ``nan``); a
+run longer than ``timeout_s`` of wall time raises ``TimeoutError`` (between two steps, or, for a single
+``doStep`` that never returns, by ending its process ``HOST_GRACE_S`` later).
 
 Units: trim variables in the FMU variables' units (the mapping states them), residuals SI.
 """
@@ -27,11 +32,17 @@ from __future__ import annotations
 
 import math
 import shutil
+import signal
+import socket
+import subprocess
+import sys
 import tempfile
 import time
+import warnings
 import weakref
 import xml.etree.ElementTree as ET
 import zipfile
+from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
 
@@ -49,7 +60,11 @@ from rotortrim.adapters.mapping import (
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.solver import Evaluation, TrimProblem, TrimResult, solve
 
-__all__ = ["FMUTrimProblem", "HOLD_STATE_QUANTITIES", "read_fmu", "trim_fmu"]
+__all__ = ["FMUTrimProblem", "HOLD_STATE_QUANTITIES", "HOST_GRACE_S", "read_fmu", "trim_fmu"]
+
+#: Seconds past a run's ``timeout_s`` after which its FMU process is ended (a ``doStep`` that never
+#: returns), and that a closing FMU process is given to exit.
+HOST_GRACE_S = 5.0
 
 #: Quantities ``[hold.states]`` may name: body velocities [m/s] and rates [rad/s] of the held body, and the
 #: flight-condition fields.
@@ -58,14 +73,14 @@ HOLD_STATE_QUANTITIES = ("u_m_s", "v_m_s", "w_m_s", "p_rad_s", "q_rad_s", "r_rad
 
 
 def _fmpy():
+    """fmpy (this process reads model descriptions and unpacks FMUs; the FMU's process runs them)."""
     try:
         import fmpy
-        from fmpy.fmi2 import FMU2Slave
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise AdapterUnavailable(
             f"the FMI adapter needs the 'fmpy' package ({exc}); install it with pip install 'rotortrim[fmi]'"
         ) from None
-    return fmpy, FMU2Slave
+    return fmpy
 
 
 def read_fmu(path: str | Path):
@@ -80,7 +95,7 @@ def read_fmu(path: str | Path):
     ModelError
         No such file, not an FMU, FMI version other than 2.0, or no co-simulation interface.
     """
-    fmpy, _ = _fmpy()
+    fmpy = _fmpy()
     p = Path(path)
     if not p.is_file():
         raise ModelError(f"FMU {str(path)!r}: no such file")
@@ -152,13 +167,13 @@ class FMUTrimProblem(TrimProblem):
         self.residuals = tuple(r.to_residual() for r in m.residuals)
         self._vars = {v.name: v for v in self.md.modelVariables}
         self._check_variables()
-        self._fmu = None
         self._unzipped = tempfile.mkdtemp(prefix="rotortrim-fmu-")
-        # at collection only the unpacked files go: freeing an FMU instance from inside the garbage
-        # collector (or at interpreter exit) corrupted the heap of pythonfmu FMUs in our measurements, so an
-        # instance is freed only by an explicit close()
-        self._finalizer = weakref.finalize(self, shutil.rmtree, self._unzipped, True)
+        # the FMU's process and its connection: [process, connection] while one runs
+        self._host: list = []
+        # at collection or interpreter exit: the FMU's process is closed (or ended) and the files removed
+        self._finalizer = weakref.finalize(self, _shutdown, self._host, self._unzipped)
         self.dt = float(m.timing.dt_s)
+        self.steps_last_run = 0
 
     # ------------------------------------------------------------------------------------------ checks
     def _check_variables(self) -> None:
@@ -193,36 +208,55 @@ class FMUTrimProblem(TrimProblem):
                              + "; ".join([f"no variable {s}" for s in missing] + wrong))
 
     # --------------------------------------------------------------------------------------- one run
-    def _instance(self):
-        fmpy, FMU2Slave = _fmpy()
-        if self._fmu is None:
-            if not any(Path(self._unzipped).iterdir()):
-                fmpy.extract(self.path, self._unzipped)
-            fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self._unzipped,
-                            modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="rotortrim")
-            fmu.instantiate()
-            self._fmu = fmu
-            self._fresh = True
-        return self._fmu
+    def _connection(self) -> Connection:
+        """The connection to the FMU's process, started (and the FMU instantiated in it) if none runs."""
+        if self._host:
+            return self._host[1]
+        fmpy = _fmpy()
+        if not any(Path(self._unzipped).iterdir()):
+            fmpy.extract(self.path, self._unzipped)
+        ours, theirs = socket.socketpair()
+        try:
+            # the FMU's standard output goes to our standard error: never into a result on stdout
+            proc = subprocess.Popen([sys.executable, "-m", "rotortrim.adapters.fmu_host", str(theirs.fileno())],
+                                    pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, stdout=sys.stderr)
+        finally:
+            theirs.close()
+        self._host[:] = [proc, Connection(ours.detach())]
+        self._call("open", {"unzipped": self._unzipped, "guid": self.md.guid,
+                            "model_identifier": self.md.coSimulation.modelIdentifier}, timeout_s=120.0)
+        return self._host[1]
 
-    def _discard(self) -> None:
-        """Drop an instance that failed (it may be in an error state); the next run instantiates anew."""
-        fmu, self._fmu = self._fmu, None
-        # Not freed: after a failed call the FMU's own objects (a Python FMU's traceback, say) may still be
-        # alive and point into the instance; freeing it then crashes the process at a later collection.
-        # It is kept until the process ends (measured: a pythonfmu instance freed after an exception in
-        # do_step segfaults the interpreter at the next garbage collection).
-        if fmu is not None:
-            _ABANDONED.append(fmu)
-
-    def _set(self, fmu, name: str, value) -> None:
-        v = self._vars[name]
-        if v.type == "Boolean":
-            fmu.setBoolean([v.valueReference], [bool(value)])
-        elif v.type in ("Integer", "Enumeration"):
-            fmu.setInteger([v.valueReference], [int(round(float(value)))])
-        else:
-            fmu.setReal([v.valueReference], [float(value)])
+    def _call(self, kind: str, payload: Any, timeout_s: float) -> Any:
+        """Send one message to the FMU's process and return its answer; a failure, a dead process or no
+        answer within ``timeout_s`` + ``HOST_GRACE_S`` ends the process and raises."""
+        proc, conn = self._host
+        try:
+            conn.send((kind, payload))
+            deadline = time.monotonic() + timeout_s + HOST_GRACE_S
+            while not conn.poll(0.25):
+                if proc.poll() is not None or time.monotonic() > deadline:
+                    break
+            answer = conn.recv() if conn.poll(0) or proc.poll() is not None else None
+        except (EOFError, OSError):  # the process died (its end of the connection closed)
+            rc = _end(self._host)
+            raise RuntimeError(f"FMU {Path(self.path).name!r}: its process ended during {kind!r} "
+                               f"({_describe_exit(rc)})") from None
+        except BaseException:  # an interrupt (or anything else) while the FMU works: it is not reused
+            _end(self._host)
+            raise
+        if answer is None:
+            _end(self._host)
+            raise TimeoutError(f"FMU {Path(self.path).name!r}: no answer from its process within timeout_s + "
+                               f"{HOST_GRACE_S:g} s = {timeout_s + HOST_GRACE_S:g} s (a step that never "
+                               "returns); its process was ended")
+        if answer[0] == "ok":
+            return answer[1]
+        _end(self._host)
+        _, name, message = answer
+        if name == "TimeoutError":
+            raise TimeoutError(message)
+        raise RuntimeError(f"FMU {Path(self.path).name!r}: {name}: {message}")
 
     def _values(self, x: np.ndarray) -> dict[str, Any]:
         """Everything written into the FMU for a run at ``x``."""
@@ -249,8 +283,31 @@ class FMUTrimProblem(TrimProblem):
                 values[name] = held[q]
         return values
 
+    def _plan(self, x: np.ndarray) -> dict:
+        """The run at ``x`` as the FMU's process takes it (:meth:`rotortrim.adapters.fmu_host.Host.run`)."""
+        m, t, dt = self.mapping, self.mapping.timing, self.dt
+        refs = self._vars
+        values = [(refs[n].valueReference, refs[n].type, v, refs[n].causality == "input")
+                  for n, v in self._values(x).items()]
+        if t.extrapolate == "aitken":
+            spacing = max(1, round(t.extrapolate_spacing_s / dt))
+            first = max(0, round(t.settle_s / dt) - 2 * spacing)
+        else:
+            spacing, first = 0, round(t.settle_s / dt)
+        return {
+            "values": values, "dt_s": dt, "settle_steps": first, "spacing_steps": spacing,
+            "windows": 3 if t.extrapolate == "aitken" else 1, "period_s": t.period_s,
+            "rotor_speed_ref": refs[t.rotor_speed].valueReference if t.rotor_speed else None,
+            "rotor_speed_name": t.rotor_speed,
+            "rotor_speed_factor": ROTOR_SPEED_UNITS[t.rotor_speed_unit] if t.rotor_speed else None,
+            "average_revolutions": t.average_revolutions,
+            "residual_refs": [refs[r.source].valueReference for r in m.residuals],
+            "output_refs": [refs[o].valueReference for o in m.outputs],
+            "timeout_s": t.timeout_s,
+        }
+
     def run(self, x) -> tuple[np.ndarray, dict]:
-        """One hold-mode run at ``x`` [variables' units].
+        """One hold-mode run at ``x`` [variables' units], in the FMU's process.
 
         Returns
         -------
@@ -261,77 +318,22 @@ class FMUTrimProblem(TrimProblem):
             each mapped output variable (last window's mean).
         """
         x = np.asarray(x, dtype=float)
-        try:
-            return self._run(x)
-        except Exception:
-            self._discard()
-            raise
-
-    def _run(self, x: np.ndarray):
-        m, t = self.mapping, self.mapping.timing
-        fmu = self._instance()
-        if not self._fresh:
-            fmu.reset()
-        self._fresh = False
-        deadline = time.monotonic() + t.timeout_s
-        fmu.setupExperiment(startTime=0.0)
-        values = self._values(x)
-        fmu.enterInitializationMode()
-        for name, value in values.items():
-            self._set(fmu, name, value)
-        fmu.exitInitializationMode()
-        inputs = {n: v for n, v in values.items() if self._vars[n].causality == "input"}
-        for name, value in inputs.items():
-            self._set(fmu, name, value)
-        res_vr = [self._vars[r.source].valueReference for r in m.residuals]
+        m = self.mapping
+        plan = self._plan(x)
+        self._connection()
+        got = self._call("run", plan, timeout_s=m.timing.timeout_s)
         factor = np.array([r.factor for r in m.residuals])
-        out_vr = [self._vars[o].valueReference for o in m.outputs]
-        speed_vr = [self._vars[t.rotor_speed].valueReference] if t.rotor_speed else []
-        dt, clock = self.dt, [0.0]
-
-        def step(n: int, record: bool):
-            acc = np.zeros(len(res_vr))
-            outs = np.zeros(len(out_vr))
-            for k in range(n):
-                fmu.doStep(currentCommunicationPoint=clock[0], communicationStepSize=dt)
-                clock[0] += dt
-                if record:
-                    acc += fmu.getReal(res_vr)
-                    if out_vr:
-                        outs += fmu.getReal(out_vr)
-                if k % 256 == 0 and time.monotonic() > deadline:
-                    raise TimeoutError(f"an FMU run took longer than timeout_s = {t.timeout_s:g} s of wall time")
-            return acc / max(n, 1), outs / max(n, 1)
-
-        if t.extrapolate == "aitken":
-            spacing = max(1, round(t.extrapolate_spacing_s / dt))
-            first = max(0, round(t.settle_s / dt) - 2 * spacing)
-        else:
-            spacing, first = 0, round(t.settle_s / dt)
-        step(first, False)
-        if t.period_s is not None:
-            period = t.period_s
-        else:
-            speed = fmu.getReal(speed_vr)[0] * ROTOR_SPEED_UNITS[t.rotor_speed_unit]
-            if not (math.isfinite(speed) and speed > 1e-9):
-                raise RuntimeError(f"rotor speed {t.rotor_speed!r} = {speed!r} rad/s: no revolution period")
-            period = 2.0 * math.pi / speed
-        n_avg = max(1, round(t.average_revolutions * period / dt))
-        windows, outs = [], None
-        for k in range(3 if t.extrapolate == "aitken" else 1):
-            if k and spacing > n_avg:
-                step(spacing - n_avg, False)
-            a, outs = step(n_avg, True)
-            windows.append(a * factor)
-        info: dict[str, Any] = {"period_s": period, "window_revolutions": n_avg * dt / period,
+        windows = [np.asarray(w) * factor for w in got["windows"]]
+        period = got["period_s"]
+        info: dict[str, Any] = {"period_s": period, "window_revolutions": got["window_steps"] * self.dt / period,
                                 "decay_ratio": math.nan, "settle_drift": math.nan}
         res = windows[-1]
         if len(windows) == 3:
             res, info["decay_ratio"] = aitken(*windows)
             info["settle_drift"] = float(np.linalg.norm(windows[2] - windows[1]))
-        for name, v in zip(m.outputs, outs, strict=True):
+        for name, v in zip(m.outputs, got["outputs"], strict=True):
             info[name] = float(v)
-        self.steps_last_run = int(round(clock[0] / dt))
+        self.steps_last_run = int(got["steps"])
         return res, info
 
     def evaluate(self, X: np.ndarray, warm_start: Any = None, stencil: Any = None) -> Evaluation:
@@ -351,31 +353,58 @@ class FMUTrimProblem(TrimProblem):
         return np.array(self.mapping.initial_guess(), dtype=float)
 
     def close(self) -> None:
-        """Terminate and free the FMU instance and remove its unpacked files. Without it the unpacked files
-        are removed when the problem is collected, and the instance is left to the end of the process."""
-        fmu, self._fmu = self._fmu, None
-        if fmu is not None:
-            try:
-                fmu.terminate()
-            except Exception:
-                pass
-            _free(fmu)
+        """Terminate and free the FMU instance, end its process and remove its unpacked files (also done
+        when the problem is collected, and at interpreter exit)."""
         self._finalizer()
 
 
-#: Instances dropped after a failure, kept alive on purpose (see FMUTrimProblem._discard).
-_ABANDONED: list = []
-
-
-def _free(fmu) -> None:
-    """Free an instance but keep its shared library loaded: unloading it (fmpy's ``freeInstance``) can leave
-    objects of an FMU that embeds an interpreter (pythonfmu) pointing into unmapped code."""
-    if fmu is None:
-        return
+def _end(host: list) -> int | None:
+    """End the FMU's process now (SIGKILL: a failed FMU gets no exit-time code run); returns its exit
+    status."""
+    if not host:
+        return None
+    proc, conn = host
+    host.clear()
     try:
-        fmu.fmi2FreeInstance(fmu.component)
-    except Exception:
+        conn.close()
+    except OSError:
         pass
+    if proc.poll() is None:
+        proc.kill()
+    try:
+        return proc.wait(timeout=HOST_GRACE_S)
+    except subprocess.TimeoutExpired:  # pragma: no cover - a process that SIGKILL does not end
+        return None
+
+
+def _shutdown(host: list, unzipped: str) -> None:
+    """Close the FMU's instance in its process and let the process exit; end it if it does not answer."""
+    if host:
+        proc, conn = host
+        rc = None
+        try:
+            conn.send(("close", None))
+            if conn.poll(HOST_GRACE_S):
+                conn.recv()
+            rc = proc.wait(timeout=HOST_GRACE_S)
+        except (EOFError, OSError, subprocess.TimeoutExpired):
+            pass
+        _end(host)
+        if rc != 0:  # the FMU's own exit-time code failed (or it did not exit): say so, it is not ours
+            warnings.warn(f"an FMU's process did not exit cleanly after closing ({_describe_exit(rc)})",
+                          RuntimeWarning, stacklevel=2)
+    shutil.rmtree(unzipped, ignore_errors=True)
+
+
+def _describe_exit(rc: int | None) -> str:
+    if rc is None:
+        return "exit status unknown"
+    if rc < 0:
+        try:
+            return f"killed by {signal.Signals(-rc).name}"
+        except ValueError:
+            return f"killed by signal {-rc}"
+    return f"exit status {rc}"
 
 
 def trim_fmu(mapping: Mapping | str, condition: FlightCondition | None = None, *, fmu: str | Path | None = None,
