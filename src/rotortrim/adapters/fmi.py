@@ -430,5 +430,5 @@ def trim_fmu(mapping: Mapping | str, condition: FlightCondition | None = None, *
     """
     problem = FMUTrimProblem(mapping, condition, fmu)
     result = solve(problem, x0, epsilon=epsilon, max_iterations=max_iterations, **solve_options)
-    result.problem = problem
+    result.problem = problem  # type: ignore[attr-defined]  # attached to this result only (documented above)
     return result
