@@ -57,7 +57,7 @@ def atomic_write(path: str | os.PathLike, write: Callable[[IO[Any]], Any], binar
     """
     path, st = _target(path)
     mode = "wb" if binary else "w"
-    kwargs = {} if binary else {"encoding": "utf-8", "newline": ""}
+    kwargs: dict[str, Any] = {} if binary else {"encoding": "utf-8", "newline": ""}
     if st is not None and not stat.S_ISREG(st.st_mode):
         with open(path, mode, **kwargs) as fh:  # a character device or a FIFO: write into it, never replace it
             write(fh)

@@ -181,5 +181,5 @@ def load():
                     namespace[key] = numba.prange
         _numba = numba
         if _threads_wanted is not None:
-            numba.set_num_threads(min(_threads_wanted, numba.config.NUMBA_NUM_THREADS))
+            numba.set_num_threads(min(_threads_wanted, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]  # numba sets its config names at run time
         return numba

@@ -83,7 +83,7 @@ def configure() -> Path | None:
         return None  # read-only home: numba falls back to its own default
     from numba.core import config
 
-    config.CACHE_DIR = str(target)
+    config.CACHE_DIR = str(target)  # type: ignore[attr-defined]  # numba sets its config names at run time
     prune(base, target)
     _configured = target
     return target

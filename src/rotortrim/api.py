@@ -95,7 +95,7 @@ def simulate(
         # the trimmed condition: an autorotation's descent or any other condition axis applied
         ac, cond = problem.aircraft, problem.condition_of(from_trim.x)
         pitch, roll = problem.attitude(from_trim.x)
-        u = from_trim.controls_rad
+        u: np.ndarray | dict[str, float] = from_trim.controls_rad
         internal = from_trim.state
     else:
         ac = resolve_aircraft(aircraft)

@@ -167,6 +167,7 @@ def load_fdm(aircraft: str, root: str | None = None, dt_s: float | None = None):
     with _captured_output() as log:
         fdm = jsbsim.FGFDMExec(str(root), None)
         fdm.set_debug_level(0)
+        err: Exception | None
         try:
             ok = fdm.load_model(aircraft)
         except Exception as exc:  # JSBSim raises BaseError / RuntimeError on a broken file
@@ -302,6 +303,7 @@ class JSBSimTrimProblem(TrimProblem):
         t = self.mapping.timing
         if t.period_s is not None:
             return t.period_s
+        assert self._rpm_node is not None  # without period_s the mapping names the rotor speed (jsbsim_mapping)
         speed = self._rpm_node.get_double_value() * ROTOR_SPEED_UNITS[t.rotor_speed_unit]  # rad/s
         if not (math.isfinite(speed) and speed > 1e-3):
             raise RuntimeError(f"rotor speed {t.rotor_speed!r} = {self._rpm_node.get_double_value()!r} "
@@ -447,7 +449,7 @@ def trim_jsbsim(model: str | Mapping = "ah1s", condition: FlightCondition | None
     """
     problem = JSBSimTrimProblem(model, condition if condition is not None else FlightCondition(altitude_m=304.8))
     result = solve(problem, x0, epsilon=epsilon, max_iterations=max_iterations, **solve_options)
-    result.problem = problem
+    result.problem = problem  # type: ignore[attr-defined]  # attached to this result only (documented above)
     return result
 
 
@@ -569,12 +571,14 @@ def read_table_functions(path: str | Path) -> dict[str, Table2D]:
         ivars = table.findall("independentVar")
         if len(ivars) != 2:
             continue
-        lookup = {iv.get("lookup", "row"): iv.text.strip() for iv in ivars}
-        lines = [ln.split() for ln in table.find("tableData").text.strip().splitlines() if ln.strip()]
+        # the elements' text and the function's name as JSBSim's schema requires them (a file without them
+        # fails here, as before)
+        lookup = {iv.get("lookup", "row"): iv.text.strip() for iv in ivars}  # type: ignore[union-attr]
+        lines = [ln.split() for ln in table.find("tableData").text.strip().splitlines() if ln.strip()]  # type: ignore[union-attr]
         columns = np.array([float(v) for v in lines[0]])
         rows = np.array([float(ln[0]) for ln in lines[1:]])
         data = np.array([[float(v) for v in ln[1:]] for ln in lines[1:]])
-        out[fn.get("name")] = Table2D(lookup["row"], lookup["column"], rows, columns, data)
+        out[fn.get("name")] = Table2D(lookup["row"], lookup["column"], rows, columns, data)  # type: ignore[index]
     return out
 
 

@@ -473,6 +473,7 @@ def parse_mapping(data: dict, source: str = "<dict>", base_dir: Path | None = No
         raise MappingError(f"{src}: needs at least one [[variables]] entry")
     variables = tuple(_variable(v, i, kind, src) for i, v in enumerate(raw_vars))
     raw_res = data.get("residuals")
+    residuals: tuple[ResidualMap, ...]
     if raw_res is None and kind == "jsbsim":
         residuals = JSBSIM_BODY_ACCELERATIONS
     else:

@@ -31,7 +31,7 @@ import re
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, NoReturn, overload
 
 import numpy as np
 
@@ -182,7 +182,7 @@ class _Reader:
             return key, key
         return f"{self.key_path}.{key}", f"{self.display_path}.{key}"
 
-    def fail(self, key: str, value: Any, allowed: Any, problem: str) -> None:
+    def fail(self, key: str, value: Any, allowed: Any, problem: str) -> NoReturn:
         k, d = self.keys(key)
         raise DefinitionError(self.ctx.file, k, value, allowed, problem, display_key=d)
 
@@ -417,6 +417,12 @@ class _Reader:
         return self.airfoil(key, default)
 
     # -- sub-tables
+    @overload
+    def table(self, key: str, allowed: tuple[str, ...], *, required: Literal[True]) -> _Reader: ...
+
+    @overload
+    def table(self, key: str, allowed: tuple[str, ...], *, required: bool) -> _Reader | None: ...
+
     def table(self, key: str, allowed: tuple[str, ...], *, required: bool) -> _Reader | None:
         k, d = self.keys(key)
         if key not in self.data:
@@ -943,8 +949,8 @@ def _build(data: dict, ctx: _Ctx, source: str) -> Aircraft:
     if not name.strip():
         top.fail("name", name, "a non-empty string", "must be a non-empty string")
     description = top.string("description", "")
-    mass = _read_mass(top.table("mass", MASS_KEYS, required=True))  # type: ignore[arg-type]
-    drivetrain = _read_drivetrain(top.table("drivetrain", DRIVETRAIN_KEYS, required=True))  # type: ignore[arg-type]
+    mass = _read_mass(top.table("mass", MASS_KEYS, required=True))
+    drivetrain = _read_drivetrain(top.table("drivetrain", DRIVETRAIN_KEYS, required=True))
 
     controls = _read_controls(top)
     rotors: list[Rotor] = []
@@ -968,8 +974,8 @@ def _build(data: dict, ctx: _Ctx, source: str) -> Aircraft:
     surfaces: list[Surface] = []
     for sr in top.tables("surface", SURFACE_KEYS, label="name"):
         surface = _read_surface(sr, rotor_names, controls)
-        for i, other in enumerate(surfaces):
-            if other.name == surface.name:
+        for i, other_surface in enumerate(surfaces):
+            if other_surface.name == surface.name:
                 sr.fail("name", surface.name, "a name not used by another surface",
                         f"duplicate surface name: surface[{i}] is already named {surface.name!r}")
         surfaces.append(surface)

@@ -17,10 +17,14 @@ import os
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rotortrim import limits
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["AirfoilError", "AirfoilTable", "pack_tables", "wrap_alpha_rad"]
 
@@ -180,6 +184,16 @@ class AirfoilTable:
     cm_mach: np.ndarray
     cm: np.ndarray
     kind: str = "airfoil"
+
+    if TYPE_CHECKING:
+        # the generated __init__ as the type checker should see it: array-likes in, stored as arrays
+        def __init__(
+            self, name: str, source: str,
+            cl_alpha_deg: ArrayLike, cl_mach: ArrayLike, cl: ArrayLike,
+            cd_alpha_deg: ArrayLike, cd_mach: ArrayLike, cd: ArrayLike,
+            cm_alpha_deg: ArrayLike, cm_mach: ArrayLike, cm: ArrayLike,
+            kind: str = "airfoil",
+        ) -> None: ...
 
     def __post_init__(self) -> None:
         src = str(self.source)

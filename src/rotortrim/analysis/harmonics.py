@@ -52,7 +52,7 @@ MAX_REVOLUTIONS = 100
 def _positive_int(value, name: str, hi: int | None = None) -> int:
     if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral) or value < 1:
         raise ValueError(f"{name} = {value!r}: must be a positive whole number")
-    if hi is not None and value > hi:
+    if hi is not None and value > hi:  # type: ignore[operator]  # typeshed's Integral declares no ">" with an int
         raise ValueError(f"{name} = {value!r}: must be at most {hi}")
     return int(value)
 

@@ -48,7 +48,7 @@ STYLE: dict[str, Any] = {
 }
 
 
-def _style() -> dict[str, Any]:
+def _style() -> dict[Any, Any]:  # keys: rcParams names (newer Matplotlib types them as a Literal, older as str)
     from cycler import cycler
 
     return {**STYLE, "axes.prop_cycle": cycler(color=list(COLORS))}

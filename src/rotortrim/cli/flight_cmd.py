@@ -20,6 +20,7 @@ from rotortrim.flight.free import (
     MAX_HOLD_S,
     Doublet,
     InputHistory,
+    PilotInput,
     Scas,
     Step,
     fly,
@@ -112,8 +113,8 @@ def check_flight_args(args: argparse.Namespace) -> None:
         raise C.CliError("--duration: a flight starts from a trim; give --from-trim")
 
 
-def _inputs(args: argparse.Namespace) -> list:
-    out = [Step(n, v, start_s=args.input_start) for n, v in args.step]
+def _inputs(args: argparse.Namespace) -> list[PilotInput]:
+    out: list[PilotInput] = [Step(n, v, start_s=args.input_start) for n, v in args.step]
     out += [Doublet(n, v, start_s=args.input_start, width_s=args.doublet_width) for n, v in args.doublet]
     if args.input_file is not None:
         try:
@@ -128,7 +129,8 @@ def run(args: argparse.Namespace) -> int:
     inputs = _inputs(args)  # read and checked before any work
     scas = None
     if args.scas is not None:
-        scas = Scas(*args.scas, signs=args.scas_signs, notch=args.notch)
+        kp, kq, kr = args.scas  # --scas reads exactly three gains
+        scas = Scas(kp, kq, kr, signs=args.scas_signs, notch=args.notch)
     hold_s = DEFAULT_HOLD_S if args.hold_s in (None, HOLD_MODE) else args.hold_s
     aircraft = C.aircraft_from_args(args)
     condition = C.condition_from_args(args)

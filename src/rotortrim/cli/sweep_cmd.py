@@ -251,7 +251,7 @@ def run(args: argparse.Namespace) -> int:
     executor, client = _executor(args)
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _Progress(show)
-    finished: dict[int, object] = dict(skip or {})
+    finished: dict[int, SW.PointResult] = dict(skip or {})
     last_write = [time.perf_counter()]
     out_signals = SW.output_signals(ctx.aircraft, ctx.settings, ctx.trim_residuals)
 

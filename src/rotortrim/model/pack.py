@@ -469,6 +469,8 @@ def pack_fuselage(
         fp[0, L.F_WASH] = rotor_index[f.wash_rotor] if f.wash_rotor else -1
         fp[0, L.F_WASHK] = f.wash_factor
         if f.model == "coefficients":
+            if af_index is None:  # the TypeError that indexing None raised before, now saying why
+                raise TypeError("pack_fuselage: a fuselage of model 'coefficients' needs af_index")
             fp[0, L.F_MODEL] = 1.0
             fp[0, L.F_TA] = af_index[FUSELAGE_ALPHA_TABLE]
             fp[0, L.F_TB] = af_index[FUSELAGE_BETA_TABLE]

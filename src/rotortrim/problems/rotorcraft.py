@@ -877,7 +877,7 @@ def trim(
     axes: Sequence[TrimAxis] = DEFAULT_AXES,
     residuals: Sequence[str] = DEFAULT_RESIDUALS,
     controls_deg: Mapping[str, float] | None = None,
-    autorotation: bool = False,
+    autorotation: bool | str = False,
     raise_on_failure: bool = False,
     **options,
 ) -> RotorcraftTrimResult:
@@ -969,8 +969,8 @@ def trim(
                              controls_rad=fixed)
     x0 = initial_vector(problem.axes, initial if initial is not None else initial_deg,
                         problem.simulator.packed.omega_ref_rad_s)
-    for key, value in SOLVER_DEFAULTS.items():
-        options.setdefault(key, value)
+    for key, default in SOLVER_DEFAULTS.items():
+        options.setdefault(key, default)
     options["callback"] = _with_jacobian_check(problem, options.get("callback"))
     res = solve(problem, x0, epsilon=epsilon, max_iterations=max_iterations, **options)
     out = RotorcraftTrimResult(result=res, problem=problem)

@@ -152,7 +152,7 @@ class SweepAxis:
         return self.signal.key
 
 
-def axis(name: str, values: Iterable[float] | str) -> SweepAxis:
+def axis(name: str, values: Iterable[float] | float | str) -> SweepAxis:
     """A :class:`SweepAxis` from a name (``speed``, or its key ``speed_m_s``) and values: numbers in the
     axis's SI unit, or a text of :func:`parse_values` (``"0:60:1"``, ``"0:120:10kt"``, ``"0,500,1000ft"``)."""
     key = _axis_name(name)
@@ -283,9 +283,9 @@ def plan(axes: Sequence[SweepAxis], chain_length: int | None = None) -> SweepPla
     shape = tuple(len(a.values) for a in axes)
     flat = np.arange(int(np.prod(shape))).reshape(shape)
     lines = flat.reshape(shape[0], -1).T  # each row: one chain along axis 0
-    chains = []
-    for line in lines:
-        line = tuple(int(i) for i in line)
+    chains: list[tuple[int, ...]] = []
+    for row in lines:
+        line = tuple(int(i) for i in row)
         step = chain_length or len(line)
         chains += [line[k: k + step] for k in range(0, len(line), step)]
     return SweepPlan(axes=axes, shape=shape, chains=tuple(chains))
@@ -506,6 +506,7 @@ def _init_worker(ctx: _Context) -> None:
 
 def _worker_chain(chain: tuple[int, ...], carry: dict | None) -> tuple[list[PointResult], dict]:
     """Trim one segment of a chain in a process-pool worker (its context set by :func:`_init_worker`)."""
+    assert _WORKER is not None  # the pool's initializer _init_worker set it
     return _WORKER.run_chain(chain, carry)
 
 
@@ -636,7 +637,8 @@ def run_sweep(
         return results
 
     own_pool = isinstance(executor, str)
-    if own_pool:
+    pool: cf.Executor
+    if isinstance(executor, str):  # own_pool
         import multiprocessing
 
         cores = _local_cores()
@@ -691,7 +693,7 @@ def run_sweep(
     return results
 
 
-def _terminate(pool: cf.ProcessPoolExecutor) -> None:
+def _terminate(pool: cf.Executor) -> None:
     """Stop the pool's worker processes now (after Ctrl-C; they would finish their chains otherwise)."""
     for proc in list((getattr(pool, "_processes", None) or {}).values()):
         try:
@@ -883,10 +885,10 @@ def make_context(
     settings = settings or TrimSettings()
     if predictor not in ("secant", "previous"):
         raise ValueError(f"predictor = {predictor!r}: allowed: secant, previous")
-    for name, v in (("continuation", continuation), ("carry_jacobian", carry_jacobian),
-                    ("retry_from_zero", retry_from_zero)):
-        if not isinstance(v, bool | np.bool_):
-            raise TypeError(f"{name} = {v!r}: must be True or False")
+    for name, flag in (("continuation", continuation), ("carry_jacobian", carry_jacobian),
+                       ("retry_from_zero", retry_from_zero)):
+        if not isinstance(flag, bool | np.bool_):
+            raise TypeError(f"{name} = {flag!r}: must be True or False")
     solver = {**SOLVER_DEFAULTS, "epsilon": epsilon, "max_iterations": max_iterations, **options}
     for bad in ("initial_state", "initial_jacobian", "callback"):
         if bad in solver:
@@ -1047,6 +1049,7 @@ def sweep(
     if given is None:
         if kw_axes:
             raise TypeError("give the axes either as a sequence of SweepAxis or as a dict/keywords, not both")
+        assert axes is not None  # given is None only for a sequence of axes
         axes_arg = axes
     else:
         axes_arg = {**given, **kw_axes}

@@ -20,6 +20,7 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -76,7 +77,7 @@ def write_results(ds, path: str | os.PathLike) -> Path:
         for k in _TEXT:  # NetCDF-3 has no variable-length strings: fixed-width characters
             out[k] = out[k].astype(str)
         return atomic_write_path(path, lambda tmp: out.to_netcdf(tmp, engine="scipy", format="NETCDF3_64BIT"))
-    meta = {"attrs": {k: v for k, v in ds.attrs.items()}, "columns": _units(ds), "dims": list(ds.dims),
+    meta: dict[str, Any] = {"attrs": {k: v for k, v in ds.attrs.items()}, "columns": _units(ds), "dims": list(ds.dims),
             "shape": [int(ds.sizes[d]) for d in ds.dims]}
     df = _table(ds)
     if fmt == "parquet":

@@ -41,6 +41,7 @@ import tempfile
 import time
 import warnings
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -60,8 +61,8 @@ SWITCH_S = 1.0
 MODULE_NAME = "_rotortrim_aot"
 MANIFEST = "manifest.json"
 
-_state = {"loaded": False, "module": None, "manifest": None, "why_not": "", "serial_s": 0.0,
-          "calls": {"aot": 0, "jit": 0}}
+_state: dict[str, Any] = {"loaded": False, "module": None, "manifest": None, "why_not": "", "serial_s": 0.0,
+                          "calls": {"aot": 0, "jit": 0}}
 _tuple_keys: dict[int, tuple[object, str]] = {}
 _announced: set[str] = set()
 _recorder: dict[str, tuple] | None = None  # while :func:`build` records the simulator's arguments
@@ -180,6 +181,7 @@ def _find():
         return None, f"{path}: missing (run 'rotortrim compile')"
     try:
         spec = importlib.util.spec_from_file_location(MODULE_NAME, path)
+        assert spec is not None and spec.loader is not None  # the file has an extension module's suffix
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
     except (ImportError, OSError) as exc:

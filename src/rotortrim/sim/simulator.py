@@ -224,20 +224,21 @@ class Simulator:
             4 <= steps_per_rev <= 3600
         ):
             raise ValueError(f"steps_per_rev = {steps_per_rev!r}: must be an integer in 4..3600")
-        self.packed = aircraft if isinstance(aircraft, PackedModel) else pack(aircraft)
-        self.method = method
-        self.steps_per_rev = int(steps_per_rev)
+        self.packed: PackedModel = aircraft if isinstance(aircraft, PackedModel) else pack(aircraft)
+        self.method: str = method
+        self.steps_per_rev: int = int(steps_per_rev)
         p = self.packed
         gear0 = p.rp[0, L.R_GEAR] if p.rp.shape[0] else 1.0
-        self.gear_main = float(gear0)
+        self.gear_main: float = float(gear0)
         self.omega_main_rad_s = p.omega_ref_rad_s * gear0
         self.dt_s = 2.0 * math.pi / (self.omega_main_rad_s * steps_per_rev)
-        self.state_signals, self.output_signals = p.state_signals, p.output_signals
-        self.model = (p.rp, p.bp, p.st, p.sp, p.fp, p.mp, p.dp, p.af_data, p.af_grid)
+        self.state_signals: tuple[S.Signal, ...] = p.state_signals
+        self.output_signals: tuple[S.Signal, ...] = p.output_signals
+        self.model: tuple[np.ndarray, ...] = (p.rp, p.bp, p.st, p.sp, p.fp, p.mp, p.dp, p.af_data, p.af_grid)
         max_nb = int(p.rp[:, L.R_NB].max()) if p.rp.shape[0] else 1
         max_st = int(p.st.shape[2]) if p.rp.shape[0] else 1
         # rotor_loads' scratch (tip loss per station), then the free-flight acceleration solve's
-        self.n_work = L.W_BLADE * max_nb + 2 * max_nb + max_st + 8 + L.N_W_COUPLING
+        self.n_work: int = L.W_BLADE * max_nb + 2 * max_nb + max_st + 8 + L.N_W_COUPLING
 
     def dt_for(self, omega_rad_s):
         """Azimuth-locked time step [s] of a run whose drivetrain speed (state ``omega``, reference shaft)

@@ -45,9 +45,17 @@ New updates are added with :func:`register_jacobian_update`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from typing import Protocol
+
+    class _Registered(Protocol):
+        """A registered strategy class: it names itself."""
+
+        name: str
 
 __all__ = [
     "JACOBIAN_METHODS",
@@ -533,7 +541,7 @@ def register_jacobian_update(cls: type[JacobianUpdate], name: str | None = None)
     return _register(JACOBIAN_UPDATES, JacobianUpdate, "register_jacobian_update", cls, name)
 
 
-def _register(registry: dict, base: type, what: str, cls: Any, name: str | None) -> Any:
+def _register(registry: dict, base: type[_Registered], what: str, cls: Any, name: str | None) -> Any:
     if not (isinstance(cls, type) and issubclass(cls, base)):
         raise TypeError(f"{what} expects a {base.__name__} subclass, got {cls!r}")
     key = cls.name if name is None else name

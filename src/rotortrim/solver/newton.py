@@ -643,6 +643,7 @@ class _Solver:
     def step(self, k: int, rec: TrimIteration) -> Point:
         """From the current iterate to the next; raises TrimStop when no step is possible."""
         cur = self.cur
+        assert cur is not None  # run() evaluated the starting point first
         while True:
             try:
                 J = self.jacobian()
@@ -663,6 +664,7 @@ class _Solver:
             if self.jac.nan is not None:
                 raise TrimStop(TrimStatus.NAN, self.jac.nan)
             self.fresh_jacobian_at_current()
+        assert self.jac.J is not None  # fresh_jacobian_at_current() gives one or raises TrimStop
         return self.jac.J
 
     def newton(self, k: int, cur: Point, J: np.ndarray, rec: TrimIteration):
@@ -786,6 +788,7 @@ class _Solver:
             except StopIteration:
                 stop_cb = True
         cur = self.cur
+        assert cur is not None  # run() evaluated the starting point first
         if not np.isfinite(cur.norm):
             bad = np.flatnonzero(~np.isfinite(cur.r))
             raise TrimStop(
@@ -889,6 +892,7 @@ class _Solver:
     def fresh_jacobian_at_current(self):
         """Finite-difference Jacobian about the current point (its base run is known)."""
         cur = self.cur
+        assert cur is not None  # run() evaluated the starting point first
         st = self.strategy.stencil(cur.x, self.h, self.lower, self.upper)
         warm = self.warm()
         if self.o["warm_start"] and cur.state is not None:
@@ -924,6 +928,7 @@ class _Solver:
         return rec
 
     def _describe_jacobian(self, rec: TrimIteration, ns: NewtonStep):
+        assert self.jac.J is not None  # called only with a Jacobian in hand
         rec.jacobian = self.jac.J.copy()
         rec.jacobian_source = self.jac.source
         rec.condition = ns.condition
@@ -952,6 +957,7 @@ class _Solver:
 
     def _limit_reason(self, k: int) -> tuple[TrimStatus, str]:
         prev = self.history[-2] if len(self.history) >= 2 else None
+        assert self.cur is not None  # asked at the iteration limit, after the starting point
         msg = f"not converged in {k} iterations (norm {self.cur.norm:.3e} >= {self.o['epsilon']:g})"
         if prev is not None and prev.rank is not None and prev.rank < min(self.m, self.n):
             msg += "; the Jacobian was rank-deficient"
@@ -971,6 +977,7 @@ class _Solver:
             pt = Point(self.x0.copy(), np.full(self.m, np.nan), math.nan, None, None)
             best_k = 0
         elif status == TrimStatus.CONVERGED:
+            assert self.cur is not None  # converged at the current iterate
             pt, best_k = self.cur, k
         else:
             best_k, pt = self.best

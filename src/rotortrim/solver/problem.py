@@ -247,8 +247,9 @@ class FunctionProblem(TrimProblem):
     """
 
     fun: Callable[[np.ndarray], Any]
-    variables: Sequence[Variable | str] = ()
-    residuals: Sequence[Residual | str] | None = None
+    # the constructor takes names too; __post_init__ stores the tuples of Variable and Residual the base declares
+    variables: Sequence[Variable | str] = ()  # type: ignore[assignment]
+    residuals: Sequence[Residual | str] | None = None  # type: ignore[assignment]
     vectorized: bool = False
     x0: Sequence[float] | np.ndarray | None = None
     _x0: np.ndarray | None = field(init=False, repr=False, default=None)
@@ -266,6 +267,7 @@ class FunctionProblem(TrimProblem):
         """Evaluate ``fun`` on every row of ``X`` (in the variables' units; residuals in the residuals'
         units); see :meth:`TrimProblem.evaluate`."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
+        assert self.residuals is not None  # __post_init__ made it a tuple
         if self.vectorized:
             R = np.asarray(self.fun(X), dtype=float).reshape(X.shape[0], len(self.residuals))
         else:
