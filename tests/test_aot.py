@@ -225,7 +225,8 @@ def test_batches_buy_numbas_parallel_kernels_after_the_switch_time(extension, mo
 
 
 # ------------------------------------------------------------------------------------ rule 1: never a stranger's
-@pytest.mark.parametrize("field, value", [("numpy", "0.0.1"), ("cpu", "another-cpu"), ("kernel_hash", "0" * 16)])
+@pytest.mark.parametrize("field, value", [("numpy", "0.0.1"), ("cpu", "another-cpu"), ("kernel_hash", "0" * 16),
+                                          ("target_cpu", "another-target")])
 def test_an_extension_of_another_numpy_cpu_or_source_is_not_loaded(extension, tmp_path, monkeypatch, field, value):
     copy = tmp_path / "aot"
     shutil.copytree(aot.folder(), copy)
@@ -238,6 +239,16 @@ def test_an_extension_of_another_numpy_cpu_or_source_is_not_loaded(extension, tm
     assert aot.why_not().startswith(f"compiled for {field} {value!r}") and "rotortrim compile" in aot.why_not()
     monkeypatch.undo()
     aot.reset()
+
+
+def test_the_extension_is_compiled_for_numbas_target_cpu(extension, monkeypatch):
+    """NUMBA_CPU_NAME (a machine without this CPU's instructions, e.g. ``generic``) is the target of numba's
+    kernels and of the extension alike, each target in a folder of its own: the same bits either way."""
+    assert json.loads((aot.folder() / aot.MANIFEST).read_text())["target_cpu"] == aot.target_cpu()
+    monkeypatch.setenv("NUMBA_CPU_NAME", "some-other-cpu")
+    assert aot.target_cpu() == "some-other-cpu" and aot.folder().name == "aot-some-other-cpu"
+    monkeypatch.delenv("NUMBA_CPU_NAME")
+    assert aot.target_cpu() == "host" and aot.folder().name == "aot"
 
 
 def test_the_environment_switch_turns_the_extension_off(extension, monkeypatch):

@@ -74,8 +74,11 @@ class BuildError(RuntimeError):
 
 # ------------------------------------------------------------------------------------------- identity
 def folder() -> Path:
-    """``<numba cache root>/<kernel hash>/aot``: pruned with the just-in-time cache of the same sources."""
-    return _numba_cache.cache_root() / _numba_cache.kernel_hash() / "aot"
+    """``<numba cache root>/<kernel hash>/aot`` (``aot-<target>`` for a :func:`target_cpu` other than the
+    host: ``NUMBA_CPU_NAME=generic`` has an extension of its own): pruned with the just-in-time cache of the
+    same sources."""
+    target = target_cpu()
+    return _numba_cache.cache_root() / _numba_cache.kernel_hash() / ("aot" if target == "host" else f"aot-{target}")
 
 
 def kernel_hash() -> str:
@@ -86,6 +89,13 @@ def kernel_hash() -> str:
 def extension_path() -> Path:
     """The extension module's file (its name carries the Python ABI, e.g. ``.cpython-311-x86_64-linux-gnu.so``)."""
     return folder() / (MODULE_NAME + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
+
+
+def target_cpu() -> str:
+    """The CPU numba's just-in-time kernels compile for: ``NUMBA_CPU_NAME`` (e.g. ``generic``) or ``host``.
+    The extension is compiled for the same target, so that both give the same bits (read from the
+    environment, as numba reads it, without importing numba)."""
+    return os.environ.get("NUMBA_CPU_NAME", "").strip() or "host"
 
 
 def cpu_id() -> str:
@@ -173,8 +183,9 @@ def _find():
         return None, "not compiled for these kernel sources (run 'rotortrim compile')"
     except ValueError:
         return None, f"{mpath}: not a manifest (run 'rotortrim compile')"
-    for field, here in (("kernel_hash", kernel_hash()), ("numpy", np.__version__), ("cpu", cpu_id())):
-        if manifest.get(field) != here:
+    for field, here in (("kernel_hash", kernel_hash()), ("numpy", np.__version__), ("cpu", cpu_id()),
+                        ("target_cpu", target_cpu())):
+        if manifest.get(field, "host" if field == "target_cpu" else None) != here:
             return None, (f"compiled for {field} {manifest.get(field)!r}, this process has {here!r} (run "
                           "'rotortrim compile')")
     if not path.is_file():
@@ -316,7 +327,7 @@ def build(verbose: bool = False, exemplars=None) -> Path:
         try:
             cc = CC(MODULE_NAME)
             cc.output_dir = str(tmp)
-            cc.target_cpu = "host"  # the just-in-time kernels' target: the same code, the same bits
+            cc.target_cpu = target_cpu()  # the just-in-time kernels' target: the same code, the same bits
             cc.verbose = verbose
             for name in ENTRIES:
                 if name not in args:
@@ -341,6 +352,7 @@ def build(verbose: bool = False, exemplars=None) -> Path:
         "numpy": np.__version__,
         "numba": numba.__version__,
         "cpu": cpu_id(),
+        "target_cpu": target_cpu(),
         "python": sys.version.split()[0],
         "entries": {name: [type_key(v) for v in args[name]] for name in ENTRIES if name in args},
     }
