@@ -8,6 +8,7 @@
 #     scripts/test_portable.sh [PYTHON] [PYTEST ARGS...]      (make test-portable)
 #
 # One line per variant (PASS/FAIL, pytest's summary); the whole log of each in out/portable/NAME.log.
+# PORTABLE_VARIANTS="default OPENBLAS_CORETYPE=Haswell ..." runs the ones named instead.
 # Exit status 1 if any variant failed.
 set -u
 py=${1:-.venv/bin/python}
@@ -23,6 +24,7 @@ has avx2 && variants="$variants OPENBLAS_CORETYPE=Haswell"
 has avx512f && variants="$variants OPENBLAS_CORETYPE=SkylakeX"
 has avx512_bf16 && variants="$variants OPENBLAS_CORETYPE=Cooperlake"
 variants="$variants NUMBA_CPU_NAME=generic ROTORTRIM_AOT=0"
+variants=${PORTABLE_VARIANTS:-$variants}  # a subset, e.g. PORTABLE_VARIANTS="default ROTORTRIM_AOT=0"
 
 status=0
 for v in $variants; do
