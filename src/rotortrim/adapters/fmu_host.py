@@ -157,6 +157,8 @@ def serve(conn: Connection) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Serve the parent over the connection whose file descriptor is ``argv[0]`` (default
+    ``sys.argv[1:]``); returns the exit status (0 after ``close`` or the parent's end, 1 after a failure)."""
     args = sys.argv[1:] if argv is None else argv
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     conn = Connection(int(args[0]))
