@@ -36,6 +36,7 @@ nav:
       - Front door: api/front-door.md
       - Vocabulary (signals): api/signals.md
       - Trim problem and results: api/problems.md
+      - Sweeps: api/sweeps.md
       - Generic solver: api/solver.md
       - Simulation: api/sim.md
       - Aircraft definitions: api/aircraft.md

@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 from rotortrim import _jit
-from rotortrim.problems.sweep import sweep
+from rotortrim.sweeps import sweep
 
 SPEEDS = np.arange(0.0, 61.0)
 ALTITUDES = np.arange(0.0, 2001.0, 250.0)  # 9

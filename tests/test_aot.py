@@ -136,7 +136,7 @@ def test_a_free_flight_from_the_command_line_never_imports_numba(extension, tmp_
 
 def test_importing_the_package_and_its_commands_does_not_import_numba():
     code = (
-        "import sys, rotortrim.problems.rotorcraft, rotortrim.problems.sweep, rotortrim.flight.free, "
+        "import sys, rotortrim.problems.rotorcraft, rotortrim.sweeps, rotortrim.flight.free, "
         "rotortrim.flight.linear, rotortrim.cli.main, rotortrim.api; print('numba' in sys.modules)"
     )
     assert _python(code).strip() == "False"

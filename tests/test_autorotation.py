@@ -70,7 +70,7 @@ def test_cli_autorotation(capsys):
 
 
 def test_autorotation_bad_input(bell):
-    with pytest.raises(TypeError, match="autorotation=True sets the axes and residuals"):
+    with pytest.raises(TypeError, match="autorotation sets the axes and residuals"):
         rotortrim.trim(bell, autorotation=True, residuals=("udot", "vdot", "wdot", "pdot", "qdot", "rdot"))
     with pytest.raises(TypeError, match="autorotation = 1: must be True, False or one of 'descent', 'rotor_speed'"):
         rotortrim.trim(bell, autorotation=1)

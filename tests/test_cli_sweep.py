@@ -43,7 +43,7 @@ def test_small_sweep_with_units_writes_results_and_plots(tmp_path, capsys):
     text = capsys.readouterr().out
     assert code == 0, text
     assert "converged 4/4" in text and "speed_m_s 0..5.14444 (2), climb_m_s 0..1.016 (2)" in text
-    from rotortrim.problems.sweep_files import read_results
+    from rotortrim.sweeps import read_results
 
     ds = read_results(out)
     assert list(ds.dims) == ["speed_m_s", "climb_m_s"] and ds["climb_m_s"].values[1] == 200 * 0.3048 / 60

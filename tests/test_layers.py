@@ -15,7 +15,7 @@ ROOT = Path(rotortrim.__file__).parent
 RANK = {
     "signals": 0, "_io": 0, "_numba_cache": 0, "_jit": 0.5, "limits": 0, "_longrun": 0,
     "airfoils": 1, "aircraft": 2, "model": 3, "sim": 4, "solver": 4,
-    "problems": 5, "adapters": 5, "flight": 5, "analysis": 6, "api": 7, "cli": 8, "__main__": 9,
+    "problems": 5, "adapters": 5, "flight": 5, "sweeps": 5.5, "analysis": 6, "api": 7, "cli": 8, "__main__": 9,
 }
 
 

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from rotortrim import signals as S
+from rotortrim import sweeps as SW
 from rotortrim.cli import common as C
-from rotortrim.problems import sweep as SW
 from rotortrim.problems.rotorcraft import trim
-from rotortrim.problems.sweep_files import check_resume, read_results, write_results
+from rotortrim.sweeps import check_resume, read_results, write_results
 
 VARS = ("collective_rad", "lateral_cyclic_rad", "longitudinal_cyclic_rad", "pedal_rad", "pitch_rad", "roll_rad")
 SPEEDS = [0.0, 5.0, 10.0]
@@ -83,13 +83,13 @@ def test_plan_chains_run_along_the_first_axis():
 
 def test_bad_sweep_definitions_fail_before_any_work():
     with pytest.raises(ValueError, match="sideslip.*90"):
-        SW.make_context("bell206", {"speed": [0.0], "sideslip": [0.0, 120.0]})
+        SW.define("bell206", {"speed": [0.0], "sideslip": [0.0, 120.0]})
     with pytest.raises(ValueError, match="unknown"):
-        SW.make_context("bell206", {"warp": [1.0]})
+        SW.define("bell206", {"warp": [1.0]})
     with pytest.raises(ValueError, match="mass"):
-        SW.make_context("bell206", {"mass": [-5.0]})
+        SW.define("bell206", {"mass": [-5.0]})
     with pytest.raises(TypeError, match="unknown solver option"):
-        SW.make_context("bell206", {"speed": [0.0]}, limitr="box")
+        SW.define("bell206", {"speed": [0.0]}, limitr="box")
 
 
 # ------------------------------------------------------------------------------------------- trims
@@ -147,7 +147,7 @@ class _Scripted(cf.Executor):
 
 
 def test_any_executor_gives_the_serial_results_and_a_lost_worker_keeps_the_rest(small):
-    ctx = SW.make_context("bell206", {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
+    ctx = SW.define("bell206", {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
     with cf.ThreadPoolExecutor(2) as ex:
         _same(SW.to_dataset(SW.run_sweep(ctx, ex)), small)
     res = SW.run_sweep(ctx, _Scripted(lose={1}))  # chain (1, 3, 5): altitude 1000 m
@@ -210,9 +210,9 @@ def test_resume_runs_only_the_missing_points(small, tmp_path):
 
 def test_resume_refuses_another_sweep(small):
     with pytest.raises(ValueError, match="axes"):
-        check_resume(small, SW.make_context("bell206", {"speed": SPEEDS}))
+        check_resume(small, SW.define("bell206", {"speed": SPEEDS}))
     with pytest.raises(ValueError, match="other values of speed_m_s"):
-        check_resume(small, SW.make_context("bell206", {"speed": [0.0, 5.0, 11.0], "altitude": [0.0, 1000.0]}))
+        check_resume(small, SW.define("bell206", {"speed": [0.0, 5.0, 11.0], "altitude": [0.0, 1000.0]}))
     with pytest.raises(ValueError, match="mass"):
         check_resume(small, _with_mass())
 
@@ -221,12 +221,12 @@ def _with_mass():
     from rotortrim.aircraft import load_aircraft, with_overrides
 
     ac = with_overrides(load_aircraft("bell206"), mass_kg=1200.0)
-    return SW.make_context(ac, {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
+    return SW.define(ac, {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
 
 
 def test_segments_carry_the_continuation_exactly(small, monkeypatch):
     # chains handed out 1 point at a time, the continuation carried between tasks: the same results
-    monkeypatch.setattr(SW, "SEGMENT", 1)
-    ctx = SW.make_context("bell206", {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
+    monkeypatch.setattr(SW.engine, "SEGMENT", 1)
+    ctx = SW.define("bell206", {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
     with cf.ThreadPoolExecutor(2) as ex:
         _same(SW.to_dataset(SW.run_sweep(ctx, ex)), small)

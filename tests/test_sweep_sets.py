@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 import rotortrim
+from rotortrim import sweeps as SW
 from rotortrim.cli.main import main
-from rotortrim.problems import sweep as SW
 from rotortrim.problems.rotorcraft import DEFAULT_AXES, DEFAULT_RESIDUALS, TrimAxis, trim
-from rotortrim.problems.sweep_files import check_resume
+from rotortrim.sweeps import check_resume
 
 AUTO_SPEEDS = [15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0]
 
@@ -55,10 +55,10 @@ def test_a_given_trim_set_names_the_columns_and_equals_the_single_trim():
     np.testing.assert_array_equal(_x(ds, r, 0), r.x)
     # the trim variable sets the sideslip: it cannot be a sweep axis too
     with pytest.raises(ValueError, match="sweep axis sideslip: the trim variable 'sideslip' solves sideslip_deg"):
-        SW.make_context("bell206", {"speed": [30.0], "sideslip": [0.0, 5.0]}, trim_axes=axes,
+        SW.define("bell206", {"speed": [30.0], "sideslip": [0.0, 5.0]}, trim_axes=axes,
                         trim_residuals=DEFAULT_RESIDUALS)
     with pytest.raises(TypeError, match="both or neither"):
-        SW.make_context("bell206", {"speed": [30.0]}, trim_axes=axes)
+        SW.define("bell206", {"speed": [30.0]}, trim_axes=axes)
 
 
 @pytest.fixture(scope="module")
@@ -109,14 +109,14 @@ def test_autorotation_with_the_descent_given_solves_the_rotor_speed():
     assert r.success and ds["rotor_speed_rad_s"].attrs["drives"] == "drivetrain"
     np.testing.assert_array_equal(ds["rotor_speed_rad_s"].values.reshape(-1), [r.x[-1]])
     with pytest.raises(ValueError, match="sweep axis climb: the trim variable 'climb'.*rotor_speed"):
-        SW.make_context("bell206", {"speed": [30.0], "climb": [-7.0]}, autorotation=True)
+        SW.define("bell206", {"speed": [30.0], "climb": [-7.0]}, autorotation=True)
 
 
 def test_resume_refuses_a_file_of_other_variables(autorotation_sweep):
-    ctx = SW.make_context("bell206", {"speed": AUTO_SPEEDS})
+    ctx = SW.define("bell206", {"speed": AUTO_SPEEDS})
     with pytest.raises(ValueError, match=r"trim variables .*climb_m_s \(this sweep: .*roll_rad\)"):
         check_resume(autorotation_sweep, ctx)
-    check_resume(autorotation_sweep, SW.make_context("bell206", {"speed": AUTO_SPEEDS}, autorotation=True))
+    check_resume(autorotation_sweep, SW.define("bell206", {"speed": AUTO_SPEEDS}, autorotation=True))
 
 
 def test_figure1_draws_the_sets_variables(autorotation_sweep):
@@ -147,8 +147,8 @@ def test_jsbsim_model_sweep_is_its_single_trims(tmp_path, capsys):
     (a fresh JSBSim exec per point); continued, another trim below epsilon for fewer runs."""
     pytest.importorskip("jsbsim", reason="the JSBSim adapter needs jsbsim (pip install 'rotortrim[jsbsim]')")
     from rotortrim.adapters.jsbsim import trim_jsbsim
-    from rotortrim.analysis.model_sweep import sweep_model
     from rotortrim.sim.condition import FlightCondition
+    from rotortrim.sweeps import sweep_model
 
     speeds = [10.0, 20.0]
     zero = sweep_model("ah1s", {"speed": speeds}, continuation=False)
@@ -161,7 +161,7 @@ def test_jsbsim_model_sweep_is_its_single_trims(tmp_path, capsys):
     rc = main(["sweep", "--model", "jsbsim:ah1s", "--speed", "10,20", "--out", str(tmp_path / "m.nc"),
                "--no-progress"])
     assert rc == 0 and "pitch_deg" in capsys.readouterr().out
-    from rotortrim.problems.sweep_files import read_results
+    from rotortrim.sweeps import read_results
 
     cont = read_results(tmp_path / "m.nc")
     assert list(cont["start"].values) == ["zero", "continued"]
@@ -188,32 +188,33 @@ def test_an_autorotation_sweep_on_processes_is_the_serial_one_bit_for_bit():
 @pytest.fixture(scope="module")
 def ah1s_full():
     pytest.importorskip("jsbsim", reason="the JSBSim adapter needs jsbsim (pip install 'rotortrim[jsbsim]')")
-    from rotortrim.analysis.model_sweep import sweep_model
+    from rotortrim.sweeps import sweep_model
 
     return sweep_model("ah1s", {"speed": [10.0, 20.0]})
 
 
 def _interrupted_after_first(**kw):
-    from rotortrim.analysis.model_sweep import ModelSweepInterrupted, sweep_model
+    from rotortrim.sweeps import SweepInterrupted, sweep_model
 
     def ctrl_c(done, total, _):
         if done == 1:
             raise KeyboardInterrupt
 
-    with pytest.raises(ModelSweepInterrupted) as info:
+    with pytest.raises(SweepInterrupted) as info:
         sweep_model("ah1s", {"speed": [10.0, 20.0]}, progress=ctrl_c, **kw)
     return info.value.dataset
 
 
 def test_an_interrupted_model_sweep_keeps_its_points_and_resumes_bit_for_bit(ah1s_full):
-    from rotortrim.analysis.model_sweep import sweep_model
+    from rotortrim.sweeps import sweep_model
 
     part = _interrupted_after_first()
     assert list(part["status"].values) == [ah1s_full["status"].values[0], SW.MISSING]
     assert part.attrs["interrupted"] == "interrupted" and part.attrs["points_finished"] == 1
     calls = []
     done = sweep_model("ah1s", {"speed": [10.0, 20.0]}, resume=part, progress=lambda *a: calls.append(a))
-    assert len(calls) == 1  # only the missing point was trimmed ...
+    # the kept point is announced first (point None), then only the missing point is trimmed ...
+    assert [(done_, total, p is None) for done_, total, p in calls] == [(1, 2, True), (2, 2, False)]
     assert list(done["start"].values) == ["zero", "continued"]  # ... continued from the kept neighbour
     for k in done.data_vars:
         if k != "elapsed_s":
@@ -223,7 +224,7 @@ def test_an_interrupted_model_sweep_keeps_its_points_and_resumes_bit_for_bit(ah1
 
 def test_a_model_sweep_checkpoints_while_it_runs():
     pytest.importorskip("jsbsim", reason="the JSBSim adapter needs jsbsim (pip install 'rotortrim[jsbsim]')")
-    from rotortrim.analysis.model_sweep import sweep_model
+    from rotortrim.sweeps import sweep_model
 
     seen = []
     sweep_model("ah1s", {"speed": [10.0, 20.0]}, checkpoint=seen.append, checkpoint_s=0.0)
@@ -233,7 +234,7 @@ def test_a_model_sweep_checkpoints_while_it_runs():
 
 
 def test_cli_model_sweep_resume_finishes_the_file_and_refuses_another_sweeps(ah1s_full, tmp_path, capsys):
-    from rotortrim.problems.sweep_files import read_results, write_results
+    from rotortrim.sweeps import read_results, write_results
 
     part = tmp_path / "part.nc"
     write_results(_interrupted_after_first(), part)

@@ -25,7 +25,7 @@ __version__ = "0.1.0"
 # public name -> module that defines it
 _EXPORTS = {
     "trim": "rotortrim.api",
-    "sweep": "rotortrim.problems.sweep",
+    "sweep": "rotortrim.sweeps",
     "simulate": "rotortrim.api",
     "fly": "rotortrim.api",
     "linearize": "rotortrim.api",

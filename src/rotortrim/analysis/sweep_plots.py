@@ -1,4 +1,4 @@
-"""Figures of a sweep (:func:`rotortrim.problems.sweep.to_dataset`): the paper's figure 1, power required,
+"""Figures of a sweep (:func:`rotortrim.sweeps.engine.to_dataset`): the paper's figure 1, power required,
 flapping and inflow against the continuation axis, and a contour map for two-axis sweeps.
 
 Matplotlib's object API on the Agg canvas (no pyplot); labels and units from :mod:`rotortrim.signals`
@@ -17,7 +17,7 @@ import numpy as np
 
 from rotortrim import signals as S
 from rotortrim.analysis.style import new_figure, save_figure, styled
-from rotortrim.problems.sweep import trim_set
+from rotortrim.sweeps.engine import trim_set
 
 __all__ = ["MAX_LINES", "draw_contour", "draw_figure1", "draw_flapping", "draw_power", "plot_sweep"]
 
@@ -199,12 +199,14 @@ def _save(fig, path: Path) -> str:
 
 def plot_sweep(ds, folder: str | os.PathLike) -> list[str]:
     """Write the figures of the sweep Dataset ``ds`` (SI units) into ``folder`` (created): ``fig1.png``
-    (:func:`draw_figure1`),
-    ``power.png``, ``flapping.png`` and, for two axes or more, ``contour.png``. Returns the paths."""
+    (:func:`draw_figure1`), and where the Dataset has the rotors' outputs (the built-in model's sweeps; a
+    JSBSim sweep reports its mapping's trims only) ``power.png``, ``flapping.png`` and, for two axes or
+    more, ``contour.png``. Returns the paths."""
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
-    files = [_save(draw_figure1(ds), out / "fig1.png"), _save(draw_power(ds), out / "power.png"),
-             _save(draw_flapping(ds), out / "flapping.png")]
-    if len(ds.dims) >= 2 and all(ds.sizes[d] >= 2 for d in list(ds.dims)[:2]):
-        files.append(_save(draw_contour(ds), out / "contour.png"))
+    files = [_save(draw_figure1(ds), out / "fig1.png")]
+    if S.TOTAL_POWER.key in ds:
+        files += [_save(draw_power(ds), out / "power.png"), _save(draw_flapping(ds), out / "flapping.png")]
+        if len(ds.dims) >= 2 and all(ds.sizes[d] >= 2 for d in list(ds.dims)[:2]):
+            files.append(_save(draw_contour(ds), out / "contour.png"))
     return files

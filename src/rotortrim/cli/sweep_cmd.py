@@ -37,10 +37,10 @@ FLAGS |= {f"sweep axis {name}": flag for flag, (name, _, _) in AXIS_FLAGS.items(
 
 
 def _values(unit: str):
-    """argparse type: the values of an axis (:func:`rotortrim.problems.sweep.parse_values`)."""
+    """argparse type: the values of an axis (:func:`rotortrim.sweeps.plan.parse_values`)."""
 
     def parse(text: str):
-        from rotortrim.problems.sweep import parse_values
+        from rotortrim.sweeps.plan import parse_values
 
         try:
             return parse_values(text, unit)
@@ -65,7 +65,7 @@ class _Axis(argparse.Action):
 
 def _results_path(text: str) -> str:
     path = C.output_path()(text)
-    from rotortrim.problems.sweep_files import file_format
+    from rotortrim.sweeps.files import file_format
 
     try:
         file_format(path)
@@ -75,7 +75,7 @@ def _results_path(text: str) -> str:
 
 
 def _existing_results(text: str) -> str:
-    from rotortrim.problems.sweep_files import file_format
+    from rotortrim.sweeps.files import file_format
 
     try:
         file_format(text)
@@ -114,7 +114,7 @@ def add_parser(subparsers) -> None:
                    help=f"built-in aircraft name or .toml definition (default {C.DEFAULT_AIRCRAFT})")
     c.add_argument("--model", metavar="jsbsim:NAME|jsbsim:MAPPING.toml", default=None,
                    help="sweep a JSBSim aircraft through a mapping (built-in: ah1s) instead of the built-in model: "
-                   "condition axes only, serial, each point from its neighbour's variables (needs rotortrim[jsbsim])")
+                   "condition axes only, each point from its neighbour's variables (needs rotortrim[jsbsim])")
     c.add_argument("--cg", type=C.vector3("m"), metavar="X,Y,Z", help="centre-of-gravity override [m]")
     c.add_argument("--density", type=C.number("kg/m^3"), default=None, metavar="RHO",
                    help="air density override [kg/m^3] (default ISA at the altitude)")
@@ -214,71 +214,40 @@ def _autorotation(args: argparse.Namespace) -> bool | str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``sweep``; returns the exit code."""
-    from rotortrim.problems import sweep as SW
-    from rotortrim.problems.sweep_files import check_resume, read_results, write_results
-    from rotortrim.sim.condition import FlightCondition
+    """Run ``sweep`` (the built-in model, or ``--model``): every kind of sweep through the one engine
+    (:func:`rotortrim.sweeps.engine.run_sweep`); returns the exit code."""
+    from rotortrim import sweeps as SW
 
     if not args.axis_order:
         raise C.CliError("give at least one axis, e.g. --speed 0:60:5 (see 'rotortrim sweep --help')")
     flags = {v[0]: k for k, v in AXIS_FLAGS.items()}
     axes = [SW.SweepAxis(dest.removeprefix("axis_"), getattr(args, dest)) for dest in args.axis_order]
-    if args.model is not None:
-        return _run_model(args, axes, flags)
-    aircraft = C.aircraft_from_args(args)
-    try:
-        condition = FlightCondition(density_kg_m3=args.density, temperature_K=args.temperature)
-        options = {} if args.jacobian_update is None else {"jacobian_update": args.jacobian_update}
-        ctx = SW.make_context(aircraft, axes, condition=condition, continuation=not args.from_zero,
-                              carry_jacobian=args.carry_jacobian, chain_length=args.chain_length,
-                              epsilon=args.epsilon, max_iterations=args.max_iterations,
-                              autorotation=_autorotation(args), **options)
-    except (ValueError, TypeError) as exc:
-        msg = str(exc)
-        for name, flag in flags.items():
-            msg = msg.replace(f"sweep axis {name}", flag)
-        raise C.CliError(C.flagify(msg, FLAGS)) from None
+    definition = _model_definition(args, axes, flags) if args.model is not None else _definition(args, axes, flags)
     out = args.out or args.resume
     skip = None
     if args.resume is not None:
         try:
-            old = read_results(args.resume)
-            check_resume(old, ctx, source=f"--resume {args.resume}")
+            old = SW.read_results(args.resume)
+            SW.check_resume(old, definition, source=f"--resume {args.resume}")
         except (ValueError, FileNotFoundError) as exc:
             text = str(exc)
             raise C.CliError(text if text.startswith("--resume") else f"--resume {text}") from None
-        skip = SW.points_from_dataset(old, ctx)
+        skip = SW.points_from_dataset(old, definition)
     executor, client = _executor(args)
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _Progress(show)
-    finished: dict[int, SW.PointResult] = dict(skip or {})
-    last_write = [time.perf_counter()]
-    out_signals = SW.output_signals(ctx.aircraft, ctx.settings, ctx.trim_residuals)
-
-    def snapshot(reason: str | None = None):
-        return SW.SweepResults(ctx=ctx, points=dict(finished), out_signals=out_signals, interrupted=reason)
-
-    def progress(done, total, point):
-        if point is not None:
-            finished[point.index] = point
-        bar(done, total, point)
-        if out is not None and time.perf_counter() - last_write[0] > args.checkpoint and done < total:
-            write_results(SW.to_dataset(snapshot("in progress")), out)
-            last_write[0] = time.perf_counter()
-
-    t0 = time.perf_counter()
+    checkpoint = None if out is None else (lambda ds: SW.write_results(ds, out))
     try:
-        results = SW.run_sweep(ctx, executor, workers=args.workers, skip=skip, progress=progress)
+        results = SW.run_sweep(definition, executor, workers=args.workers, skip=skip, progress=bar,
+                               checkpoint=checkpoint, checkpoint_s=args.checkpoint)
     except SW.SweepInterrupted as exc:
-        results = exc.results
-        results.elapsed_s = time.perf_counter() - t0
-        return _interrupted(SW.to_dataset(results), out, show)
+        return _interrupted(exc.dataset, out, show)
     finally:
         if client is not None:
             client.close()
     ds = SW.to_dataset(results)
     if out is not None:
-        write_results(ds, out)
+        SW.write_results(ds, out)
     if args.plot is not None:
         from rotortrim.analysis.sweep_plots import plot_sweep
 
@@ -290,13 +259,70 @@ def run(args: argparse.Namespace) -> int:
         print(f"rotortrim sweep: {results.interrupted}; the points it held are marked missing"
               + (f"; finish them with --resume {out}" if out else ""), file=sys.stderr)
         return C.EXIT_FAILED
-    return C.EXIT_OK if int(ds["converged"].sum()) == ctx.plan.size else C.EXIT_FAILED
+    return C.EXIT_OK if int(ds["converged"].sum()) == definition.plan.size else C.EXIT_FAILED
+
+
+def _axis_error(exc: Exception, flags: dict) -> str:
+    """A definition's error with each axis named by its flag."""
+    msg = str(exc)
+    for name, flag in flags.items():
+        msg = msg.replace(f"sweep axis {name}", flag)
+    return msg
+
+
+def _definition(args: argparse.Namespace, axes, flags):
+    """The built-in model's sweep of the flags (:func:`rotortrim.sweeps.define`), checked before any work."""
+    from rotortrim import sweeps as SW
+    from rotortrim.sim.condition import FlightCondition
+
+    aircraft = C.aircraft_from_args(args)
+    try:
+        condition = FlightCondition(density_kg_m3=args.density, temperature_K=args.temperature)
+        options = {} if args.jacobian_update is None else {"jacobian_update": args.jacobian_update}
+        return SW.define(aircraft, axes, condition=condition, continuation=not args.from_zero,
+                         carry_jacobian=args.carry_jacobian, chain_length=args.chain_length,
+                         epsilon=args.epsilon, max_iterations=args.max_iterations,
+                         autorotation=_autorotation(args), **options)
+    except (ValueError, TypeError) as exc:
+        raise C.CliError(C.flagify(_axis_error(exc, flags), FLAGS)) from None
+
+
+def _model_definition(args: argparse.Namespace, axes, flags):
+    """``sweep --model jsbsim:...``: the sweep of a JSBSim aircraft through its mapping
+    (:func:`rotortrim.sweeps.define_model`); every flag the built-in model alone takes is refused before
+    any run."""
+    from rotortrim import sweeps as SW
+    from rotortrim.adapters import AdapterUnavailable, MappingError, ModelError
+    from rotortrim.sim.condition import FlightCondition
+    from rotortrim.sweeps.model import DEFAULT_ALTITUDE_M
+
+    spec = str(args.model)
+    scheme, sep, what = spec.partition(":")
+    if scheme != "jsbsim" or not sep or not what:
+        raise C.CliError(f"--model {spec!r}: expected jsbsim:NAME or jsbsim:MAPPING.toml")
+    used = [flag for flag, bad in (("--aircraft", args.aircraft != C.DEFAULT_AIRCRAFT), ("--cg", args.cg is not None),
+                                   ("--autorotation", args.autorotation),
+                                   ("--density", args.density is not None),
+                                   ("--temperature", args.temperature is not None),
+                                   ("--jacobian-update", args.jacobian_update is not None),
+                                   ("--chain-length", args.chain_length is not None)) if bad]
+    if used:
+        raise C.CliError(f"{', '.join(used)}: for the built-in model only; a --model sweep runs its mapping "
+                         "in its own atmosphere")
+    try:
+        return SW.define_model(what, axes, condition=FlightCondition(altitude_m=DEFAULT_ALTITUDE_M),
+                               continuation=not args.from_zero, epsilon=args.epsilon,
+                               max_iterations=args.max_iterations)
+    except (AdapterUnavailable, MappingError, ModelError) as exc:
+        raise C.CliError(f"--model {spec}: {exc}") from None
+    except ValueError as exc:
+        raise C.CliError(_axis_error(exc, flags)) from None
 
 
 def _interrupted(ds, out: str | None, show: bool) -> int:
     """After Ctrl-C or SIGTERM: write the finished points of ``ds`` to ``out`` (if given), say how to finish
     them, and return the exit code."""
-    from rotortrim.problems.sweep_files import write_results
+    from rotortrim.sweeps.files import write_results
 
     if show:
         sys.stderr.write("\n")
@@ -308,74 +334,6 @@ def _interrupted(ds, out: str | None, show: bool) -> int:
     else:
         print(f"rotortrim sweep: interrupted: {n} of {total} points finished (no --out: not kept)", file=sys.stderr)
     return C.EXIT_INTERRUPTED
-
-
-def _run_model(args: argparse.Namespace, axes, flags) -> int:
-    """``sweep --model jsbsim:...``: the trims of a JSBSim aircraft (:func:`rotortrim.analysis.model_sweep.
-    sweep_model`), serially; every flag the built-in model alone takes is refused before any run. ``--out``
-    is written every ``--checkpoint`` seconds and on Ctrl-C; ``--resume`` finishes a file's missing points."""
-    from rotortrim.analysis.model_sweep import DEFAULT_ALTITUDE_M, ModelSweepInterrupted, sweep_model
-    from rotortrim.problems.sweep_files import read_results, write_results
-    from rotortrim.sim.condition import FlightCondition
-
-    spec = str(args.model)
-    scheme, sep, what = spec.partition(":")
-    if scheme != "jsbsim" or not sep or not what:
-        raise C.CliError(f"--model {spec!r}: expected jsbsim:NAME or jsbsim:MAPPING.toml")
-    used = [flag for flag, bad in (("--aircraft", args.aircraft != C.DEFAULT_AIRCRAFT), ("--cg", args.cg is not None),
-                                   ("--autorotation", args.autorotation),
-                                   ("--scheduler", args.scheduler is not None), ("--workers", args.workers is not None),
-                                   ("--density", args.density is not None),
-                                   ("--temperature", args.temperature is not None),
-                                   ("--jacobian-update", args.jacobian_update is not None),
-                                   ("--chain-length", args.chain_length is not None)) if bad]
-    if used:
-        raise C.CliError(f"{', '.join(used)}: for the built-in model only; a --model sweep runs its mapping "
-                         "serially in its own atmosphere")
-    from rotortrim.adapters import AdapterUnavailable, MappingError, ModelError
-
-    out = args.out or args.resume
-    old = None
-    if args.resume is not None:
-        try:
-            old = read_results(args.resume)
-        except (ValueError, FileNotFoundError) as exc:
-            text = str(exc)
-            raise C.CliError(text if text.startswith("--resume") else f"--resume {text}") from None
-    show = sys.stderr.isatty() if args.progress is None else args.progress
-    bar = _Progress(show)
-    t0 = time.perf_counter()
-    try:
-        ds = sweep_model(what, axes, condition=FlightCondition(altitude_m=DEFAULT_ALTITUDE_M),
-                         continuation=not args.from_zero, epsilon=args.epsilon, max_iterations=args.max_iterations,
-                         progress=bar, resume=old, checkpoint=None if out is None else (lambda d: write_results(d, out)),
-                         checkpoint_s=args.checkpoint)
-    except ModelSweepInterrupted as exc:
-        return _interrupted(exc.dataset, out, show)
-    except (AdapterUnavailable, MappingError, ModelError) as exc:
-        raise C.CliError(f"--model {spec}: {exc}") from None
-    except ValueError as exc:
-        msg = str(exc)
-        if msg.startswith("resume:"):
-            raise C.CliError(f"--resume {args.resume}{msg.removeprefix('resume')}") from None
-        for name, flag in flags.items():
-            msg = msg.replace(f"sweep axis {name}", flag)
-        raise C.CliError(msg) from None
-    if out is not None:
-        write_results(ds, out)
-    files = []
-    if args.plot is not None:
-        from pathlib import Path
-
-        from rotortrim.analysis.style import save_figure
-        from rotortrim.analysis.sweep_plots import draw_figure1
-
-        folder = Path(args.plot)
-        folder.mkdir(parents=True, exist_ok=True)
-        save_figure(draw_figure1(ds), folder / "fig1.png")
-        files.append(str(folder / "fig1.png"))
-    print(report(ds, time.perf_counter() - t0, out, files))
-    return C.EXIT_OK if int(ds["converged"].sum()) == int(ds.attrs["points"]) else C.EXIT_FAILED
 
 
 def report(ds, elapsed_s: float, out: str | None, files) -> str:
@@ -410,7 +368,7 @@ def report(ds, elapsed_s: float, out: str | None, files) -> str:
             lines.append(f"    ... and {len(bad) - 20} more")
     if n <= 100 and len(ds.dims) == 1:
         d = ds.dims[0] if isinstance(ds.dims, tuple) else list(ds.dims)[0]
-        from rotortrim.problems.sweep import trim_set
+        from rotortrim.sweeps.engine import trim_set
 
         sig = {s.key: s for s in (*S.CONDITION, *S.AIRCRAFT_PARAMETERS)}.get(d)
         variables = trim_set(ds, "trim variable")  # whatever the sweep's trim set (display units)

@@ -945,19 +945,11 @@ def trim(
         ac = with_overrides(ac, mass_kg=mass_kg, cg_m=cg_m)
     if initial is not None and initial_deg is not None:
         raise TypeError("give initial or initial_deg, not both")
-    if not (isinstance(autorotation, bool) or (isinstance(autorotation, str) and autorotation in AUTOROTATION_FORMS)):
-        raise TypeError(f"autorotation = {autorotation!r}: must be True, False or one of "
-                        f"{', '.join(repr(f) for f in AUTOROTATION_FORMS)} (what the seventh variable is)")
     given_axes = axes is not DEFAULT_AXES or residuals is not DEFAULT_RESIDUALS
-    if not given_axes:
-        axes, residuals = declared_axes(ac)  # the aircraft's [trim] set (the paper's six by default)
-    if autorotation:
-        if given_axes:
-            raise TypeError("autorotation=True sets the axes and residuals: leave axes and residuals out")
-        by_speed = autorotation == "rotor_speed"
-        seventh = (AUTOROTATION_ROTOR_SPEED_AXES if by_speed else AUTOROTATION_AXES)[-1]
-        ac, axes, residuals = autorotating(ac), (*axes, seventh), (*residuals, AUTOROTATION_RESIDUALS[-1])
-        guess = {k: v for k, v in AUTOROTATION_GUESS.items() if not (by_speed and k == "climb")}
+    ts = resolve_trim_set(ac, axes if given_axes else None, residuals if given_axes else None, autorotation)
+    ac, axes, residuals = ts.aircraft, ts.axes, ts.residuals
+    if ts.autorotation:
+        guess = dict(ts.guess)
         given = dict((initial if initial is not None else initial_deg) or {})
         named = {str(k).removesuffix("_deg").removesuffix("_m_s").removesuffix("_rad_s") for k in given}
         initial = {**{k: v for k, v in guess.items() if k not in named}, **given}
@@ -977,6 +969,56 @@ def trim(
     if raise_on_failure and not out.success:
         raise TrimFailure(out)
     return out
+
+
+@dataclass(frozen=True)
+class TrimSet:
+    """What a trim solves (:func:`resolve_trim_set`): the aircraft as trimmed, the variables and residuals,
+    a zero start's guess (display units: deg, m/s) and the autorotation form."""
+
+    #: the aircraft as trimmed (in autorotation: engine off, :func:`autorotating`)
+    aircraft: Aircraft
+    #: the trim variables and what each drives
+    axes: tuple[TrimAxis, ...]
+    #: the residuals: names of averaged outputs, as many as ``axes``
+    residuals: tuple[str, ...]
+    #: a zero start's guess ``((variable, display value), ...)``: autorotation's :data:`AUTOROTATION_GUESS`
+    guess: tuple[tuple[str, float], ...] = ()
+    #: False, ``"descent"`` (the descent rate the seventh variable) or ``"rotor_speed"``
+    autorotation: bool | str = False
+
+
+def resolve_trim_set(aircraft: Aircraft, axes: Sequence[TrimAxis] | None = None,
+                     residuals: Sequence[str] | None = None, autorotation: bool | str = False) -> TrimSet:
+    """The one resolution of a trim's variables and residuals (:func:`trim` and the sweeps use it).
+
+    ``axes`` and ``residuals`` as given, else the aircraft's declared ``[trim]`` set (:func:`declared_axes`:
+    the paper's six for most). With ``autorotation`` (True or ``"descent"``: the descent rate, ``climb``
+    [m/s], is the seventh variable; ``"rotor_speed"``: the rotor speed [rad/s] at the given descent) the
+    aircraft is the engine-off one, the seventh variable and ``omega_dot`` are appended to the declared set
+    (autorotation sets them: ``axes`` must not be given) and the guess is :data:`AUTOROTATION_GUESS` (its
+    descent left out for the rotor-speed form). ``TypeError`` names what is wrong.
+    """
+    if not (isinstance(autorotation, bool | np.bool_) or autorotation in AUTOROTATION_FORMS):
+        raise TypeError(f"autorotation = {autorotation!r}: must be True, False or one of "
+                        f"{', '.join(repr(f) for f in AUTOROTATION_FORMS)} (what the seventh variable is)")
+    if axes is None:
+        axes, residuals = declared_axes(aircraft)
+    elif autorotation:
+        raise TypeError("autorotation sets the axes and residuals: leave axes and residuals out")
+    if residuals is None:
+        residuals = DEFAULT_RESIDUALS
+    axes = tuple(axes)
+    for a in axes:
+        if not isinstance(a, TrimAxis):
+            raise TypeError(f"axes: {a!r} is not a TrimAxis")
+    residuals = tuple(str(r) for r in residuals)
+    if not autorotation:
+        return TrimSet(aircraft, axes, residuals)
+    form = "rotor_speed" if autorotation == "rotor_speed" else "descent"
+    seventh = (AUTOROTATION_ROTOR_SPEED_AXES if form == "rotor_speed" else AUTOROTATION_AXES)[-1]
+    guess = tuple((k, float(v)) for k, v in AUTOROTATION_GUESS.items() if not (form == "rotor_speed" and k == "climb"))
+    return TrimSet(autorotating(aircraft), (*axes, seventh), (*residuals, AUTOROTATION_RESIDUALS[-1]), guess, form)
 
 
 def declared_axes(aircraft: Aircraft) -> tuple[tuple[TrimAxis, ...], tuple[str, ...]]:
@@ -1026,6 +1068,7 @@ __all__ = [
     "SettledState",
     "TrimAxis",
     "TrimFailure",
+    "TrimSet",
     "TrimSettings",
     "autorotating",
     "check_rotor_speed_axes",
@@ -1033,5 +1076,6 @@ __all__ = [
     "glauert_inflow",
     "resolve_aircraft",
     "resolve_condition",
+    "resolve_trim_set",
     "trim",
 ]

@@ -88,7 +88,7 @@ def _figure1_sweep(ac: Aircraft, path: Path, say: Callable[[str], Any]) -> str |
     from a zero guess as in the paper; written to ``path``. None (and nothing written) without xarray."""
     try:
         from rotortrim.analysis.sweep_plots import draw_figure1
-        from rotortrim.problems.sweep import sweep
+        from rotortrim.sweeps import sweep
     except ImportError:  # pragma: no cover - without the sweep extra
         return None
     say("fig1: trim variables and residuals versus speed (sweep) ...")

@@ -5,7 +5,8 @@ complete, removed on any error (:func:`rotortrim._io.atomic_write` for the write
 the same rule by hand for those that want a path). Values are SI (angles in rad), every column's unit is
 in its key; the sweep's description (aircraft, axes, settings) travels with the file, so that
 :func:`read_results` gives back the same Dataset and ``--resume`` can check that a file belongs to the
-sweep it is asked to finish (:func:`check_resume`).
+sweep it is asked to finish (:func:`rotortrim.sweeps.engine.check_resume`). This module is file I/O
+alone: it imports nothing of the engine.
 
 * ``.nc``: the Dataset itself (``engine="scipy"``: no HDF5 library needed), attributes and per-variable
   ``units``/``description`` included.
@@ -26,7 +27,7 @@ import numpy as np
 
 from rotortrim._io import atomic_write, atomic_write_path
 
-__all__ = ["FORMATS", "check_resume", "file_format", "read_results", "write_results"]
+__all__ = ["FORMATS", "file_format", "read_results", "write_results"]
 
 #: File extension -> format.
 FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".netcdf": "netcdf", ".parquet": "parquet", ".pq": "parquet",
@@ -62,7 +63,7 @@ def write_results(ds, path: str | os.PathLike) -> Path:
     Parameters
     ----------
     ds : xarray.Dataset
-        :func:`rotortrim.problems.sweep.to_dataset` output.
+        :func:`rotortrim.sweeps.engine.to_dataset` output.
     path : str or path-like
         The file; its folder must exist.
 
@@ -168,48 +169,3 @@ def _from_table(df, meta: dict, path: Path):
         ds["converged"] = ds["converged"].fillna(0).astype(np.int8)
     ds.attrs.update(meta["attrs"])
     return ds
-
-
-def axes_problems(ds, plan) -> list[str]:
-    """What differs between the axes of the results ``ds`` and those of the sweep plan ``plan`` (their
-    order, and each axis's values in its SI unit): empty when they are the same."""
-    axes = [x.key for x in plan.axes]
-    if list(ds.dims) != axes:
-        return [f"axes {', '.join(ds.dims)} (this sweep: {', '.join(axes)})"]
-    return [f"other values of {x.key}" for x in plan.axes
-            if np.asarray(ds[x.key].values, dtype=float).shape != (len(x.values),)
-            or not np.array_equal(np.asarray(ds[x.key].values, dtype=float), np.array(x.values))]
-
-
-def check_resume(ds, ctx, source: str = "resume") -> None:
-    """Raise ``ValueError`` (naming ``source``) unless the results ``ds`` belong to the sweep ``ctx``: the same
-    aircraft (name, mass, centre of gravity), axes and values, trim variables and residuals, base condition and
-    trim settings."""
-    a = ds.attrs
-    ac = ctx.aircraft
-    problems = []
-    if a.get("aircraft") != ac.name:
-        problems.append(f"aircraft {a.get('aircraft')!r} (this sweep: {ac.name!r})")
-    elif float(a.get("aircraft_mass_kg", np.nan)) != float(ac.mass.mass_kg) or \
-            json.loads(a.get("aircraft_cg_m", "null")) != list(ac.mass.cg_m):
-        problems.append("another mass or centre of gravity of the aircraft")
-    problems += axes_problems(ds, ctx.plan)
-    from rotortrim.problems.sweep import residual_signals
-
-    # files written before sweeps took the aircraft's trim set have the paper's six
-    paper = ["collective_rad", "lateral_cyclic_rad", "longitudinal_cyclic_rad", "pedal_rad", "pitch_rad", "roll_rad"]
-    had = json.loads(a.get("trim_variables") or json.dumps(paper))
-    want = [s.key for s in ctx.variable_signals]
-    if had != want:
-        problems.append(f"trim variables {', '.join(had)} (this sweep: {', '.join(want)})")
-    else:
-        had_r = json.loads(a.get("trim_residuals") or "null")
-        want_r = [s.key for s in residual_signals(ctx)]
-        if had_r is not None and had_r != want_r:
-            problems.append(f"trim residuals {', '.join(had_r)} (this sweep: {', '.join(want_r)})")
-    if a.get("condition") and json.loads(a["condition"]) != ctx.condition.to_dict():
-        problems.append("another base flight condition")
-    if a.get("trim_settings") and json.loads(a["trim_settings"]) != ctx.settings.to_dict():
-        problems.append("other trim settings")
-    if problems:
-        raise ValueError(f"{source}: not a result of this sweep: " + "; ".join(problems))

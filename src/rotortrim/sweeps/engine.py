@@ -1,0 +1,674 @@
+"""The one sweep engine: the points of a :class:`~rotortrim.sweeps.plan.SweepPlan` trimmed along their chains,
+with continuation, on any executor, kept when interrupted, resumed from a results file.
+
+What is trimmed at a point is a :class:`SweepDefinition`'s business (the built-in model:
+:class:`rotortrim.sweeps.rotorcraft.RotorcraftSweep`; a JSBSim aircraft: :class:`rotortrim.sweeps.model.
+ModelSweep`); everything else is done here, once, for every definition:
+
+* **Chains and continuation** (:func:`run_chain`): along a chain each point continues from its solved
+  neighbour: its variables (extrapolated by the secant of the last two solved points, ``predictor =
+  "secant"``, or the last one's, ``"previous"``), the settled state the definition carries (the rotor's
+  flap and inflow, ``SettledState``), and the neighbour's Jacobian (``carry_jacobian``). A continued trim
+  that does not converge is repeated from a zero guess (``retry_from_zero``: start ``zero_after_failure``),
+  so continuation never loses a point that a zero-guess trim finds.
+* **Executors** (:func:`run_sweep`): ``"serial"`` (this process), ``"processes"`` (a pool of local processes,
+  threads shared out so that processes and kernel threads do not oversubscribe the cores) or any
+  :class:`concurrent.futures.Executor` (a Dask ``Client.get_executor()``). Chains go out in segments of
+  :data:`SEGMENT` points with the continuation carried from one to the next, so the results of every
+  executor are bit for bit those of the serial run.
+* **Interrupts**: Ctrl-C (or SIGTERM turned into one) raises :class:`SweepInterrupted` carrying every
+  finished point; a lost worker ends the sweep with the points it held missing. ``checkpoint`` receives
+  the Dataset of the finished points every ``checkpoint_s`` seconds while points remain.
+* **Resume** (:func:`check_resume`, :func:`points_from_dataset`): an earlier result of the same sweep keeps
+  its finished points; only the missing ones are trimmed, continuing after a kept point from where the
+  definition says (:meth:`SweepDefinition.continue_after_kept`).
+* **Results** (:func:`to_dataset`): an :class:`xarray.Dataset` whose dimensions are the axes (SI keys), with
+  every variable's unit and description, the status of every point and the sweep's description.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import json
+import math
+import os
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Self
+
+import numpy as np
+
+from rotortrim import _jit
+from rotortrim import signals as S
+from rotortrim.sweeps.plan import SweepPlan
+
+__all__ = [
+    "DONE_STATUSES",
+    "EXECUTORS",
+    "MISSING",
+    "SEGMENT",
+    "PointResult",
+    "PointRunner",
+    "SweepDefinition",
+    "SweepInterrupted",
+    "SweepResults",
+    "axes_problems",
+    "check_resume",
+    "points_from_dataset",
+    "run_chain",
+    "run_sweep",
+    "to_dataset",
+    "trim_set",
+]
+
+#: Executors by name (any :class:`concurrent.futures.Executor` is accepted too).
+EXECUTORS = ("serial", "processes")
+#: Statuses of a point that is finished (kept by a resume); every other point is run again.
+DONE_STATUSES = frozenset({"converged", "max_iterations", "limiter_active", "singular_jacobian", "bounds",
+                           "stalled", "nan", "error", "callback"})
+#: The status of a point not run.
+MISSING = "missing"
+#: Points per task: a chain is handed to a pool or cluster in segments of this many points (the
+#: continuation carried from one to the next), so that an interrupt loses at most a segment per worker
+#: (the serial executor runs the chains point by point, the same way).
+SEGMENT = 8
+
+
+# ----------------------------------------------------------------------------------------------- points
+
+
+@dataclass
+class PointResult:
+    """One point's trim as plain data (what a worker sends back).
+
+    ``x`` (variables, their units: rad for angles), ``fun`` (residuals, SI), ``outputs`` (the averaged
+    outputs in the order of the definition's :attr:`~SweepDefinition.output_signals`, SI), ``status``,
+    ``message``, ``start``, ``iterations``, ``simulations``, ``rhs_evaluations`` (-1: not counted by the
+    model), ``residual_norm`` and ``elapsed_s`` [s].
+    """
+
+    index: int
+    x: np.ndarray
+    fun: np.ndarray
+    outputs: np.ndarray
+    status: str
+    message: str
+    start: str
+    iterations: int
+    simulations: int
+    rhs_evaluations: int
+    residual_norm: float
+    elapsed_s: float
+
+    @property
+    def converged(self) -> bool:
+        """Whether the point's trim converged."""
+        return self.status == "converged"
+
+
+class PointRunner:
+    """Trims single points of one :class:`SweepDefinition` in one process (made by
+    :meth:`SweepDefinition.runner`; it may keep per-process caches, e.g. a packed aircraft per mass).
+
+    Subclasses implement :meth:`trim` and :meth:`point`; the others have working defaults.
+    """
+
+    def trim(self, values: Mapping[str, float], x0: np.ndarray | None, state: Any, jac: np.ndarray | None):
+        """Trim the point with axis ``values`` (SI) from ``x0`` (None: the definition's zero guess), the
+        carried ``state`` (:meth:`warm_state`'s object, or None) and Jacobian ``jac`` (or None); returns the
+        trim result (with ``success``, ``x`` and ``jac``), which :meth:`point` and :meth:`settled` read."""
+        raise NotImplementedError
+
+    def point(self, flat: int, result, start: str, elapsed_s: float) -> PointResult:
+        """The :class:`PointResult` (SI, angles in rad) of a trim ``result`` of point ``flat`` that started
+        from ``start`` (``"zero"``, ``"continued"``, ``"zero_after_failure"``) and took ``elapsed_s`` [s]."""
+        raise NotImplementedError
+
+    def failed(self, flat: int, message: str, start: str, elapsed_s: float, n_variables: int,
+               n_residuals: int, n_outputs: int) -> PointResult:
+        """The :class:`PointResult` of point ``flat`` whose trim raised after ``elapsed_s`` [s] from
+        ``start``: NaN values (``n_variables``, ``n_residuals`` and ``n_outputs`` of them), status ``error``,
+        the exception as its ``message``."""
+        return PointResult(
+            index=flat, x=np.full(n_variables, math.nan), fun=np.full(n_residuals, math.nan),
+            outputs=np.full(n_outputs, math.nan), status="error", message=message, start=start,
+            iterations=0, simulations=0, rhs_evaluations=0, residual_norm=math.nan, elapsed_s=elapsed_s,
+        )
+
+    def settled(self, result) -> Any:
+        """The state of a trim ``result`` carried to the next point (an object with ``state``, an array of
+        the model's settled state, and ``sensitivity``), or None when the model carries none (default)."""
+        return None
+
+    def warm_state(self, x0: np.ndarray, state: np.ndarray, sensitivity: Any) -> Any:
+        """The object :meth:`trim` takes as ``state`` for a start at ``x0`` (the variables' units, rad for
+        angles) from the (extrapolated) settled ``state`` (the model's state vector, SI) with the last
+        measured ``sensitivity`` (only called when :meth:`settled` carried one)."""
+        raise NotImplementedError
+
+
+class SweepDefinition:
+    """What a sweep trims: the contract between a model and the engine.
+
+    Rules:
+
+    1. A definition is picklable (definitions, numbers and names): it travels to worker processes and,
+       with every task, to executors without an initializer (Dask).
+    2. :attr:`plan` is the :class:`~rotortrim.sweeps.plan.SweepPlan` (points and chains); it is checked
+       before any work, with every point's condition and definition.
+    3. :attr:`variable_signals`, :attr:`residual_signals` and :attr:`output_signals` name the Dataset's
+       columns in the order of :class:`PointResult`'s ``x``, ``fun`` and ``outputs`` (SI units, angles in
+       rad); :meth:`drives` says what each variable drives (``"control"``, ``"attitude"``, ``"condition"``).
+    4. :meth:`runner` returns a :class:`PointRunner` for one process; :attr:`threads` (or None) is the
+       kernel threads it may use.
+    5. The continuation options :attr:`continuation`, :attr:`predictor` (``"secant"`` or ``"previous"``),
+       :attr:`carry_jacobian` and :attr:`retry_from_zero` are read by :func:`run_chain`.
+    6. :meth:`attrs` is the Dataset's description (it must let :meth:`resume_problems` recognise the sweep
+       in a file); :meth:`resume_problems` lists what differs between a results Dataset and this sweep
+       (empty: a resume may keep its points); :meth:`continue_after_kept` says what a chain continues
+       from after a kept point (default: a zero start).
+    7. :meth:`replace` returns a copy with fields changed (the engine sets ``threads`` for pool workers).
+    """
+
+    plan: SweepPlan
+    continuation: bool = True
+    predictor: str = "secant"
+    carry_jacobian: bool = True
+    retry_from_zero: bool = True
+    threads: int | None = None
+
+    @property
+    def variable_signals(self) -> tuple[S.Signal, ...]:
+        raise NotImplementedError
+
+    @property
+    def residual_signals(self) -> tuple[S.Signal, ...]:
+        raise NotImplementedError
+
+    @property
+    def output_signals(self) -> tuple[S.Signal, ...]:
+        raise NotImplementedError
+
+    def drives(self, name: str) -> str:
+        """What the trim variable ``name`` drives (default ``"control"``)."""
+        return "control"
+
+    def runner(self) -> PointRunner:
+        """A :class:`PointRunner` for this process (rule 4)."""
+        raise NotImplementedError
+
+    def attrs(self, results: SweepResults) -> dict:
+        """The Dataset's attributes for ``results``."""
+        raise NotImplementedError
+
+    def column_attrs(self, name: str) -> dict:
+        """Extra attributes of the point column ``name`` (``iterations``, ``rhs_evaluations`` ...)."""
+        return {}
+
+    def resume_problems(self, ds) -> list[str]:
+        """What differs between the results Dataset ``ds`` and this sweep (empty: the same sweep)."""
+        raise NotImplementedError
+
+    def continue_after_kept(self, done: list, point: PointResult, value: float) -> list:
+        """The solved points a chain continues from (``done``: ``(axis-0 value, x, settled state)``, SI) after
+        a point kept by a resume (``point``, at axis-0 ``value`` in the axis's SI unit), which carries no
+        settled state or Jacobian.
+        Default: ``[]``, the next missing point starts from a zero guess (a model whose continuation needs
+        its settled state)."""
+        return []
+
+    def replace(self, **changes) -> Self:
+        """A copy with the fields ``changes`` changed (every definition is a frozen dataclass)."""
+        import dataclasses
+
+        return dataclasses.replace(self, **changes)  # type: ignore[type-var]  # a dataclass by rule 7
+
+
+# ----------------------------------------------------------------------------------------------- chains
+
+
+def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | None = None,
+              runner: PointRunner | None = None,
+              kept: Mapping[int, PointResult] | None = None) -> tuple[list[PointResult], dict]:
+    """Trim the points ``chain`` (flat indices, in order) of ``definition``, continuing from ``carry`` (what
+    the previous segment of the same chain handed on, None at its start); returns the points trimmed and
+    the carry for the next segment: the last two solutions ``(axis-0 value, x, settled state)``, the last
+    measured state sensitivity and the last solution's Jacobian (plain arrays: a chain split into segments
+    run in different processes gives bit for bit the results of the whole chain run at once). Points in
+    ``kept`` (a resume's) are not trimmed; the chain continues after them as
+    :meth:`SweepDefinition.continue_after_kept` says. ``runner`` is the process's
+    :class:`PointRunner` (default: a new one from ``definition``); values SI, angles in rad."""
+    kept = kept or {}
+    if runner is None and any(i not in kept for i in chain):
+        _set_threads(definition.threads)
+        runner = definition.runner()
+    pl = definition.plan
+    axis0 = pl.axes[0].name
+    sizes = (len(definition.variable_signals), len(definition.residual_signals), len(definition.output_signals))
+    carry = carry or {"done": [], "sensitivity": None, "jac": None}
+    done = list(carry["done"])  # solved points of this chain: (axis-0 value, x, settled state or None)
+    sensitivity, last_jac = carry["sensitivity"], carry["jac"]
+    out = []
+    for flat in chain:
+        values = pl.values(flat)
+        if flat in kept:
+            done = definition.continue_after_kept(done, kept[flat], values[axis0])
+            continue
+        assert runner is not None  # made above: this point is not kept
+        t0 = time.perf_counter()
+        x0 = state = jac = None
+        start = "zero"
+        if definition.continuation and done:
+            start = "continued"
+            s1, x1, st = done[-1]
+            x0 = x1
+            internal = None if st is None else st.state
+            if definition.predictor == "secant" and len(done) >= 2 and done[-2][0] != s1:
+                # first-order predictor: extrapolate the variables and the settled state through the last
+                # two solutions along the continuation axis
+                s0, xa, st0 = done[-2]
+                ratio = (values[axis0] - s1) / (s1 - s0)
+                x0 = x1 + (x1 - xa) * ratio
+                if internal is not None and st0 is not None:
+                    internal = st.state + (st.state - st0.state) * ratio
+            if internal is not None:
+                # a converged probe run carries no sensitivity: keep the last one measured on this chain
+                sens = st.sensitivity if st.sensitivity is not None else sensitivity
+                state = runner.warm_state(x0.copy(), internal, sens)
+            if definition.carry_jacobian and last_jac is not None:
+                jac = last_jac
+        try:
+            res = runner.trim(values, x0, state, jac)
+            if not res.success and start == "continued" and definition.retry_from_zero:
+                res = runner.trim(values, None, None, None)
+                start = "zero_after_failure"
+        except Exception as exc:  # a point that cannot be trimmed never stops the others
+            out.append(runner.failed(flat, f"{type(exc).__name__}: {exc}", start, time.perf_counter() - t0,
+                                     *sizes))
+            continue
+        st = runner.settled(res)
+        if st is not None and st.sensitivity is not None:
+            sensitivity = st.sensitivity
+        if res.success:
+            done = [*done[-1:], (values[axis0], res.x.copy(), st)]
+            last_jac = None if res.jac is None else np.array(res.jac)
+        out.append(runner.point(flat, res, start, time.perf_counter() - t0))
+    return out, {"done": done, "sensitivity": sensitivity, "jac": last_jac}
+
+
+# --- workers (module level: picklable by reference) -------------------------------------------------------
+
+_WORKER: tuple[SweepDefinition, PointRunner] | None = None
+
+
+def _set_threads(threads: int | None) -> None:
+    if threads:
+        _jit.set_threads(threads)  # without loading numba: a one-thread worker may never need it
+
+
+def _init_worker(definition: SweepDefinition) -> None:
+    """Process-pool initializer: the compiled-kernel threads of this worker, and its point runner."""
+    global _WORKER
+    _set_threads(definition.threads)
+    _WORKER = (definition, definition.runner())
+
+
+def _worker_chain(chain: tuple[int, ...], carry: dict | None,
+                  kept: dict[int, PointResult]) -> tuple[list[PointResult], dict]:
+    """Trim one segment of a chain in a process-pool worker (its definition set by :func:`_init_worker`)."""
+    assert _WORKER is not None  # the pool's initializer _init_worker set it
+    return run_chain(_WORKER[0], chain, carry, _WORKER[1], kept)
+
+
+# ----------------------------------------------------------------------------------------------- running
+
+
+@dataclass
+class SweepResults:
+    """The points of a sweep as they come in (:func:`run_sweep`), before they become a Dataset.
+
+    Attributes
+    ----------
+    definition : SweepDefinition
+        What the sweep trims.
+    points : dict
+        Flat index -> :class:`PointResult` of every finished point.
+    interrupted : str or None
+        Why the sweep stopped before every point was run (``"interrupted"``, a lost worker), else None.
+    elapsed_s : float
+        Wall time [s].
+    executor : str
+        What ran the chains.
+    """
+
+    definition: SweepDefinition
+    points: dict[int, PointResult]
+    interrupted: str | None = None
+    elapsed_s: float = 0.0
+    executor: str = "serial"
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def out_signals(self) -> tuple[S.Signal, ...]:
+        """The outputs reported per point (SI)."""
+        return self.definition.output_signals
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or SIGTERM) during a sweep: :attr:`results` holds every point finished (:attr:`dataset` as a
+    Dataset, the others ``missing``)."""
+
+    def __init__(self, results: SweepResults):
+        super().__init__("sweep interrupted")
+        self.results = results
+
+    @property
+    def dataset(self):
+        """The Dataset of the finished points (:func:`to_dataset`)."""
+        return to_dataset(self.results)
+
+
+def _local_cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def run_sweep(
+    definition: SweepDefinition,
+    executor: str | cf.Executor = "processes",
+    *,
+    workers: int | None = None,
+    skip: Mapping[int, PointResult] | None = None,
+    progress: Callable[[int, int, PointResult | None], Any] | None = None,
+    checkpoint: Callable[[Any], Any] | None = None,
+    checkpoint_s: float = 60.0,
+) -> SweepResults:
+    """Trim the chains of ``definition.plan`` on ``executor``; returns every point that finished.
+
+    Parameters
+    ----------
+    definition : SweepDefinition
+        The sweep.
+    executor : "serial", "processes" or concurrent.futures.Executor
+        ``"serial"``: in this process. ``"processes"``: a pool of local processes (``workers`` of them,
+        default one per core, at most one per chain), each with ``cores // workers`` compiled-kernel
+        threads so that processes and threads do not oversubscribe the cores. An ``Executor``: its
+        ``submit`` runs one chain segment per task (each task carries the definition).
+    workers : int, optional
+        Processes of ``"processes"`` (default the local cores).
+    skip : dict, optional
+        Points already finished (a resume): flat index -> :class:`PointResult`; the chains skip them and
+        continue after them as :meth:`SweepDefinition.continue_after_kept` says.
+    progress : callable, optional
+        ``progress(done, total, point)`` after every finished point (``point`` None for skipped ones).
+    checkpoint : callable, optional
+        ``checkpoint(dataset)`` with the Dataset of the points finished so far (``interrupted = "in
+        progress"``), at most every ``checkpoint_s`` seconds [s] while points remain.
+    checkpoint_s : float, optional
+        Seconds between checkpoints. Default 60.
+
+    Returns
+    -------
+    SweepResults
+        On a lost worker, the points finished with ``interrupted`` saying why.
+
+    Raises
+    ------
+    SweepInterrupted
+        On Ctrl-C (a ``KeyboardInterrupt``), after the pool is shut, with the points finished so far.
+    """
+    t0 = time.perf_counter()
+    skip = dict(skip or {})
+    points: dict[int, PointResult] = dict(skip)
+    chains = [ch for ch in definition.plan.chains if any(i not in skip for i in ch)]
+
+    def kept(seg: Sequence[int]) -> dict[int, PointResult]:
+        return {i: skip[i] for i in seg if i in skip}
+
+    total = definition.plan.size
+    results = SweepResults(definition=definition, points=points)
+    last_checkpoint = [time.perf_counter()]
+
+    def add(batch: list[PointResult]) -> None:
+        for p in batch:
+            points[p.index] = p
+            if progress is not None:
+                progress(len(points), total, p)
+        if checkpoint is not None and len(points) < total and \
+                time.perf_counter() - last_checkpoint[0] > checkpoint_s:
+            snapshot = SweepResults(definition=definition, points=dict(points), interrupted="in progress",
+                                    elapsed_s=time.perf_counter() - t0, executor=results.executor)
+            checkpoint(to_dataset(snapshot))
+            last_checkpoint[0] = time.perf_counter()
+
+    if progress is not None and skip:
+        progress(len(points), total, None)
+    if isinstance(executor, str) and executor not in EXECUTORS:
+        raise ValueError(f"executor = {executor!r}: unknown; allowed: {', '.join(EXECUTORS)} or a "
+                         "concurrent.futures.Executor")
+    if not isinstance(executor, str | cf.Executor):
+        raise TypeError(f"executor = {executor!r}: expected {', '.join(EXECUTORS)} or a concurrent.futures.Executor")
+    if executor == "processes" and (len(chains) <= 1 or workers == 1):
+        executor = "serial"  # one chain: a pool would only add its start-up
+    if executor == "serial":
+        results.executor = "serial"
+        _set_threads(definition.threads)
+        runner = definition.runner()
+        try:
+            for ch in chains:
+                carry = None
+                for k in range(len(ch)):  # point by point: each one reported, checkpointed, kept on Ctrl-C
+                    pts, carry = run_chain(definition, ch[k: k + 1], carry, runner, kept(ch[k: k + 1]))
+                    add(pts)
+        except KeyboardInterrupt:
+            results.interrupted = "interrupted"
+            results.elapsed_s = time.perf_counter() - t0
+            raise SweepInterrupted(results) from None
+        results.elapsed_s = time.perf_counter() - t0
+        return results
+
+    own_pool = isinstance(executor, str)
+    pool: cf.Executor
+    if isinstance(executor, str):  # own_pool
+        import multiprocessing
+
+        cores = _local_cores()
+        n = max(1, min(workers or cores, len(chains)))
+        threads = max(1, cores // n)
+        # spawn: a forked child of a process whose OpenMP runtime has started can hang
+        pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
+                                      initializer=_init_worker, initargs=(definition.replace(threads=threads),))
+        results.executor = f"processes ({n} x {threads} threads)"
+        submit = lambda seg, carry: pool.submit(_worker_chain, seg, carry, kept(seg))  # noqa: E731
+    else:
+        pool = executor
+        results.executor = type(executor).__name__
+        submit = lambda seg, carry: pool.submit(run_chain, definition, seg, carry, None, kept(seg))  # noqa: E731
+    futures: dict = {}
+    try:
+        # each chain's first segment now; its next one when the previous comes back (with the carry)
+        for ch in chains:
+            futures[submit(ch[:SEGMENT], None)] = (ch, SEGMENT)
+        while futures:
+            finished, _ = cf.wait(futures, return_when=cf.FIRST_COMPLETED)
+            for fut in finished:
+                ch, k = futures.pop(fut)
+                try:
+                    pts, carry = fut.result()
+                except cf.CancelledError:
+                    continue
+                except Exception as exc:  # a killed worker (BrokenProcessPool), a lost Dask worker, ...
+                    results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
+                    continue
+                add(pts)
+                if k < len(ch):
+                    try:
+                        futures[submit(ch[k: k + SEGMENT], carry)] = (ch, k + SEGMENT)
+                    except Exception as exc:  # the pool broke meanwhile
+                        results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
+    except KeyboardInterrupt:
+        results.interrupted = "interrupted"
+        for f in futures:
+            f.cancel()
+        if own_pool:
+            _terminate(pool)
+            pool.shutdown(wait=False, cancel_futures=True)
+            own_pool = False  # shut already
+        results.elapsed_s = time.perf_counter() - t0
+        raise SweepInterrupted(results) from None
+    finally:
+        if own_pool:
+            pool.shutdown(wait=True, cancel_futures=True)
+    results.elapsed_s = time.perf_counter() - t0
+    return results
+
+
+def _terminate(pool: cf.Executor) -> None:
+    """Stop the pool's worker processes now (after Ctrl-C; they would finish their chains otherwise)."""
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        try:
+            proc.terminate()
+        except Exception:  # pragma: no cover - already gone
+            pass
+
+
+# ----------------------------------------------------------------------------------------------- dataset
+
+
+def signal_attrs(sig: S.Signal, **extra) -> dict:
+    """A Dataset variable's attributes from its signal: ``units``, ``description``, ``long_name``."""
+    return {"units": sig.unit, "description": sig.description, "long_name": sig.name, **extra}
+
+
+def to_dataset(results: SweepResults):
+    """The :class:`xarray.Dataset` of a sweep's ``results``: dimensions the axes (SI keys), coordinates their
+    values; per point the trim variables, the residuals and the averaged outputs (SI, angles in rad),
+    ``status``, ``converged``, ``message``, ``start``, ``iterations``, ``simulations``,
+    ``rhs_evaluations``, ``residual_norm`` and ``elapsed_s``. Points not run have ``status = "missing"`` and
+    NaN values. Every variable has ``units`` and ``description`` attributes; the Dataset's attributes
+    describe the sweep (:meth:`SweepDefinition.attrs`)."""
+    import xarray as xr
+
+    d = results.definition
+    p = d.plan
+    shape = p.shape
+    dims = tuple(a.key for a in p.axes)
+    coords = {a.key: (a.key, np.array(a.values), signal_attrs(a.signal)) for a in p.axes}
+    n = p.size
+
+    def column(get, dtype=float, fill=math.nan):
+        arr = np.full(n, fill, dtype=dtype)
+        for i, pt in results.points.items():
+            arr[i] = get(pt)
+        return arr.reshape(shape)
+
+    data = {}
+    for j, sig in enumerate(d.variable_signals):
+        data[sig.key] = (dims, column(lambda pt, j=j: pt.x[j]),
+                         signal_attrs(sig, role="trim variable", drives=d.drives(sig.name)))
+    for j, sig in enumerate(d.residual_signals):
+        data[sig.key] = (dims, column(lambda pt, j=j: pt.fun[j]), signal_attrs(sig, role="residual"))
+    for j, sig in enumerate(d.output_signals):
+        data[sig.key] = (dims, column(lambda pt, j=j: pt.outputs[j]), signal_attrs(sig, role="output"))
+    f = {s.name: s for s in S.SWEEP_POINT}
+    data["status"] = (dims, column(lambda pt: pt.status, object, MISSING), signal_attrs(f["status"]))
+    data["converged"] = (dims, column(lambda pt: int(pt.converged), np.int8, 0), signal_attrs(f["converged"]))
+    data["message"] = (dims, column(lambda pt: pt.message, object, "not run"), signal_attrs(f["message"]))
+    data["start"] = (dims, column(lambda pt: pt.start, object, ""), signal_attrs(f["start"]))
+    for name, get in (("iterations", lambda pt: pt.iterations), ("simulations", lambda pt: pt.simulations),
+                      ("rhs_evaluations", lambda pt: pt.rhs_evaluations)):
+        data[name] = (dims, column(get, np.int32, -1),
+                      signal_attrs(f[name], **{"missing_value_note": "-1: not run", **d.column_attrs(name)}))
+    data["residual_norm"] = (dims, column(lambda pt: pt.residual_norm), signal_attrs(f["residual_norm"]))
+    data["elapsed_s"] = (dims, column(lambda pt: pt.elapsed_s), signal_attrs(f["elapsed"]))
+    return xr.Dataset(data, coords=coords, attrs=d.attrs(results))
+
+
+def run_attrs(results: SweepResults) -> dict:
+    """The attributes every sweep Dataset ends with: executor, wall time, counts, interruption."""
+    return {
+        "executor": results.executor,
+        "elapsed_s": float(results.elapsed_s),
+        "points": int(results.definition.plan.size),
+        "points_finished": int(len(results.points)),
+        "points_converged": int(sum(pt.converged for pt in results.points.values())),
+        "interrupted": results.interrupted or "",
+    }
+
+
+def trim_set(ds, role: str) -> list[tuple[str, S.Signal, str]]:
+    """``(Dataset key, signal, what it drives)`` of each variable of the sweep Dataset ``ds`` whose ``role``
+    attribute is ``role`` (``"trim variable"`` or ``"residual"``), in the Dataset's order; a file written
+    before the Dataset named what each variable drives reads the paper's (pitch, roll attitudes)."""
+    out = []
+    for k, v in ds.data_vars.items():
+        a = v.attrs
+        if a.get("role") != role:
+            continue
+        name = str(a.get("long_name", k))
+        drives = str(a.get("drives") or ("attitude" if name in ("pitch", "roll") else "control"))
+        out.append((k, S.Signal(name, str(a.get("units", "")), str(a.get("description", ""))), drives))
+    return out
+
+
+# ----------------------------------------------------------------------------------------------- resume
+
+
+def axes_problems(ds, plan: SweepPlan) -> list[str]:
+    """What differs between the axes of the results ``ds`` and those of the sweep plan ``plan`` (their
+    order, and each axis's values in its SI unit): empty when they are the same."""
+    axes = [x.key for x in plan.axes]
+    if list(ds.dims) != axes:
+        return [f"axes {', '.join(ds.dims)} (this sweep: {', '.join(axes)})"]
+    return [f"other values of {x.key}" for x in plan.axes
+            if np.asarray(ds[x.key].values, dtype=float).shape != (len(x.values),)
+            or not np.array_equal(np.asarray(ds[x.key].values, dtype=float), np.array(x.values))]
+
+
+def check_resume(ds, definition: SweepDefinition, source: str = "resume") -> None:
+    """Raise ``ValueError`` (naming ``source``) unless the results ``ds`` belong to the sweep ``definition``
+    (:meth:`SweepDefinition.resume_problems`: the same model, axes and values, trim set, condition ...)."""
+    problems = definition.resume_problems(ds)
+    if problems:
+        raise ValueError(f"{source}: not a result of this sweep: " + "; ".join(problems))
+
+
+def points_from_dataset(ds, definition: SweepDefinition) -> dict[int, PointResult]:
+    """The finished points (status in :data:`DONE_STATUSES`) of the sweep Dataset ``ds`` that matches
+    ``definition`` (:func:`check_resume`), as :class:`PointResult` s (for a resume; SI, angles in rad)."""
+    p = definition.plan
+    status = np.asarray(ds["status"].values).reshape(-1)
+    got = {}
+
+    def col(name):
+        return np.asarray(ds[name].values, dtype=float).reshape(-1) if name in ds else np.full(p.size, math.nan)
+
+    def stack(sigs) -> np.ndarray:
+        return np.column_stack([col(s.key) for s in sigs]) if sigs else np.zeros((p.size, 0))
+
+    X = stack(definition.variable_signals)
+    F = stack(definition.residual_signals)
+    Y = stack(definition.output_signals)
+    ints = {k: np.asarray(ds[k].values).reshape(-1) for k in ("iterations", "simulations", "rhs_evaluations")}
+    msg = np.asarray(ds["message"].values).reshape(-1)
+    start = np.asarray(ds["start"].values).reshape(-1)
+    norm = col("residual_norm")
+    el = col("elapsed_s")
+    for i in range(p.size):
+        st = str(status[i])
+        if st not in DONE_STATUSES:
+            continue
+        got[i] = PointResult(index=i, x=X[i].copy(), fun=F[i].copy(), outputs=Y[i].copy(), status=st,
+                             message=str(msg[i]), start=str(start[i]), iterations=int(ints["iterations"][i]),
+                             simulations=int(ints["simulations"][i]),
+                             rhs_evaluations=int(ints["rhs_evaluations"][i]), residual_norm=float(norm[i]),
+                             elapsed_s=float(el[i]))
+    return got
+
+
+def json_attr(value) -> str:
+    """A nested attribute as JSON text (NetCDF attributes are flat)."""
+    return json.dumps(value)

@@ -1,0 +1,212 @@
+"""The points of a sweep: its axes (:class:`SweepAxis`, values parsed with units by :func:`parse_values`) and
+their Cartesian product, trimmed along chains (:class:`SweepPlan`, :func:`plan`).
+
+One chain per combination of the other axes runs along the *first* axis (the continuation axis, usually
+speed); a chain may be split into pieces (``chain_length``), each starting from a zero guess. The axes are
+flight-condition fields and the aircraft's mass and centre of gravity (:data:`AXES`); what a definition
+may sweep is its own choice (a JSBSim aircraft: condition axes only).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from rotortrim import signals as S
+from rotortrim.sim.condition import real_number
+
+__all__ = ["AXES", "SweepAxis", "SweepPlan", "axis", "parse_values", "plan"]
+
+#: The axes a sweep may vary: name -> (what it sets, the signal). Condition axes set a field of
+#: :class:`FlightCondition`; aircraft axes override the definition's mass or centre of gravity.
+AXES: dict[str, tuple[str, S.Signal]] = {
+    **{s.name: ("condition", s) for s in S.CONDITION if s.name not in ("density", "temperature")},
+    **{s.name: ("aircraft", s) for s in S.AIRCRAFT_PARAMETERS},
+}
+
+# ----------------------------------------------------------------------------------------------- axes
+
+
+@dataclass(frozen=True)
+class SweepAxis:
+    """One axis of a sweep.
+
+    Attributes
+    ----------
+    name : str
+        The quantity (a key of :data:`AXES`: ``speed``, ``climb``, ``sideslip``, ``lateral_speed``,
+        ``altitude``, ``mass``, ``cg_x``).
+    values : tuple of float
+        Its values, in the SI unit of :attr:`signal` (m/s, deg, m, kg), distinct and finite.
+    """
+
+    name: str
+    values: tuple[float, ...]
+
+    def __post_init__(self):
+        if self.name not in AXES:
+            raise ValueError(f"sweep axis {self.name!r}: unknown; allowed: {', '.join(AXES)}")
+        vals = tuple(real_number(v, f"sweep axis {self.name} value") for v in self.values)
+        if not vals:
+            raise ValueError(f"sweep axis {self.name}: no values")
+        if len(set(vals)) != len(vals):
+            dup = sorted({v for v in vals if vals.count(v) > 1})
+            raise ValueError(f"sweep axis {self.name}: repeated value(s) {', '.join(f'{v:g}' for v in dup)}")
+        object.__setattr__(self, "values", vals)
+
+    @property
+    def signal(self) -> S.Signal:
+        """The axis quantity's :class:`~rotortrim.signals.Signal` (name, SI unit, description)."""
+        return AXES[self.name][1]
+
+    @property
+    def kind(self) -> str:
+        """``"condition"`` or ``"aircraft"``."""
+        return AXES[self.name][0]
+
+    @property
+    def key(self) -> str:
+        """The dimension's name: the SI key (``speed_m_s``, ``mass_kg``)."""
+        return self.signal.key
+
+
+def axis(name: str, values: Iterable[float] | float | str) -> SweepAxis:
+    """A :class:`SweepAxis` from a name (``speed``, or its key ``speed_m_s``) and values: numbers in the
+    axis's SI unit, or a text of :func:`parse_values` (``"0:60:1"``, ``"0:120:10kt"``, ``"0,500,1000ft"``)."""
+    key = _axis_name(name)
+    if isinstance(values, str):
+        values = parse_values(values, AXES[key][1].unit)
+    elif isinstance(values, int | float | np.integer | np.floating):
+        values = (values,)
+    return SweepAxis(key, tuple(values))
+
+
+def _axis_name(name: str) -> str:
+    for k, (_, sig) in AXES.items():
+        if name in (k, sig.key):
+            return k
+    raise ValueError(f"sweep axis {name!r}: unknown; allowed: {', '.join(AXES)} (or their keys "
+                     f"{', '.join(s.key for _, s in AXES.values())})")
+
+
+def parse_values(text: str, unit: str) -> tuple[float, ...]:
+    """The values of an axis written in ``text`` as a range ``A:B:S`` (A to B inclusive in steps of S), a list
+    ``V1,V2,...`` or a single value, each number optionally with a unit of
+    :data:`rotortrim.signals.INPUT_UNITS` (``60kt``, ``1000ft``, ``500fpm``, ``3deg``); a unit on the last
+    number alone applies to all (``0:120:10kt``). Returns the values in the SI ``unit``.
+
+    Raises ``ValueError`` for an empty or reversed range, a step of zero, an unknown unit, a repeated value.
+    """
+    text = text.strip()
+    if not text:
+        raise ValueError("empty value: expected V, V1,V2,... or A:B:S")
+    if ":" in text:
+        parts = [p.strip() for p in text.split(":")]
+        if len(parts) != 3 or not all(parts):
+            raise ValueError(f"{text!r}: a range is A:B:S (start, end inclusive, step), e.g. 0:60:5")
+        (a, b, step), factors = zip(*_numbers(parts, unit), strict=True)
+        factor = factors[0] if len(set(factors)) == 1 else 1.0
+        if factor != 1.0:  # one unit: the range in the unit written, converted at the end
+            a, b, step = a / factor, b / factor, step / factor
+        if step == 0:
+            raise ValueError(f"{text!r}: the step is zero")
+        if (b - a) * step < 0:
+            raise ValueError(f"{text!r}: reversed range (from {a:g} to {b:g} {unit} the step must be "
+                             f"{'negative' if b < a else 'positive'})")
+        n = int(math.floor((b - a) / step + 1e-9)) + 1
+        if n > 1_000_000:
+            raise ValueError(f"{text!r}: {n} values; at most 1,000,000")
+        # rounded to 12 significant digits so that 0.1-steps land on 0.3, not 0.30000000000000004
+        values = tuple(float(f"{a + k * step:.12g}") * factor for k in range(n))
+    else:
+        parts = [p.strip() for p in text.split(",")]
+        if not all(parts):
+            raise ValueError(f"{text!r}: an empty entry in the list")
+        values = tuple(v for v, _ in _numbers(parts, unit))
+    if len(set(values)) != len(values):
+        raise ValueError(f"{text!r}: repeated value(s)")
+    return values
+
+
+def _numbers(parts: list[str], unit: str) -> list[tuple[float, float]]:
+    """(number in ``unit``, factor of the unit it was written in) of each of ``parts``; a unit on the last
+    part alone applies to every bare number."""
+    table = S.INPUT_UNITS.get(unit, {unit: 1.0})
+    last = parts[-1]
+    shared = None
+    for suffix in sorted(table, key=len, reverse=True):
+        if last.endswith(suffix) and last[: -len(suffix)].strip():
+            shared = suffix
+            break
+    out = []
+    for p in parts:
+        text = p + shared if (_is_number(p) and shared) else p
+        written = next((sfx for sfx in sorted(table, key=len, reverse=True) if text.endswith(sfx)), None)
+        out.append((S.parse_quantity(text, unit), table[written] if written else 1.0))
+    return out
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+# ----------------------------------------------------------------------------------------------- plan
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """The points of a sweep and its chains.
+
+    Attributes
+    ----------
+    axes : tuple of SweepAxis
+        The axes, the continuation axis first.
+    shape : tuple of int
+        Values per axis.
+    chains : tuple of tuple of int
+        The chains: flat indices (C order over :attr:`shape`) of the points, in the order they are trimmed.
+    """
+
+    axes: tuple[SweepAxis, ...]
+    shape: tuple[int, ...]
+    chains: tuple[tuple[int, ...], ...]
+
+    @property
+    def size(self) -> int:
+        """Number of points."""
+        return int(np.prod(self.shape))
+
+    def values(self, flat: int) -> dict[str, float]:
+        """``{axis name: value}`` (SI) of the point with flat index ``flat``."""
+        idx = np.unravel_index(flat, self.shape)
+        return {a.name: a.values[i] for a, i in zip(self.axes, idx, strict=True)}
+
+
+def plan(axes: Sequence[SweepAxis], chain_length: int | None = None) -> SweepPlan:
+    """The :class:`SweepPlan` of ``axes``: one chain along the first axis per combination of the others,
+    split into pieces of at most ``chain_length`` points (each piece starts from a zero guess) if given."""
+    axes = tuple(axes)
+    if not axes:
+        raise ValueError("a sweep needs at least one axis")
+    names = [a.name for a in axes]
+    if len(set(names)) != len(names):
+        raise ValueError(f"sweep axes: each axis once; got {', '.join(names)}")
+    if chain_length is not None and (isinstance(chain_length, bool) or not isinstance(chain_length, int)
+                                     or chain_length < 1):
+        raise ValueError(f"chain_length = {chain_length!r}: must be a whole number >= 1 or None")
+    shape = tuple(len(a.values) for a in axes)
+    flat = np.arange(int(np.prod(shape))).reshape(shape)
+    lines = flat.reshape(shape[0], -1).T  # each row: one chain along axis 0
+    chains: list[tuple[int, ...]] = []
+    for row in lines:
+        line = tuple(int(i) for i in row)
+        step = chain_length or len(line)
+        chains += [line[k: k + step] for k in range(0, len(line), step)]
+    return SweepPlan(axes=axes, shape=shape, chains=tuple(chains))

@@ -1,0 +1,457 @@
+"""Sweeps of the built-in model: every point a :class:`~rotortrim.problems.rotorcraft.RotorcraftTrim` of the
+sweep's aircraft (its mass and centre of gravity may be axes) at the point's flight condition, trimmed by
+the one engine (:mod:`rotortrim.sweeps.engine`: chains, continuation, executors, resume, Dataset).
+
+Every point trims the aircraft's own trim set: the variables and residuals its definition declares
+(:func:`~rotortrim.problems.rotorcraft.declared_axes`; the paper's six for most), or the ``trim_axes`` and
+``trim_residuals`` given, or, with ``autorotation``, those plus autorotation's seventh (the descent rate, or
+the rotor speed at a given descent), resolved once by :func:`~rotortrim.problems.rotorcraft.resolve_trim_set`
+as :func:`~rotortrim.problems.rotorcraft.trim` resolves them; the seventh variable is continued along the
+chain like the others. A "zero guess" is the single trim's own start (zero; a rotor speed at its
+reference; autorotation's documented guess), so that a point trimmed from it is the single trim bit for bit.
+Along a chain each point continues from its neighbour's variables, its settled rotor state (the solver's
+``initial_state``: flap and inflow near where they settle, :class:`~rotortrim.problems.rotorcraft.SettledState`)
+and its Jacobian (the solver's ``initial_jacobian``).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import json
+import math
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from rotortrim import __version__
+from rotortrim import signals as S
+from rotortrim.aircraft.definition import Aircraft
+from rotortrim.aircraft.loader import with_overrides
+from rotortrim.problems.rotorcraft import (
+    DEFAULT_AXES,
+    DEFAULT_RESIDUALS,
+    SOLVER_DEFAULTS,
+    RotorcraftTrim,
+    RotorcraftTrimResult,
+    SettledState,
+    TrimAxis,
+    TrimSettings,
+    initial_vector,
+    resolve_aircraft,
+    resolve_condition,
+    resolve_trim_set,
+)
+from rotortrim.sim.condition import FlightCondition
+from rotortrim.sim.simulator import Simulator
+from rotortrim.solver import solve
+from rotortrim.sweeps.engine import (
+    PointResult,
+    PointRunner,
+    SweepDefinition,
+    SweepResults,
+    axes_problems,
+    check_resume,
+    points_from_dataset,
+    run_attrs,
+    run_sweep,
+    to_dataset,
+)
+from rotortrim.sweeps.plan import AXES, SweepAxis, SweepPlan, axis, plan
+
+__all__ = ["RotorcraftSweep", "define", "output_signals", "sweep"]
+
+
+def output_signals(aircraft: Aircraft, settings: TrimSettings | None = None,
+                   residuals: Sequence[str] = DEFAULT_RESIDUALS) -> tuple[S.Signal, ...]:
+    """The averaged outputs a sweep reports for ``aircraft`` with trim ``settings`` when ``residuals`` (names
+    of averaged outputs) are its residuals: every output that is not a residual, then the total rotor power,
+    in SI."""
+    problem = RotorcraftTrim(aircraft, FlightCondition(), settings=settings)
+    residual = set(residuals)
+    return (*(s for s in problem.simulator.output_signals if s.name not in residual), S.TOTAL_POWER)
+
+
+@dataclass(frozen=True)
+class RotorcraftSweep(SweepDefinition):
+    """A sweep of the built-in model (picklable: definitions, numbers and names); made by :func:`define`.
+
+    ``condition`` is the base flight condition (SI), ``solver`` the options of every point's
+    :func:`rotortrim.solver.solve` (``epsilon`` on the residual norm, mixed m/s^2 and rad/s^2); the other
+    fields as :class:`~rotortrim.sweeps.engine.SweepDefinition`'s."""
+
+    aircraft: Aircraft
+    condition: FlightCondition
+    settings: TrimSettings
+    plan: SweepPlan
+    solver: dict
+    continuation: bool = True
+    carry_jacobian: bool = True
+    predictor: str = "secant"
+    retry_from_zero: bool = True
+    threads: int | None = None
+    #: the trim set of every point: its variables (what they drive) and residuals (names of averaged outputs)
+    trim_axes: tuple[TrimAxis, ...] = DEFAULT_AXES
+    trim_residuals: tuple[str, ...] = DEFAULT_RESIDUALS
+    #: ``trim(autorotation=...)``'s form (False, ``"descent"`` or ``"rotor_speed"``); the aircraft is then
+    #: already the engine-off one (:func:`~rotortrim.problems.rotorcraft.autorotating`)
+    autorotation: bool | str = False
+    #: a zero start's guess ``((variable, display value), ...)`` (autorotation: its documented guess)
+    initial: tuple[tuple[str, float], ...] = ()
+    #: the residuals' and outputs' signals (set by :func:`define` from the aircraft's outputs)
+    residual_sigs: tuple[S.Signal, ...] = ()
+    output_sigs: tuple[S.Signal, ...] = ()
+
+    @property
+    def variable_signals(self) -> tuple[S.Signal, ...]:
+        """The trim variables' signals (name, unit, description), in the order of ``x``."""
+        return tuple(a.signal for a in self.trim_axes)
+
+    @property
+    def residual_signals(self) -> tuple[S.Signal, ...]:
+        """The residuals' signals (from the aircraft's outputs), in the order of ``fun``."""
+        if self.residual_sigs:
+            return self.residual_sigs
+        out = _signals_of(self.aircraft, self.settings)
+        return tuple(S.find(out, n) for n in self.trim_residuals)
+
+    @property
+    def output_signals(self) -> tuple[S.Signal, ...]:
+        """The averaged outputs reported per point (:func:`output_signals`)."""
+        return self.output_sigs or output_signals(self.aircraft, self.settings, self.trim_residuals)
+
+    def drives(self, name: str) -> str:
+        return {a.variable: a.drives for a in self.trim_axes}[name]
+
+    def runner(self) -> _Runner:
+        """A runner with one packed aircraft and simulator per (mass, centre of gravity)."""
+        return _Runner(self)
+
+    def attrs(self, results: SweepResults) -> dict:
+        ac, p = self.aircraft, self.plan
+        return {
+            "title": f"rotortrim sweep of {ac.name}",
+            "rotortrim_version": __version__,
+            "aircraft": ac.name,
+            "aircraft_source": str(ac.source),
+            "aircraft_mass_kg": float(ac.mass.mass_kg),
+            "aircraft_cg_m": json.dumps(list(ac.mass.cg_m)),
+            "axes": json.dumps([a.name for a in p.axes]),
+            "trim_variables": json.dumps([s.key for s in self.variable_signals]),
+            "trim_residuals": json.dumps([s.key for s in self.residual_signals]),
+            "autorotation": str(self.autorotation or ""),
+            "continuation_axis": p.axes[0].key,
+            "chains": int(len(p.chains)),
+            "condition": json.dumps(self.condition.to_dict()),
+            "trim_settings": json.dumps(self.settings.to_dict()),
+            "solver": json.dumps({k: v for k, v in self.solver.items()}),
+            "epsilon": float(self.solver["epsilon"]),
+            "continuation": json.dumps({"enabled": self.continuation, "carry_jacobian": self.carry_jacobian,
+                                        "predictor": self.predictor, "retry_from_zero": self.retry_from_zero}),
+            **run_attrs(results),
+            "Conventions": "units and descriptions per variable (rotortrim.signals); SI, angles in rad",
+        }
+
+    def resume_problems(self, ds) -> list[str]:
+        """What differs between the results Dataset ``ds`` and this sweep: the same aircraft (name, mass,
+        centre of gravity), axes and values, trim variables and residuals,
+        base condition and trim settings."""
+        a = ds.attrs
+        ac = self.aircraft
+        problems = []
+        if a.get("aircraft") != ac.name:
+            problems.append(f"aircraft {a.get('aircraft')!r} (this sweep: {ac.name!r})")
+        elif float(a.get("aircraft_mass_kg", np.nan)) != float(ac.mass.mass_kg) or \
+                json.loads(a.get("aircraft_cg_m", "null")) != list(ac.mass.cg_m):
+            problems.append("another mass or centre of gravity of the aircraft")
+        problems += axes_problems(ds, self.plan)
+        # files written before sweeps took the aircraft's trim set have the paper's six
+        paper = ["collective_rad", "lateral_cyclic_rad", "longitudinal_cyclic_rad", "pedal_rad", "pitch_rad",
+                 "roll_rad"]
+        had = json.loads(a.get("trim_variables") or json.dumps(paper))
+        want = [s.key for s in self.variable_signals]
+        if had != want:
+            problems.append(f"trim variables {', '.join(had)} (this sweep: {', '.join(want)})")
+        else:
+            had_r = json.loads(a.get("trim_residuals") or "null")
+            want_r = [s.key for s in self.residual_signals]
+            if had_r is not None and had_r != want_r:
+                problems.append(f"trim residuals {', '.join(had_r)} (this sweep: {', '.join(want_r)})")
+        if a.get("condition") and json.loads(a["condition"]) != self.condition.to_dict():
+            problems.append("another base flight condition")
+        if a.get("trim_settings") and json.loads(a["trim_settings"]) != self.settings.to_dict():
+            problems.append("other trim settings")
+        return problems
+
+
+def _signals_of(aircraft: Aircraft, settings: TrimSettings | None) -> tuple[S.Signal, ...]:
+    s = settings or TrimSettings()
+    return Simulator(aircraft, method=s.integrator, steps_per_rev=s.steps_per_rev).output_signals
+
+
+class _Runner(PointRunner):
+    """Trims points of a :class:`RotorcraftSweep` in one process: one packed aircraft and simulator per
+    (mass, cg)."""
+
+    def __init__(self, ctx: RotorcraftSweep):
+        self.ctx = ctx
+        self._aircraft: dict[tuple, tuple[Aircraft, Simulator]] = {}
+        self.out_signals = ctx.output_signals
+
+    def aircraft_for(self, values: Mapping[str, float]) -> tuple[Aircraft, Simulator]:
+        mass = values.get("mass")
+        cg_x = values.get("cg_x")
+        key = (mass, cg_x)
+        if key not in self._aircraft:
+            base = self.ctx.aircraft
+            cg = None if cg_x is None else [cg_x, *base.mass.cg_m[1:]]
+            ac = with_overrides(base, mass_kg=mass, cg_m=cg)
+            s = self.ctx.settings
+            self._aircraft[key] = (ac, Simulator(ac, method=s.integrator, steps_per_rev=s.steps_per_rev))
+        return self._aircraft[key]
+
+    def condition_for(self, values: Mapping[str, float]) -> FlightCondition:
+        fields = {AXES[n][1].key: v for n, v in values.items() if AXES[n][0] == "condition"}
+        return self.ctx.condition.replace(**fields) if fields else self.ctx.condition
+
+    def trim(self, values, x0, state, jac) -> RotorcraftTrimResult:
+        ac, sim = self.aircraft_for(values)
+        ctx = self.ctx
+        problem = RotorcraftTrim(ac, self.condition_for(values), settings=ctx.settings, simulator=sim,
+                                 axes=ctx.trim_axes, residuals=ctx.trim_residuals)
+        opts = dict(ctx.solver)
+        if state is not None:
+            opts["initial_state"] = state
+        if jac is not None:
+            opts["initial_jacobian"] = jac
+        if x0 is None:  # trim()'s own start: zero, a rotor speed at its reference, autorotation's guess
+            x0 = initial_vector(problem.axes, dict(ctx.initial) or None, sim.packed.omega_ref_rad_s)
+        res = solve(problem, x0, **opts)
+        return RotorcraftTrimResult(result=res, problem=problem)
+
+    def settled(self, result: RotorcraftTrimResult) -> SettledState | None:
+        st = result.result.state
+        return st if isinstance(st, SettledState) else None
+
+    def warm_state(self, x0: np.ndarray, state: np.ndarray, sensitivity: Any) -> SettledState:
+        return SettledState(x=x0, state=state, sensitivity=sensitivity)
+
+    def point(self, flat: int, res: RotorcraftTrimResult, start: str, elapsed: float) -> PointResult:
+        o = res.outputs
+        y = np.array([o.get(s.display_key, math.nan) / s.display_factor for s in self.out_signals])
+        return PointResult(
+            index=flat, x=res.x.copy(), fun=res.fun.copy(), outputs=y, status=res.reason, message=res.message,
+            start=start, iterations=res.nit, simulations=res.nfev, rhs_evaluations=res.nrhs,
+            residual_norm=res.residual_norm, elapsed_s=elapsed,
+        )
+
+
+# ----------------------------------------------------------------------------------------------- front door
+
+
+def define(
+    aircraft: Aircraft | str | os.PathLike = "bell206",
+    axes: Mapping[str, Any] | Sequence[SweepAxis] = (),
+    *,
+    condition: FlightCondition | Mapping | None = None,
+    continuation: bool = True,
+    carry_jacobian: bool = True,
+    predictor: str = "secant",
+    retry_from_zero: bool = True,
+    chain_length: int | None = None,
+    settings: TrimSettings | None = None,
+    epsilon: float = 1e-3,
+    max_iterations: int = 20,
+    trim_axes: Sequence[TrimAxis] | None = None,
+    trim_residuals: Sequence[str] | None = None,
+    autorotation: bool | str = False,
+    **options,
+) -> RotorcraftSweep:
+    """See :func:`sweep` for the parameters (SI units): the :class:`RotorcraftSweep` of them, with every
+    point's condition, aircraft and the trim set checked before any work."""
+    ac = resolve_aircraft(aircraft)
+    if (trim_axes is None) != (trim_residuals is None):
+        raise TypeError("trim_axes and trim_residuals: give both or neither")
+    try:
+        ts = resolve_trim_set(ac, trim_axes, trim_residuals, autorotation)
+    except TypeError as exc:  # the resolver names trim()'s keywords
+        text = str(exc).replace("axes and residuals", "trim_axes and trim_residuals")
+        raise TypeError(text.replace("axes: ", "trim_axes: ", 1)) from None
+    ac, t_axes, t_res, initial, autorotation = ts.aircraft, ts.axes, ts.residuals, ts.guess, ts.autorotation
+    if isinstance(axes, Mapping):
+        axes = [axis(k, v) for k, v in axes.items()]
+    axes = [a if isinstance(a, SweepAxis) else axis(*a) for a in axes]
+    pl = plan(axes, chain_length)
+    cond = resolve_condition(condition, {})
+    if settings is not None and not isinstance(settings, TrimSettings):
+        raise TypeError(f"settings = {settings!r}: expected a TrimSettings")
+    settings = settings or TrimSettings()
+    if predictor not in ("secant", "previous"):
+        raise ValueError(f"predictor = {predictor!r}: allowed: secant, previous")
+    for name, flag in (("continuation", continuation), ("carry_jacobian", carry_jacobian),
+                       ("retry_from_zero", retry_from_zero)):
+        if not isinstance(flag, bool | np.bool_):
+            raise TypeError(f"{name} = {flag!r}: must be True or False")
+    solver = {**SOLVER_DEFAULTS, "epsilon": epsilon, "max_iterations": max_iterations, **options}
+    for bad in ("initial_state", "initial_jacobian", "callback"):
+        if bad in solver:
+            raise TypeError(f"{bad}: set per point by the sweep, not allowed as an option")
+    ctx = RotorcraftSweep(aircraft=ac, condition=cond, settings=settings, plan=pl, solver=solver,
+                          continuation=bool(continuation), carry_jacobian=bool(carry_jacobian),
+                          predictor=predictor, retry_from_zero=bool(retry_from_zero), trim_axes=t_axes,
+                          trim_residuals=t_res, autorotation=autorotation, initial=initial)
+    driven = {a.target: a.variable for a in t_axes if a.drives == "condition"}
+    for a in pl.axes:
+        if a.kind == "condition" and a.key in driven:
+            hint = (" (autorotation with the descent given: autorotation='rotor_speed' solves the rotor speed)"
+                    if autorotation == "descent" else "")
+            raise ValueError(f"sweep axis {a.name}: the trim variable {driven[a.key]!r} solves {a.key} at every "
+                             f"point; drop the axis{hint}")
+    # the trim set is valid for this aircraft (names of its outputs, a free rotor for a rotor-speed axis)
+    try:
+        probe = RotorcraftTrim(ac, cond, settings=settings, axes=t_axes, residuals=t_res)
+    except ValueError as exc:
+        raise ValueError(f"trim set: {exc}") from None
+    ctx = ctx.replace(residual_sigs=probe.residual_signals,
+                      output_sigs=output_signals(ac, settings, t_res))
+    # every point's condition and aircraft is valid, checked here before any trim
+    for a in pl.axes:
+        for v in a.values:
+            if a.kind == "condition":
+                try:
+                    cond.replace(**{a.key: v})
+                except ValueError as exc:
+                    raise ValueError(f"sweep axis {a.name}: {exc}") from None
+            else:
+                base = ac.mass
+                try:
+                    with_overrides(ac, mass_kg=v if a.name == "mass" else None,
+                                   cg_m=[v, *base.cg_m[1:]] if a.name == "cg_x" else None)
+                except Exception as exc:
+                    raise ValueError(f"sweep axis {a.name} = {v:g}: {exc}") from None
+    # an unknown solver option fails here; types and ranges are checked by the solver at the first point
+    import inspect
+
+    known = set(inspect.signature(solve).parameters) - {"problem", "x0"}
+    unknown = sorted(set(solver) - known)
+    if unknown:
+        raise TypeError(f"unknown solver option(s) {', '.join(unknown)}; allowed: {', '.join(sorted(known))}")
+    return ctx
+
+
+def sweep(
+    aircraft: Aircraft | str | os.PathLike = "bell206",
+    axes: Mapping[str, Any] | Sequence[SweepAxis] | None = None,
+    *,
+    condition: FlightCondition | Mapping | None = None,
+    continuation: bool = True,
+    carry_jacobian: bool = True,
+    predictor: str = "secant",
+    retry_from_zero: bool = True,
+    chain_length: int | None = None,
+    executor: str | cf.Executor = "serial",
+    workers: int | None = None,
+    settings: TrimSettings | None = None,
+    epsilon: float = 1e-3,
+    max_iterations: int = 20,
+    progress: Callable[[int, int, PointResult | None], Any] | None = None,
+    resume=None,
+    trim_axes: Sequence[TrimAxis] | None = None,
+    trim_residuals: Sequence[str] | None = None,
+    autorotation: bool | str = False,
+    checkpoint: Callable[[Any], Any] | None = None,
+    checkpoint_s: float = 60.0,
+    **axes_or_options,
+):
+    """Trim the Cartesian product of ``axes``; returns an :class:`xarray.Dataset` (:func:`to_dataset`).
+
+    ``rotortrim.sweep("bell206", speed=range(0, 61))`` or ``sweep(axes={"speed": "0:60:1", "altitude":
+    [0, 1000, 2000]})``: the first axis is the continuation axis.
+
+    Parameters
+    ----------
+    aircraft : Aircraft, str or path
+        An :class:`Aircraft`, a built-in name or a ``.toml`` definition.
+    axes : dict or sequence of SweepAxis, optional
+        ``{axis: values}`` with an axis of :data:`AXES` (``speed`` [m/s], ``lateral_speed`` [m/s], ``climb``
+        [m/s], ``sideslip`` [deg], ``altitude`` [m], ``mass`` [kg], ``cg_x`` [m]; or their SI keys) and
+        values in SI or a text of :func:`parse_values` (``"0:120:10kt"``). Axes may also be keywords
+        (``speed=[0, 10, 20]``); the order given is the order of the dimensions.
+    condition : FlightCondition or dict, optional
+        The fixed part of the flight condition (default hover at sea level).
+    continuation : bool, optional
+        Each point of a chain starts from its solved neighbour (default); False: from a zero guess.
+    carry_jacobian : bool, optional
+        With continuation, start from the neighbour's Jacobian too (default True).
+    predictor : {"secant", "previous"}, optional
+        With continuation, the starting variables: extrapolated through the last two solved points
+        (default) or the last one's.
+    retry_from_zero : bool, optional
+        Repeat a continued trim that failed from a zero guess (default True).
+    chain_length : int, optional
+        Split the chains into pieces of at most this many points (more parallel work, more zero starts).
+    executor : "serial", "processes" or concurrent.futures.Executor, optional
+        What runs the chains (default ``"serial"``; see :func:`run_sweep`). The results do not depend on it.
+    workers : int, optional
+        Processes of ``"processes"`` (default the local cores).
+    settings : TrimSettings, optional
+        Hold-mode run lengths and integrator.
+    epsilon : float, optional
+        Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default 1e-3.
+    max_iterations : int, optional
+        Most Newton iterations per point. Default 20.
+    progress : callable, optional
+        ``progress(done, total, point)`` after each point.
+    resume : xarray.Dataset or path, optional
+        An earlier result of this same sweep (same aircraft, axes and trim set): its finished points are
+        kept, only the others are run.
+    trim_axes, trim_residuals : optional
+        Every point's trim variables (:class:`~rotortrim.problems.rotorcraft.TrimAxis`) and residuals (names
+        of averaged outputs), as many of each; default the aircraft's ``[trim]`` set
+        (:func:`~rotortrim.problems.rotorcraft.declared_axes`: the paper's six for most).
+    autorotation : bool or str, optional
+        Trim every point in autorotation as ``trim(autorotation=...)`` does: engine off, ``omega_dot`` the
+        seventh residual; ``True`` (``"descent"``): the descent rate (``climb_m_s``, m/s) the seventh
+        variable, carried along the chains like the others (no ``climb`` axis then); ``"rotor_speed"``: the
+        rotor speed (``rotor_speed_rad_s``) solved at the descent of each point (a ``climb`` axis).
+    checkpoint : callable, optional
+        ``checkpoint(dataset)`` with the points finished so far, at most every ``checkpoint_s`` seconds [s]
+        while points remain (the command line writes its ``--out`` file with it).
+    checkpoint_s : float, optional
+        Seconds between checkpoints. Default 60.
+    **axes_or_options
+        Axes by name (``speed=...``) and solver options of :func:`rotortrim.solver.solve`.
+
+    Returns
+    -------
+    xarray.Dataset
+        Interrupted by Ctrl-C: raises :class:`~rotortrim.sweeps.engine.SweepInterrupted` (a
+        ``KeyboardInterrupt``) whose ``results`` hold the finished points (``exc.dataset``).
+    """
+    given = dict(axes or {}) if isinstance(axes, Mapping) or axes is None else None
+    kw_axes = {k: axes_or_options.pop(k) for k in list(axes_or_options)
+               if k in AXES or k in {s.key for _, s in AXES.values()}}
+    if given is None:
+        if kw_axes:
+            raise TypeError("give the axes either as a sequence of SweepAxis or as a dict/keywords, not both")
+        assert axes is not None  # given is None only for a sequence of axes
+        axes_arg = axes
+    else:
+        axes_arg = {**given, **kw_axes}
+    ctx = define(aircraft, axes_arg, condition=condition, continuation=continuation,
+                       carry_jacobian=carry_jacobian, predictor=predictor, retry_from_zero=retry_from_zero,
+                       chain_length=chain_length, settings=settings, epsilon=epsilon,
+                       max_iterations=max_iterations, trim_axes=trim_axes, trim_residuals=trim_residuals,
+                       autorotation=autorotation, **axes_or_options)
+    skip = None
+    if resume is not None:
+        from rotortrim.sweeps.files import read_results
+
+        ds_old = read_results(resume) if isinstance(resume, str | os.PathLike) else resume
+        check_resume(ds_old, ctx, source=str(resume) if isinstance(resume, str | os.PathLike) else "resume")
+        skip = points_from_dataset(ds_old, ctx)
+    res = run_sweep(ctx, executor, workers=workers, skip=skip, progress=progress, checkpoint=checkpoint,
+                    checkpoint_s=checkpoint_s)
+    return to_dataset(res)
