@@ -420,110 +420,130 @@ def run_sweep(
     SweepInterrupted
         On Ctrl-C (a ``KeyboardInterrupt``), after the pool is shut, with the points finished so far.
     """
-    t0 = time.perf_counter()
-    skip = dict(skip or {})
-    points: dict[int, PointResult] = dict(skip)
-    chains = [ch for ch in definition.plan.chains if any(i not in skip for i in ch)]
-
-    def kept(seg: Sequence[int]) -> dict[int, PointResult]:
-        return {i: skip[i] for i in seg if i in skip}
-
-    total = definition.plan.size
-    results = SweepResults(definition=definition, points=points)
-    last_checkpoint = [time.perf_counter()]
-
-    def add(batch: list[PointResult]) -> None:
-        for p in batch:
-            points[p.index] = p
-            if progress is not None:
-                progress(len(points), total, p)
-        if checkpoint is not None and len(points) < total and \
-                time.perf_counter() - last_checkpoint[0] > checkpoint_s:
-            snapshot = SweepResults(definition=definition, points=dict(points), interrupted="in progress",
-                                    elapsed_s=time.perf_counter() - t0, executor=results.executor)
-            checkpoint(to_dataset(snapshot))
-            last_checkpoint[0] = time.perf_counter()
-
-    if progress is not None and skip:
-        progress(len(points), total, None)
     if isinstance(executor, str) and executor not in EXECUTORS:
         raise ValueError(f"executor = {executor!r}: unknown; allowed: {', '.join(EXECUTORS)} or a "
                          "concurrent.futures.Executor")
     if not isinstance(executor, str | cf.Executor):
         raise TypeError(f"executor = {executor!r}: expected {', '.join(EXECUTORS)} or a concurrent.futures.Executor")
-    if executor == "processes" and (len(chains) <= 1 or workers == 1):
+    run = _Run(definition, dict(skip or {}), progress, checkpoint, checkpoint_s)
+    if executor == "processes" and (len(run.chains) <= 1 or workers == 1):
         executor = "serial"  # one chain: a pool would only add its start-up
-    if executor == "serial":
-        results.executor = "serial"
-        _set_threads(definition.threads)
-        runner = definition.runner()
-        try:
-            for ch in chains:
-                carry = None
-                for k in range(len(ch)):  # point by point: each one reported, checkpointed, kept on Ctrl-C
-                    pts, carry = run_chain(definition, ch[k: k + 1], carry, runner, kept(ch[k: k + 1]))
-                    add(pts)
-        except KeyboardInterrupt:
-            results.interrupted = "interrupted"
-            results.elapsed_s = time.perf_counter() - t0
-            raise SweepInterrupted(results) from None
-        results.elapsed_s = time.perf_counter() - t0
-        return results
-
-    own_pool = isinstance(executor, str)
-    pool: cf.Executor
-    if isinstance(executor, str):  # own_pool
-        import multiprocessing
-
-        cores = _local_cores()
-        n = max(1, min(workers or cores, len(chains)))
-        threads = max(1, cores // n)
-        # spawn: a forked child of a process whose OpenMP runtime has started can hang
-        pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
-                                      initializer=_init_worker, initargs=(definition.replace(threads=threads),))
-        results.executor = f"processes ({n} x {threads} threads)"
-        submit = lambda seg, carry: pool.submit(_worker_chain, seg, carry, kept(seg))  # noqa: E731
-    else:
-        pool = executor
-        results.executor = type(executor).__name__
-        submit = lambda seg, carry: pool.submit(run_chain, definition, seg, carry, None, kept(seg))  # noqa: E731
-    futures: dict = {}
     try:
-        # each chain's first segment now; its next one when the previous comes back (with the carry)
-        for ch in chains:
-            futures[submit(ch[:SEGMENT], None)] = (ch, SEGMENT)
-        while futures:
-            finished, _ = cf.wait(futures, return_when=cf.FIRST_COMPLETED)
-            for fut in finished:
-                ch, k = futures.pop(fut)
-                try:
-                    pts, carry = fut.result()
-                except cf.CancelledError:
-                    continue
-                except Exception as exc:  # a killed worker (BrokenProcessPool), a lost Dask worker, ...
-                    results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
-                    continue
-                add(pts)
-                if k < len(ch):
-                    try:
-                        futures[submit(ch[k: k + SEGMENT], carry)] = (ch, k + SEGMENT)
-                    except Exception as exc:  # the pool broke meanwhile
-                        results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
+        if executor == "serial":
+            run.serial()
+        else:
+            run.pool(executor, workers)
     except KeyboardInterrupt:
-        results.interrupted = "interrupted"
-        for f in futures:
-            f.cancel()
-        if own_pool:
-            _terminate(pool)
-            pool.shutdown(wait=False, cancel_futures=True)
-            own_pool = False  # shut already
-        results.elapsed_s = time.perf_counter() - t0
-        raise SweepInterrupted(results) from None
-    finally:
-        if own_pool:
-            pool.shutdown(wait=True, cancel_futures=True)
-    results.elapsed_s = time.perf_counter() - t0
-    return results
+        run.results.interrupted = "interrupted"
+        run.results.elapsed_s = time.perf_counter() - run.t0
+        raise SweepInterrupted(run.results) from None
+    run.results.elapsed_s = time.perf_counter() - run.t0
+    return run.results
+
+
+class _Run:
+    """One run of :func:`run_sweep`: the points as they come in, reported and checkpointed."""
+
+    def __init__(self, definition: SweepDefinition, skip: dict[int, PointResult], progress, checkpoint,
+                 checkpoint_s: float):
+        self.t0 = time.perf_counter()
+        self.definition, self.skip = definition, skip
+        self.progress, self.checkpoint, self.checkpoint_s = progress, checkpoint, checkpoint_s
+        self.points: dict[int, PointResult] = dict(skip)
+        self.results = SweepResults(definition=definition, points=self.points)
+        self.chains = [ch for ch in definition.plan.chains if any(i not in skip for i in ch)]
+        self.total = definition.plan.size
+        self.last_checkpoint = time.perf_counter()
+        if progress is not None and skip:
+            progress(len(self.points), self.total, None)
+
+    def kept(self, seg: Sequence[int]) -> dict[int, PointResult]:
+        """The points of ``seg`` a resume keeps."""
+        return {i: self.skip[i] for i in seg if i in self.skip}
+
+    def add(self, batch: list[PointResult]) -> None:
+        """Take finished points: report each, checkpoint when it is time."""
+        for p in batch:
+            self.points[p.index] = p
+            if self.progress is not None:
+                self.progress(len(self.points), self.total, p)
+        if self.checkpoint is not None and len(self.points) < self.total and \
+                time.perf_counter() - self.last_checkpoint > self.checkpoint_s:
+            snapshot = SweepResults(definition=self.definition, points=dict(self.points), interrupted="in progress",
+                                    elapsed_s=time.perf_counter() - self.t0, executor=self.results.executor)
+            self.checkpoint(to_dataset(snapshot))
+            self.last_checkpoint = time.perf_counter()
+
+    def serial(self) -> None:
+        """Every chain in this process, point by point (each one reported, checkpointed, kept on Ctrl-C)."""
+        d = self.definition
+        self.results.executor = "serial"
+        _set_threads(d.threads)
+        runner = d.runner()
+        for ch in self.chains:
+            carry = None
+            for k in range(len(ch)):
+                pts, carry = run_chain(d, ch[k: k + 1], carry, runner, self.kept(ch[k: k + 1]))
+                self.add(pts)
+
+    def pool(self, executor: str | cf.Executor, workers: int | None) -> None:
+        """The chains on a pool of local processes (``executor == "processes"``) or on ``executor``, in
+        segments of :data:`SEGMENT` points, each chain's next segment submitted when its last comes back."""
+        d = self.definition
+        own_pool = isinstance(executor, str)
+        pool: cf.Executor
+        if isinstance(executor, str):  # own_pool
+            import multiprocessing
+
+            cores = _local_cores()
+            n = max(1, min(workers or cores, len(self.chains)))
+            threads = max(1, cores // n)
+            # spawn: a forked child of a process whose OpenMP runtime has started can hang
+            pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
+                                          initializer=_init_worker, initargs=(d.replace(threads=threads),))
+            self.results.executor = f"processes ({n} x {threads} threads)"
+            submit = lambda seg, carry: pool.submit(_worker_chain, seg, carry, self.kept(seg))  # noqa: E731
+        else:
+            pool = executor
+            self.results.executor = type(executor).__name__
+            submit = lambda seg, carry: pool.submit(run_chain, d, seg, carry, None, self.kept(seg))  # noqa: E731
+        futures: dict = {}
+        try:
+            # each chain's first segment now; its next one when the previous comes back (with the carry)
+            for ch in self.chains:
+                futures[submit(ch[:SEGMENT], None)] = (ch, SEGMENT)
+            while futures:
+                finished, _ = cf.wait(futures, return_when=cf.FIRST_COMPLETED)
+                for fut in finished:
+                    self._collect(fut, futures, submit)
+        except KeyboardInterrupt:
+            for f in futures:
+                f.cancel()
+            if own_pool:
+                _terminate(pool)
+                pool.shutdown(wait=False, cancel_futures=True)
+                own_pool = False  # shut already
+            raise
+        finally:
+            if own_pool:
+                pool.shutdown(wait=True, cancel_futures=True)
+
+    def _collect(self, fut, futures: dict, submit) -> None:
+        """Take a finished segment's points and submit the chain's next segment with its carry."""
+        ch, k = futures.pop(fut)
+        try:
+            pts, carry = fut.result()
+        except cf.CancelledError:
+            return
+        except Exception as exc:  # a killed worker (BrokenProcessPool), a lost Dask worker, ...
+            self.results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
+            return
+        self.add(pts)
+        if k < len(ch):
+            try:
+                futures[submit(ch[k: k + SEGMENT], carry)] = (ch, k + SEGMENT)
+            except Exception as exc:  # the pool broke meanwhile
+                self.results.interrupted = f"a worker was lost ({type(exc).__name__}: {exc})"
 
 
 def _terminate(pool: cf.Executor) -> None:
