@@ -251,6 +251,25 @@ class _Runner(PointRunner):
 # ----------------------------------------------------------------------------------------------- front door
 
 
+def _check_points(ac: Aircraft, cond: FlightCondition, pl: SweepPlan) -> None:
+    """Every point's condition and aircraft (mass [kg], centre of gravity [m]) is valid: ``ValueError``
+    naming the axis and value, before any trim."""
+    for a in pl.axes:
+        for v in a.values:
+            if a.kind == "condition":
+                try:
+                    cond.replace(**{a.key: v})
+                except ValueError as exc:
+                    raise ValueError(f"sweep axis {a.name}: {exc}") from None
+            else:
+                base = ac.mass
+                try:
+                    with_overrides(ac, mass_kg=v if a.name == "mass" else None,
+                                   cg_m=[v, *base.cg_m[1:]] if a.name == "cg_x" else None)
+                except Exception as exc:
+                    raise ValueError(f"sweep axis {a.name} = {v:g}: {exc}") from None
+
+
 def define(
     aircraft: Aircraft | str | os.PathLike = "bell206",
     axes: Mapping[str, Any] | Sequence[SweepAxis] = (),
@@ -316,21 +335,7 @@ def define(
         raise ValueError(f"trim set: {exc}") from None
     ctx = ctx.replace(residual_sigs=probe.residual_signals,
                       output_sigs=output_signals(ac, settings, t_res))
-    # every point's condition and aircraft is valid, checked here before any trim
-    for a in pl.axes:
-        for v in a.values:
-            if a.kind == "condition":
-                try:
-                    cond.replace(**{a.key: v})
-                except ValueError as exc:
-                    raise ValueError(f"sweep axis {a.name}: {exc}") from None
-            else:
-                base = ac.mass
-                try:
-                    with_overrides(ac, mass_kg=v if a.name == "mass" else None,
-                                   cg_m=[v, *base.cg_m[1:]] if a.name == "cg_x" else None)
-                except Exception as exc:
-                    raise ValueError(f"sweep axis {a.name} = {v:g}: {exc}") from None
+    _check_points(ac, cond, pl)
     # an unknown solver option fails here; types and ranges are checked by the solver at the first point
     import inspect
 
