@@ -12,17 +12,15 @@ import time
 
 import numpy as np
 
-from rotortrim import _jit
-
-# numba's kernels now, before this module's cached loop is decorated: the loop compiles aircraft_rhs into
-# itself, so its cache must live in the folder keyed by the kernel sources (rotortrim._numba_cache), not
-# beside this file; and the batch figure is the parallel kernel's (rotortrim.sim.aot, rule 3)
-njit = _jit.load().njit
-
-from rotortrim.aircraft import load_aircraft  # noqa: E402
-from rotortrim.model.aircraft import aircraft_rhs  # noqa: E402
-from rotortrim.sim.condition import FlightCondition  # noqa: E402
-from rotortrim.sim.simulator import Simulator, controls_array  # noqa: E402
+# rotortrim's njit (numba's, after pointing its cache at the folder keyed by the kernel sources,
+# rotortrim._jit rule 3): this module's cached loop compiles aircraft_rhs into itself, so its cache must live
+# there, not beside this file. Importing a kernel module loads numba, so the batch figure is the parallel
+# kernel's (rotortrim.sim.aot, rule 3).
+from rotortrim._jit import njit
+from rotortrim.aircraft import load_aircraft
+from rotortrim.model.aircraft import aircraft_rhs
+from rotortrim.sim.condition import FlightCondition
+from rotortrim.sim.simulator import Simulator, controls_array
 
 
 @njit(cache=True)

@@ -19,7 +19,7 @@ import numpy as np
 
 import rotortrim
 from rotortrim.model.aircraft import aircraft_rhs, aircraft_rhs_given
-from rotortrim.sim.kernels import METHODS, RK_A, RK_B, RK_STAGES
+from rotortrim.sim.methods import METHODS, RK_A, RK_B, RK_STAGES
 
 
 def fly(sim, x0, u, en, n_hold, n_free, mode):

@@ -1,9 +1,12 @@
-"""The kernels compiled ahead of time (rotortrim.sim.aot) and the lazy njit (rotortrim._jit): same bits as
-numba's kernels, no numba in a process that only trims, and each rule of the two modules' docstrings."""
+"""The compiled core: the kernels compiled ahead of time (run time rotortrim.sim.aot, build
+rotortrim.sim.aot_build), the entry points that choose them or numba's kernels (rotortrim.sim.entries) and
+numba for the kernels (rotortrim._jit): same bits as numba's kernels, no numba in a process that only trims,
+and each rule of the modules' docstrings."""
 
 from __future__ import annotations
 
 import ast
+import inspect
 import json
 import os
 import shutil
@@ -18,7 +21,7 @@ import rotortrim
 from rotortrim import _jit, _numba_cache
 from rotortrim.cli.main import main
 from rotortrim.problems.rotorcraft import trim
-from rotortrim.sim import aot
+from rotortrim.sim import aot, aot_build, entries
 from rotortrim.sim.condition import FlightCondition
 
 ROOT = Path(rotortrim.__file__).parent
@@ -159,7 +162,7 @@ def _recorded_run_args():
     sim = Simulator(load_aircraft("bell206"))
     cond = FlightCondition(speed_m_s=10.0)
     x0 = sim.initial_state(cond)
-    return aot.record([lambda: sim.run(x0, None, cond, revolutions=1, average_revolutions=1)])["run_chunk"]
+    return aot_build.record([lambda: sim.run(x0, None, cond, revolutions=1, average_revolutions=1)])["run_chunk"]
 
 
 def _fresh(args):
@@ -170,14 +173,14 @@ def test_arguments_of_other_types_go_to_numba_with_the_same_result(extension):
     args = _recorded_run_args()
     a_ahead, a_jit = _fresh(args), _fresh(args)
     before = aot.counts()
-    n_ahead = aot.call("run_chunk", a_ahead)
+    n_ahead = entries.run_chunk(*a_ahead)
     assert aot.counts()["aot"] == before["aot"] + 1
     # the same run with its state in a strided (non-contiguous) array: not the compiled type
     x_strided = np.zeros(2 * a_jit[0].size)[::2]
     x_strided[:] = a_jit[0]
     a_jit = (x_strided, *a_jit[1:])
     assert aot.type_key(x_strided) == "<f81A"
-    n_jit = aot.call("run_chunk", a_jit)
+    n_jit = entries.run_chunk(*a_jit)
     assert aot.counts()["jit"] == before["jit"] + 1
     assert n_ahead == n_jit
     assert a_ahead[0].tobytes() == np.ascontiguousarray(a_jit[0]).tobytes()
@@ -273,8 +276,8 @@ def test_a_failed_build_says_why_and_keeps_the_extension(extension, monkeypatch,
         raise OSError("cc: command not found")
 
     monkeypatch.setattr(CC, "compile", no_compiler)
-    with pytest.raises(aot.BuildError, match="compiling the extension failed: OSError: cc: command not found"):
-        aot.build()
+    with pytest.raises(aot_build.BuildError, match="compiling the extension failed: OSError: cc: command not found"):
+        aot_build.build()
     assert main(["compile"]) == 1
     err = capsys.readouterr().err
     assert "cc: command not found" in err and "numba's kernels serve every command" in err
@@ -290,33 +293,101 @@ def test_compile_status(extension, capsys):
     assert status["entries"] == list(aot.compiled_entries())
 
 
+# ------------------------------------------------------------------------------ the entry points (entries)
+def test_every_entry_point_takes_its_kernels_parameters():
+    """entries rules 1 and 4: one entry point per name of aot.ENTRIES, with the kernel's parameters."""
+    assert set(entries.__all__) == set(aot.ENTRIES) == set(aot_build.KERNELS)
+    assert list(aot_build.KERNELS) == list(aot.ENTRIES)
+    for name in aot.ENTRIES:
+        kernel = inspect.signature(aot_build.KERNELS[name].py_func).parameters
+        entry = inspect.signature(getattr(entries, name)).parameters
+        assert list(entry) == list(kernel), name
+        assert all(p.kind is inspect.Parameter.POSITIONAL_OR_KEYWORD and p.default is p.empty for p in entry.values())
+
+
+def test_the_run_time_side_imports_neither_numba_nor_kernels_nor_the_simulator():
+    """aot rule 5: circle two is gone (the build imports the simulator; the run time does not)."""
+    def imports(module: str) -> set[str]:
+        tree = ast.parse((ROOT / module).read_text(encoding="utf-8"))
+        out = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                out |= {node.module} | {f"{node.module}.{a.name}" for a in node.names}
+            elif isinstance(node, ast.Import):
+                out |= {a.name for a in node.names}
+        return out
+
+    upward = {"rotortrim.sim.simulator", "rotortrim.sim.aot_build"}
+    kernels = {"rotortrim.sim.kernels", "rotortrim.model.aircraft"}
+    for module, forbidden in (("sim/aot.py", upward | kernels), ("sim/entries.py", upward)):
+        found = imports(module)
+        assert not {m for m in found if m.split(".")[0] == "numba"} and not found & forbidden, (module, found)
+    # the entry points import a kernel module only inside a function, on numba's path (entries rule 2)
+    top = {n.module for n in ast.parse((ROOT / "sim/entries.py").read_text()).body if isinstance(n, ast.ImportFrom)}
+    assert not top & kernels, top
+    assert {"rotortrim.sim.simulator.Simulator", "rotortrim.sim.kernels"} <= imports("sim/aot_build.py")
+
+
+def test_constants_and_entry_points_import_no_numba():
+    """_jit rule 4: what other layers read lives outside the kernel modules; entries rule 2."""
+    code = (
+        "import sys, rotortrim.model.layout, rotortrim.model.pack, rotortrim.model.atmosphere, "
+        "rotortrim.model.momentum, rotortrim.sim.methods, rotortrim.sim.entries, rotortrim.sim.aot, "
+        "rotortrim.sim.simulator, rotortrim._jit; print('numba' in sys.modules, rotortrim._jit.loaded())"
+    )
+    assert _python(code).split() == ["False", "False"]
+
+
 # ------------------------------------------------------------------------------------------------ _jit
 def test_every_module_that_defines_a_kernel_is_in_the_kernel_hash():
+    """And every rotortrim module a kernel module imports from (the constants numba freezes into them)."""
     hashed = {p.resolve() for pattern in _numba_cache.KERNEL_SOURCES for p in ROOT.glob(pattern)}
-    defining = set()
+    defining, read = set(), set()
     for path in ROOT.rglob("*.py"):
         tree = ast.parse(path.read_text(encoding="utf-8"))
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.module in ("rotortrim._jit", "numba") and any(
                     a.name == "njit" for a in node.names):
                 defining.add(path.resolve())
+        if path.resolve() in defining:
+            for node in ast.walk(tree):
+                if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("rotortrim.") and \
+                        node.module != "rotortrim._jit":
+                    read.add((ROOT / (node.module.removeprefix("rotortrim.").replace(".", "/") + ".py")).resolve())
     assert defining, "no kernel module found"
-    assert defining <= hashed, sorted(str(p) for p in defining - hashed)
+    assert ROOT / "sim" / "methods.py" in read
+    assert defining | read <= hashed, sorted(str(p) for p in (defining | read) - hashed)
 
 
-def test_stand_ins_become_numbas_dispatchers_and_work_from_other_jit_code():
+def test_kernels_are_numbas_own_dispatchers_with_the_kernel_keyed_cache():
+    """_jit rules 2 and 3: importing a kernel module imports numba, its cache pointed at the kernel-keyed
+    folder first; every kernel is numba's dispatcher, callable from the user's own numba code."""
     code = (
-        "import sys, pickle; from rotortrim.model.vec import add; import rotortrim.model.rotor as rotor; "
-        "from rotortrim import _jit; assert isinstance(add, _jit.Kernel) and not _jit.loaded(); "
-        "assert 'numba' not in sys.modules; "
-        "import numba\n"
+        "import sys, pickle; from rotortrim import _jit; assert 'numba' not in sys.modules; "
+        "from rotortrim.model.vec import add; import rotortrim.model.rotor as rotor; import numba; "
+        "from numba.core import config; from numba.core.registry import CPUDispatcher; "
+        "from rotortrim._numba_cache import kernel_hash\n"
         "@numba.njit\n"
         "def twice(a):\n"
         "    return add(a, a)\n"
-        "print(twice((1.0, 2.0, 3.0)), _jit.loaded(), type(rotor.blade_flap_terms).__name__, "
-        "type(rotor.add).__name__, pickle.loads(pickle.dumps(add)) is rotor.add)"
+        "print(twice((1.0, 2.0, 3.0)), _jit.loaded(), type(rotor.blade_flap_terms) is CPUDispatcher, "
+        "rotor.add is add, pickle.loads(pickle.dumps(add)) is add, config.CACHE_DIR.endswith(kernel_hash()))"
     )
-    assert _python(code).split() == ["(2.0,", "4.0,", "6.0)", "True", "CPUDispatcher", "CPUDispatcher", "True"]
+    assert _python(code).split() == ["(2.0,", "4.0,", "6.0)", "True", "True", "True", "True", "True"]
+
+
+def test_no_module_rewrites_another_modules_names():
+    """_jit rule 3: no stand-ins swapped for dispatchers, no numba private typing hook."""
+    for path in ROOT.rglob("*.py"):
+        text = path.read_text(encoding="utf-8")
+        assert "_numba_type_" not in text, path
+        for node in ast.walk(ast.parse(text)):
+            targets = node.targets if isinstance(node, ast.Assign) else []
+            for t in targets:  # vars(module)[name] = ..., globals of another module
+                assert not (isinstance(t, ast.Subscript) and isinstance(t.value, ast.Call)
+                            and getattr(t.value.func, "id", "") == "vars"), path
+            if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "setattr" and node.args:
+                assert not (isinstance(node.args[0], ast.Subscript) and "sys.modules" in ast.unparse(node.args[0])), path
 
 
 def test_threads_asked_for_before_numba_is_loaded_apply_when_it_is():
@@ -328,9 +399,13 @@ def test_threads_asked_for_before_numba_is_loaded_apply_when_it_is():
     assert _python(code).split() == ["1", "1"]
 
 
-def test_the_pure_python_prange_stand_in_is_range():
-    from rotortrim._jit import _PRANGE
+def test_njit_is_numbas_decorator():
+    numba = _jit.load()
 
-    assert list(_PRANGE(2, 5)) == [2, 3, 4]
-    with pytest.raises(TypeError, match="keyword options only"):
-        _jit.njit("f8(f8)")
+    def plus_one(a):
+        return a + 1.0
+
+    kernel = _jit.njit(error_model="numpy")(plus_one)
+    assert isinstance(kernel, numba.core.registry.CPUDispatcher) and kernel(1.0) == 2.0
+    with pytest.raises(TypeError):
+        _jit.njit("f8(f8)")  # numba's explicit signatures are not used by rotortrim's kernels

@@ -10,8 +10,8 @@ import rotortrim
 ROOT = Path(rotortrim.__file__).parent
 
 # Rank of each top-level module or package; a module may import only from ranks below its own (and from
-# its own package). The vocabulary (signals), file writing (_io), the numba cache set-up and the lazy njit
-# (_jit, above the cache set-up it configures) are below all.
+# its own package). The vocabulary (signals), file writing (_io), the numba cache set-up and numba for the
+# kernels with their threads (_jit, above the cache set-up it configures) are below all.
 RANK = {
     "signals": 0, "_io": 0, "_numba_cache": 0, "_jit": 0.5, "limits": 0, "_longrun": 0,
     "airfoils": 1, "aircraft": 2, "model": 3, "sim": 4, "solver": 4,

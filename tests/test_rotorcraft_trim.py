@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rotortrim.aircraft import inertia_tensor, load_aircraft, with_overrides
-from rotortrim.model.inflow import glauert_inflow
+from rotortrim.model.momentum import glauert_inflow
 from rotortrim.problems.rotorcraft import VARIABLE_NAMES, trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator

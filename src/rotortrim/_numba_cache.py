@@ -5,12 +5,12 @@ in other modules, so an edit to ``model/rotor.py`` would leave a stale ``aircraf
 Keying the cache folder by the content of all kernel sources makes every edit of one start a fresh cache
 (the kernels compiled ahead of time, :mod:`rotortrim.sim.aot`, live in the same folder).
 
-:func:`configure` runs when numba is loaded for the kernels (:func:`rotortrim._jit.load`), before any
-numba dispatcher is made: numba reads its cache folder when a cached function is decorated. It sets numba's
-own configuration (``numba.core.config.CACHE_DIR``), never ``os.environ``, so the user's other code and
-subprocesses see their own environment unchanged. A user's ``NUMBA_CACHE_DIR`` is respected. Folders of
-other kernel versions are pruned: the :data:`KEEP` most recently used are kept (another installed version
-may still be using one), older ones are deleted.
+:func:`configure` runs when numba is loaded for the kernels (:func:`rotortrim._jit.load`, which the first
+kernel's decorator calls), before any numba dispatcher is made: numba reads its cache folder when a cached
+function is decorated. It sets numba's own configuration (``numba.core.config.CACHE_DIR``), never
+``os.environ``, so the user's other code and subprocesses see their own environment unchanged. A user's
+``NUMBA_CACHE_DIR`` is respected. Folders of other kernel versions are pruned: the :data:`KEEP` most
+recently used are kept (another installed version may still be using one), older ones are deleted.
 """
 
 from __future__ import annotations
@@ -21,10 +21,11 @@ import shutil
 import time
 from pathlib import Path
 
-#: Every source file of a compiled kernel, and the packed-array layout they read (``tests/test_aot.py`` checks
-#: that every module decorating a kernel is here). The simulator and the rest of ``sim/`` are not: editing
-#: them recompiles nothing.
-KERNEL_SOURCES = ("model/*.py", "sim/kernels.py")
+#: Every source file of a compiled kernel, and the constants they read, which numba freezes into them (the
+#: packed-array layout, the Runge-Kutta tableaux of ``sim/methods.py``; ``tests/test_aot.py`` checks that every
+#: module decorating a kernel or giving a kernel a constant is here). The simulator, the entry points and the
+#: rest of ``sim/`` are not: editing them recompiles nothing.
+KERNEL_SOURCES = ("model/*.py", "sim/kernels.py", "sim/methods.py")
 #: Cache folders (kernel versions) kept besides the current one.
 KEEP = 4
 _configured: Path | None = None

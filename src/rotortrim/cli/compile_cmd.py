@@ -1,8 +1,8 @@
 """``rotortrim compile``: compile the model kernels now, so that later commands start fast.
 
 Fills numba's cache with the run kernels (about a minute the first time) and compiles the same kernels
-ahead of time into an extension module that a later process loads without numba
-(:mod:`rotortrim.sim.aot`): ``rotortrim trim`` then starts in about 0.4 s instead of 1 s. ``make setup``
+ahead of time into an extension module (:mod:`rotortrim.sim.aot_build`) that a later process loads without
+numba (:mod:`rotortrim.sim.aot`): ``rotortrim trim`` then starts in about 0.4 s instead of 1 s. ``make setup``
 runs it. ``--status`` only says what is compiled.
 
 Exit codes: 0 compiled (or, with ``--status``, the extension is usable), 1 the extension could not be
@@ -36,11 +36,11 @@ def add_parser(subparsers) -> None:
 
 def build(verbose: bool = False):
     """Compile every entry of :data:`rotortrim.sim.aot.ENTRIES`: the exemplars are the hold-mode runs and a
-    short free flight. Returns the extension's path; raises :class:`rotortrim.sim.aot.BuildError`."""
+    short free flight. Returns the extension's path; raises :class:`rotortrim.sim.aot_build.BuildError`."""
     from rotortrim.flight.free import flight_exemplar
-    from rotortrim.sim import aot
+    from rotortrim.sim import aot_build
 
-    return aot.build(verbose=verbose, exemplars=(aot.simulator_exemplar, flight_exemplar))
+    return aot_build.build(verbose=verbose, exemplars=(aot_build.simulator_exemplar, flight_exemplar))
 
 
 def _status() -> dict:
@@ -59,13 +59,13 @@ def _status() -> dict:
 
 def run(args: argparse.Namespace) -> int:
     """Compile (or with ``--status`` report); 0 when the extension is usable afterwards, else 1."""
-    from rotortrim.sim import aot
-
     if not args.status:
+        from rotortrim.sim.aot_build import BuildError  # numba and the kernels: not for --status
+
         t0 = time.perf_counter()
         try:
             path = build(verbose=args.verbose)
-        except aot.BuildError as exc:
+        except BuildError as exc:
             print(f"rotortrim compile: error: {exc}; numba's kernels serve every command (start-up about "
                   "1 s instead of 0.4 s)", file=sys.stderr)
             return C.EXIT_FAILED

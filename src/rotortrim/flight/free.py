@@ -12,9 +12,9 @@ with the gains k [s = rad per rad/s] and signs s of :class:`Scas` (default signs
 model's control conventions, docs/conventions.md, positive gains then oppose the rate: a right roll
 brings the disc left, a nose-up pitch brings it forward, a nose-right yaw adds tail-rotor thrust). The
 feedback acts on the rates' departure from the trim's (non-zero in a steady turn), so a trim with the SCAS
-on is still a trim. The whole run is one compiled loop (:func:`rotortrim.sim.kernels.flight_kernel`): the
-pilot inputs are a per-step schedule, the feedback is applied at every Runge-Kutta stage from that stage's
-rates.
+on is still a trim. The whole run is one compiled loop (:func:`rotortrim.sim.kernels.flight_kernel`, called
+through its entry point :func:`rotortrim.sim.entries.flight_kernel`): the pilot inputs are a per-step
+schedule, the feedback is applied at every Runge-Kutta stage from that stage's rates.
 
 The release puts the body on the trim's periodic orbit (:func:`release_offset`): a trim holds the body's
 velocities and rates at their revolution means, but free flight at a trim is periodic, the rotor's n/rev
@@ -39,9 +39,9 @@ from rotortrim import signals as S
 from rotortrim._io import atomic_write
 from rotortrim._longrun import run_in_chunks
 from rotortrim.model import layout as L
-from rotortrim.sim import aot
+from rotortrim.sim import entries
 from rotortrim.sim.condition import FlightCondition, real_number
-from rotortrim.sim.kernels import METHODS, N_STAGES_MAX
+from rotortrim.sim.methods import METHODS, N_STAGES_MAX
 from rotortrim.sim.simulator import Simulator
 
 #: Longest free flight accepted [s] (the time history is kept in memory: about 1 MB per simulated second).
@@ -416,7 +416,7 @@ def release_offset(simulator: Simulator, held: np.ndarray, u: np.ndarray, en: np
     acc = np.zeros((n, 6))
     y, xd, work = np.zeros(simulator.n_outputs), np.zeros(nx), np.zeros(simulator.n_work)
     for k in range(n):
-        aot.call("aircraft_rhs", (np.ascontiguousarray(held[k, :nx]), u, en, False, simulator.model, xd, y, work))
+        entries.aircraft_rhs(np.ascontiguousarray(held[k, :nx]), u, en, False, simulator.model, xd, y, work)
         acc[k] = y[:6]
     b = acc - acc.mean(axis=0)
     dt = simulator.dt_for(held[-1, L.X_OMEGA])  # the held revolution's own step (the rotor speed is held)
@@ -488,9 +488,9 @@ def fly(
     y, work, u, rate_buf, rates = np.zeros(ny), np.zeros(simulator.n_work), np.zeros(L.N_U), np.zeros((n_filt, 3)), np.zeros(3)
 
     def kernel(begin: int, end: int) -> int:
-        return aot.call("flight_kernel", (x, sched, gains, rates_ref, en, n_hold, METHODS[simulator.method], dt,
-                                          simulator.model, rec, u_rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work,
-                                          u, rate_buf, rates, begin, end))
+        return entries.flight_kernel(x, sched, gains, rates_ref, en, n_hold, METHODS[simulator.method], dt,
+                                     simulator.model, rec, u_rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work, u,
+                                     rate_buf, rates, begin, end)
 
     n_rev = simulator.steps_per_rev
     offset = np.zeros(6)
@@ -525,7 +525,7 @@ def fly(
 def flight_exemplar() -> None:
     """A short free flight of the default aircraft (one revolution held, so that the release offset runs, then
     one step free, with the SCAS): the calls that give the compiled-ahead kernels' flight signatures
-    (:func:`rotortrim.sim.aot.build`, ``rotortrim compile``)."""
+    (:func:`rotortrim.sim.aot_build.build`, ``rotortrim compile``)."""
     from rotortrim.aircraft import load_aircraft
 
     sim = Simulator(load_aircraft("bell206"))

@@ -69,7 +69,8 @@ it like a climb (:func:`rotortrim.model.rotor.rotor_loads`). For a coaxial in ho
 lower rotor in the upper rotor's contracted wake gives an induced power 1.281 times two isolated rotors' at equal
 thrusts (Leishman, Principles of Helicopter Aerodynamics, 2nd ed.; Harrington 1951, NACA TN 2318); one uniform
 inflow per rotor reproduces it with the factor f = 0.921 (docs/aircraft.md, rotor-rotor interference).
-:func:`glauert_inflow` (Python) solves the uniform balance itself, for the starting inflow of a run.
+:func:`rotortrim.model.momentum.glauert_inflow` (Python, in a module without kernels) solves the uniform
+balance itself, for the starting inflow of a run.
 """
 
 import math
@@ -263,48 +264,3 @@ def rotor_wash(x, rp, irotor, factor, r_p, vb, wb, r_disc):
     g = 1.0 if t >= 1.0 else t * t * (3.0 - 2.0 * t)
     vi = g * factor * v0
     return (vi * c[R_C + 2], vi * c[R_C + 5], vi * c[R_C + 8])  # v_0 along z_s, in body axes: C_bs[:, 2]
-
-
-def glauert_inflow(thrust_N: float, rho: float, area_m2: float, v_shaft, kappa: float = 1.0) -> float:
-    """Uniform induced velocity [m/s] solving the uniform model's balance (module docstring):
-    v = kappa v_m with v_m = T / (2 rho A sqrt(V_xy^2 + (V_c + v_m)^2)) (Glauert).
-
-    Newton iteration on the residual, started from the hover value plus the climb (monotonic for T > 0,
-    V_c + v_m > 0).
-
-    Parameters
-    ----------
-    thrust_N : float
-        Rotor thrust T [N] along the thrust direction (-z of the shaft frame); T <= 0 gives 0.
-    rho : float
-        Air density [kg/m^3].
-    area_m2 : float
-        Disc area A = pi R^2 [m^2].
-    v_shaft : array_like, shape (3,)
-        The hub's air-relative velocity [m/s] in the shaft frame (z along the shaft, away from the
-        thrust), so the climb velocity through the disc is V_c = -v_shaft[2].
-    kappa : float, optional
-        Induced-power factor (dimensionless; 1: ideal momentum theory).
-
-    Returns
-    -------
-    float
-        The induced velocity v_i [m/s] along +z of the shaft frame (>= 0).
-    """
-
-    v_xy2 = float(v_shaft[0] ** 2 + v_shaft[1] ** 2)
-    v_c = -float(v_shaft[2])
-    if thrust_N <= 0.0:
-        return 0.0
-    k = thrust_N / (2.0 * rho * area_m2)
-    v = max(math.sqrt(k), k / max(math.sqrt(v_xy2), 1e-9)) if v_xy2 > 0 else math.sqrt(k)
-    v = max(v, -v_c + 1e-3) if v_c < 0 else v
-    for _ in range(100):
-        vt = math.sqrt(v_xy2 + (v_c + v) ** 2)
-        f = v * vt - k
-        df = vt + v * (v_c + v) / vt
-        dv = -f / df
-        v = max(v + dv, 0.5 * v)
-        if abs(dv) < 1e-12 * max(1.0, v):
-            break
-    return kappa * v

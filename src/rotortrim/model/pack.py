@@ -101,26 +101,6 @@ class PackedModel:
         """The rotors' names, in packed order."""
         return tuple(r.name for r in self.aircraft.rotors)
 
-    def rotor_output(self, y: np.ndarray, rotor: int | str, key: int) -> np.ndarray:
-        """Pick ``layout.RO_*`` entry ``key`` of a rotor from an output vector (or an array of them).
-
-        Parameters
-        ----------
-        y : ndarray, shape (..., n_outputs)
-            Output vector(s) (SI units, angles in rad), the last axis in :attr:`output_signals` order.
-        rotor : int or str
-            The rotor's index or name.
-        key : int
-            Entry of the rotor's output block (``layout.RO_THRUST`` [N], ``RO_POWER`` [W] ...).
-
-        Returns
-        -------
-        ndarray, shape (...)
-            That entry of every vector, in its SI unit (the unit of ``layout.RO_*``).
-        """
-        i = rotor if isinstance(rotor, int) else self.rotor_names.index(rotor)
-        return y[..., int(self.rp[i, L.R_OOFF]) + key]
-
 
 def _flap_dofs(rotor: Rotor) -> tuple[int, list[tuple[int, float]]]:
     """Number of flap degrees of freedom and (dof, sign) of each blade.

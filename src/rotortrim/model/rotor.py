@@ -190,14 +190,9 @@ def blade_position(k, n_pos, az0, precone, sign, q, q_dot):
 
 
 @njit(cache=True, inline="always")
-def blade_axes(psi, beta, dirn):
-    """cos/sin of psi and beta and the blade's unit vectors e_r, e_t, u, w, h (module docstring)."""
-    return blade_axes_cs(math.cos(psi), math.sin(psi), beta, dirn)
-
-
-@njit(cache=True, inline="always")
 def blade_axes_cs(cp, sp, beta, dirn):
-    """:func:`blade_axes` from cos(psi) = ``cp`` and sin(psi) = ``sp``."""
+    """cos/sin of psi and beta and the blade's unit vectors e_r, e_t, u, w, h (module docstring), from
+    cos(psi) = ``cp`` and sin(psi) = ``sp``."""
     cb = math.cos(beta)
     sb = math.sin(beta)
     e_r = (-cp, dirn * sp, 0.0)

@@ -32,7 +32,7 @@ from rotortrim import signals as S
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import load_aircraft, with_overrides
 from rotortrim.model import layout as L
-from rotortrim.model.inflow import glauert_inflow
+from rotortrim.model.momentum import glauert_inflow
 from rotortrim.problems.configuration import axis_specs, first_jacobian_check
 from rotortrim.problems.validity import validity_warnings
 from rotortrim.sim.condition import FlightCondition, real_number

@@ -1,15 +1,12 @@
-"""The run kernels compiled ahead of time, so that a process that trims starts without numba.
+"""The extension compiled ahead of time, at run time: found, checked, and chosen for a call or not.
 
 A trim from the command line spends about 0.05 s in its kernels and, with numba's just-in-time kernels,
-about 0.6 s more importing numba and loading them from its cache. :func:`build` (``rotortrim compile``,
-run by ``make setup``) compiles the kernels that Python calls, :data:`ENTRIES` (every hold-mode run goes
-through :func:`rotortrim.sim.kernels.run_chunk` or :func:`rotortrim.sim.kernels.batch_chunk`, every free
-flight through :func:`rotortrim.sim.kernels.flight_kernel` and, for its release,
-:func:`rotortrim.model.aircraft.aircraft_rhs`), into an ordinary CPython extension module (``numba.pycc``)
-that needs only numpy at run time: the same Python source, the same LLVM, code for this CPU, and the same
-bits as the just-in-time kernels (``tests/test_aot.py``). Their signatures are recorded from real calls
-(the exemplars :func:`build` runs), never written by hand. Every call of an entry goes through
-:func:`call`, which follows these rules:
+about 0.6 s more importing numba and loading them from its cache. ``rotortrim compile``
+(:func:`rotortrim.sim.aot_build.build`, run by ``make setup``) compiles the kernels that Python calls,
+:data:`ENTRIES`, into an ordinary CPython extension module (``numba.pycc``) that needs only numpy at run
+time: the same Python source, the same LLVM, code for this CPU, and the same bits as numba's kernels
+(``tests/test_aot.py``). Every call of an entry goes through the entry point of the same name in
+:mod:`rotortrim.sim.entries`, which asks :func:`compiled` for the extension's function; the rules:
 
 1. The extension lives in the kernel-keyed cache folder (:func:`folder`), with a manifest of the numpy
    version, the CPU and the argument types it was compiled for. An extension of other kernel sources (the
@@ -25,6 +22,9 @@ bits as the just-in-time kernels (``tests/test_aot.py``). Their signatures are r
    entry runs one run, which costs the same either way, and always takes the extension.
 4. Without the extension (not built yet, built for other sources, no C compiler), or with the
    environment variable ``ROTORTRIM_AOT=0``, every call goes to numba's kernels, with the same results.
+5. This module imports neither numba, nor a kernel module, nor the simulator (``tests/test_aot.py``): the
+   build, :mod:`rotortrim.sim.aot_build`, imports them and this module, never the other way round. While
+   the build records the exemplars' calls (:func:`recording`), every call goes to numba's kernels.
 """
 
 from __future__ import annotations
@@ -34,28 +34,25 @@ import importlib.util
 import json
 import os
 import platform
-import shutil
-import sys
 import sysconfig
-import tempfile
 import time
-import warnings
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from rotortrim import _jit, _numba_cache
-from rotortrim._io import atomic_write_text
-from rotortrim.sim import kernels
 
-#: The kernels that may be compiled ahead of time, and the module that defines each.
-ENTRIES = {
-    "run_chunk": "rotortrim.sim.kernels",  # one hold-mode or free run (Simulator.run, one-run batches)
-    "batch_chunk": "rotortrim.sim.kernels",  # a batch of runs (Simulator.run_batch): the trims' Jacobians
-    "flight_kernel": "rotortrim.sim.kernels",  # a free flight with SCAS and pilot inputs (rotortrim.flight)
-    "aircraft_rhs": "rotortrim.model.aircraft",  # one right-hand side (the free flight's release offset)
-}
+#: The kernels that may be compiled ahead of time: each has an entry point of its name in
+#: :mod:`rotortrim.sim.entries` (the kernels themselves: :data:`rotortrim.sim.aot_build.KERNELS`).
+ENTRIES = (
+    "run_chunk",  # one hold-mode or free run (Simulator.run, one-run batches)
+    "batch_chunk",  # a batch of runs (Simulator.run_batch): the trims' Jacobians
+    "flight_kernel",  # a free flight with SCAS and pilot inputs (rotortrim.flight)
+    "aircraft_rhs",  # one right-hand side (the free flight's release offset)
+)
 #: Serial batch time [s] after which a process with several kernel threads loads numba's parallel kernels.
 SWITCH_S = 1.0
 MODULE_NAME = "_rotortrim_aot"
@@ -64,12 +61,7 @@ MANIFEST = "manifest.json"
 _state: dict[str, Any] = {"loaded": False, "module": None, "manifest": None, "why_not": "", "serial_s": 0.0,
                           "calls": {"aot": 0, "jit": 0}}
 _tuple_keys: dict[int, tuple[object, str]] = {}
-_announced: set[str] = set()
-_recorder: dict[str, tuple] | None = None  # while :func:`build` records the simulator's arguments
-
-
-class BuildError(RuntimeError):
-    """The extension could not be compiled (the reason in the message); numba's kernels still serve."""
+_recorder: dict[str, tuple] | None = None  # while the build records the exemplars' arguments (rule 5)
 
 
 # ------------------------------------------------------------------------------------------- identity
@@ -206,48 +198,33 @@ def _find():
     return module, ""
 
 
-def announce_compile(kernel) -> None:
-    """Say once per kernel, on stderr, that numba is compiling it when its cache does not hold it yet."""
-    name = getattr(kernel, "__name__", str(kernel))
-    if name in _announced:
-        return
-    _announced.add(name)
-    kernel = getattr(kernel, "dispatcher", kernel)  # a stand-in (rotortrim._jit.Kernel) before numba is loaded
-    try:  # numba internals; absence of the index file = not cached yet
-        cached = os.path.exists(kernel._cache._cache_file._index_path)
-    except AttributeError:
-        cached = True
-    if not cached and not kernel.signatures:
-        print("rotortrim: compiling the model kernels (first run only, cached afterwards; ~1 min)...", file=sys.stderr)
-
-
-def call(name: str, args: tuple):
-    """Run kernel ``name`` of :data:`ENTRIES` on ``args`` (a tuple, in the kernel's order): the extension's
-    when the module's rules allow, numba's otherwise. Returns what the kernel returns."""
-    if _recorder is not None:
+# ---------------------------------------------------------------------------------------- choosing
+def compiled(name: str, args: tuple, batch: bool = False) -> Callable[..., Any] | None:
+    """The extension's function for entry ``name`` of :data:`ENTRIES` on ``args`` (a tuple, in the kernel's
+    order) when the module's rules allow (``batch``: a batch of runs, rule 3), else ``None``: the caller
+    runs numba's kernel. Counts the call as the extension's (``aot``) or numba's (``jit``)."""
+    if _recorder is not None:  # rule 5: numba's kernels compile for the recorded types
         _recorder.setdefault(name, args)
+        _state["calls"]["jit"] += 1
+        return None
     module = load()
-    batch = name == "batch_chunk"
     if module is not None and _key_matches(name, args) and (
         not batch or _jit.threads() == 1 or not (_jit.loaded() or _state["serial_s"] >= SWITCH_S)
     ):
         _state["calls"]["aot"] += 1
-        if not batch:
-            return getattr(module, name)(*args)
-        t0 = time.perf_counter()
-        out = getattr(module, name)(*args)
-        _state["serial_s"] += time.perf_counter() - t0
-        return out
+        return getattr(module, name)
     _state["calls"]["jit"] += 1
-    kernel = _kernel(name)
-    announce_compile(kernel)
-    return kernel(*args)
+    return None
 
 
-def _kernel(name: str):
-    """numba's kernel ``name`` (its stand-in before numba is loaded)."""
-    return getattr(kernels, name) if ENTRIES[name] == kernels.__name__ else getattr(
-        importlib.import_module(ENTRIES[name]), name)
+def run_serial_batch(function: Callable[..., Any], args: tuple) -> Any:
+    """``function(*args)``, the extension's serial batch kernel, its time [s] counted towards the switch to
+    numba's parallel kernels (rule 3)."""
+    t0 = time.perf_counter()
+    try:
+        return function(*args)
+    finally:
+        _state["serial_s"] += time.perf_counter() - t0
 
 
 def _key_matches(name: str, args: tuple) -> bool:
@@ -261,101 +238,19 @@ def counts() -> dict[str, int]:
 
 
 def reset() -> None:
-    """Forget the extension looked for and the serial time counted (tests; after :func:`build`)."""
+    """Forget the extension looked for and the serial time counted (tests; after a build)."""
     _state.update(loaded=False, module=None, manifest=None, why_not="", serial_s=0.0)
     _tuple_keys.clear()
 
 
-# ---------------------------------------------------------------------------------------- building
-def simulator_exemplar() -> None:
-    """The runs whose calls give the signatures of ``run_chunk`` and ``batch_chunk``: a one-revolution run and
-    a two-run batch of the default aircraft through :class:`~rotortrim.sim.simulator.Simulator`, as every
-    trim makes them."""
-    from rotortrim.aircraft import load_aircraft
-    from rotortrim.sim.condition import FlightCondition
-    from rotortrim.sim.simulator import Simulator
-
-    sim = Simulator(load_aircraft("bell206"))
-    cond = FlightCondition(speed_m_s=10.0)
-    x0 = sim.initial_state(cond)
-    sim.run(x0, None, cond, revolutions=1, average_revolutions=1)
-    sim.run_batch(np.stack([x0, x0]), np.zeros(4), cond.environment(), revolutions=1, average_revolutions=1)
-
-
-def record(exemplars) -> dict[str, tuple]:
-    """The first arguments each entry was called with while the callables ``exemplars`` ran (through numba's
-    kernels)."""
+@contextmanager
+def recording() -> Iterator[dict[str, tuple]]:
+    """While the ``with`` block runs, every entry goes to numba's kernel and the first arguments each entry
+    is called with are recorded into the dictionary yielded (rule 5; :func:`rotortrim.sim.aot_build.record`)."""
     global _recorder
     recorded: dict[str, tuple] = {}
-    _recorder = recorded
-    saved = _state["loaded"], _state["module"]
-    _state["loaded"], _state["module"] = True, None  # numba's kernels: they compile for the recorded types
+    outer, _recorder = _recorder, recorded
     try:
-        for exemplar in exemplars:
-            exemplar()
+        yield recorded
     finally:
-        _recorder = None
-        _state["loaded"], _state["module"] = saved
-    return recorded
-
-
-def build(verbose: bool = False, exemplars=None) -> Path:
-    """Compile the entries that the callables ``exemplars`` call (default :func:`simulator_exemplar`: the
-    hold-mode runs; ``rotortrim compile`` adds a free flight) into the extension (:func:`extension_path`) and
-    write its manifest; returns the extension's path. Takes about 10-20 s (and loads numba's kernels,
-    compiling them if their cache is cold); ``verbose`` shows the C compiler's commands. Raises
-    :class:`BuildError` with the reason (no C compiler, no Python headers ...); whatever was there before
-    stays."""
-    numba = _jit.load()
-
-    args = record((simulator_exemplar,) if exemplars is None else exemplars)
-    missing = {"run_chunk", "batch_chunk"} - set(args)
-    if missing:
-        raise BuildError(f"the exemplars did not call {sorted(missing)}: the entries and the simulator disagree")
-    unknown = set(args) - set(ENTRIES)
-    if unknown:  # pragma: no cover - call() refuses other names first
-        raise BuildError(f"unknown entries {sorted(unknown)}")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # numba.pycc's pending-deprecation notice
-        try:
-            from numba.pycc import CC
-        except ImportError as exc:  # a numba without pycc
-            raise BuildError(f"numba {numba.__version__} has no numba.pycc ({exc})") from None
-        out = folder()
-        out.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=".build-", dir=out))
-        try:
-            cc = CC(MODULE_NAME)
-            cc.output_dir = str(tmp)
-            cc.target_cpu = target_cpu()  # the just-in-time kernels' target: the same code, the same bits
-            cc.verbose = verbose
-            for name in ENTRIES:
-                if name not in args:
-                    continue
-                dispatcher = _kernel(name)
-                sig = tuple(numba.typeof(v) for v in args[name])
-                ret = dispatcher.overloads[sig].signature.return_type  # compiled by the exemplar's call
-                cc.export(name, ret(*sig))(dispatcher.py_func)
-            try:
-                cc.compile()
-            except Exception as exc:  # distutils/compiler errors have no common base class
-                raise BuildError(f"compiling the extension failed: {type(exc).__name__}: {exc}") from None
-            built = [p for p in tmp.iterdir() if p.name.startswith(MODULE_NAME) and p.suffix in (".so", ".pyd")]
-            if not built:
-                raise BuildError(f"the compiler wrote no extension module into {tmp}")
-            target = extension_path()
-            os.replace(built[0], target)
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
-    manifest = {
-        "kernel_hash": _numba_cache.kernel_hash(),
-        "numpy": np.__version__,
-        "numba": numba.__version__,
-        "cpu": cpu_id(),
-        "target_cpu": target_cpu(),
-        "python": sys.version.split()[0],
-        "entries": {name: [type_key(v) for v in args[name]] for name in ENTRIES if name in args},
-    }
-    atomic_write_text(folder() / MANIFEST, json.dumps(manifest, indent=1) + "\n")
-    reset()
-    return target
+        _recorder = outer

@@ -1,52 +1,28 @@
-"""Compiled fixed-step integration loops: one run, and a batch of independent runs across the cores.
+"""Compiled fixed-step integration loops: one run, a batch of independent runs across the cores, and a free
+flight with pilot inputs and rate feedback.
 
-Every method is an explicit Runge-Kutta scheme given by its Butcher tableau (``A`` stage coefficients,
-``B`` weights; the right-hand side does not depend on time, so the nodes ``c`` are not needed), run by
-one loop in :func:`run_kernel`:
+Every method is an explicit Runge-Kutta scheme given by its Butcher tableau (:mod:`rotortrim.sim.methods`,
+whose method codes the kernels take), run by one stage loop, :func:`rk_advance`, in every kernel here:
 
     k_i = f(x_n + dt sum_{j<i} A_ij k_j),    x_{n+1} = x_n + dt sum_i B_i k_i
-
-* ``euler``: forward Euler, 1 stage;
-* ``rk3``: Bogacki-Shampine third order (MATLAB/Simulink ``ode3``, the paper's solver), 3 stages;
-* ``rk4``: classical fourth order, 4 stages.
 
 Every step's first stage is evaluated at the step's start, so the outputs sampled there form an equally
 spaced series; averaging the last ``n_avg`` samples of a run whose step is a whole fraction of a rotor
 revolution is the exact mean over whole revolutions of every harmonic below the sampling limit.
+
+These are numba's kernels (:mod:`rotortrim._jit`): importing this module imports numba. Python calls
+:func:`run_chunk`, :func:`batch_chunk` and :func:`flight_kernel` through the entry points of the same names
+in :mod:`rotortrim.sim.entries`, which run the extension compiled ahead of time when it serves the call.
 """
 
 import math
 
 import numpy as np
+from numba import prange
 
-from rotortrim._jit import njit, prange
+from rotortrim._jit import njit
 from rotortrim.model.aircraft import aircraft_rhs
-
-# name: (A, B), A lower-triangular rows of the stages after the first
-TABLEAUX = {
-    "euler": ((), (1.0,)),
-    "rk3": (((0.5,), (0.0, 0.75)), (2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0)),
-    "rk4": (((0.5,), (0.0, 0.5), (0.0, 0.0, 1.0)), (1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0)),
-}
-METHODS = {name: m for m, name in enumerate(TABLEAUX)}  # method code passed to the kernels
-N_STAGES_MAX = max(len(b) for _, b in TABLEAUX.values())
-
-
-def _stack_tableaux():
-    """The tableaux as zero-padded arrays indexed by method code (numba freezes them as constants)."""
-    n = len(TABLEAUX)
-    a = np.zeros((n, N_STAGES_MAX, N_STAGES_MAX))
-    b = np.zeros((n, N_STAGES_MAX))
-    stages = np.zeros(n, dtype=np.int64)
-    for m, (rows, weights) in enumerate(TABLEAUX.values()):
-        for i, row in enumerate(rows):
-            a[m, i + 1, : len(row)] = row
-        b[m, : len(weights)] = weights
-        stages[m] = len(weights)
-    return a, b, stages
-
-
-RK_A, RK_B, RK_STAGES = _stack_tableaux()
+from rotortrim.sim.methods import N_STAGES_MAX, RK_A, RK_B, RK_STAGES
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -120,47 +96,6 @@ def run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_
 
 
 @njit(cache=True, error_model="numpy")
-def run_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, rec, k, xt, y, work):
-    """Integrate ``x`` in place for ``n_steps`` steps of ``dt`` seconds with method code ``method``: one
-    :func:`run_chunk` over the whole run.
-
-    ``k`` (``(N_STAGES_MAX, n_x)``) holds the stage derivatives and ``xt`` the trial state. ``y_avg``
-    receives the mean output over the last ``n_avg`` steps. ``rec`` (shape ``(n_steps + 1, n_x + n_y)`` or
-    ``(0, 0)``) receives the state and outputs at the start of every step, and the final state. Returns the
-    number of right-hand-side evaluations, negated if the state became non-finite (the run then stops and
-    ``y_avg`` is NaN).
-    """
-    for j in range(y_avg.shape[0]):
-        y_avg[j] = 0.0
-    n_rhs = run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, 0, n_steps, model, y_avg, rec, k, xt, y,
-                      work)
-    if n_rhs >= 0 and n_avg > 0:
-        for j in range(y_avg.shape[0]):
-            y_avg[j] /= n_avg
-    return n_rhs
-
-
-@njit(cache=True, parallel=True)
-def batch_kernel(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, model, y_avg, n_rhs, scratch, work):
-    """Run ``x.shape[0]`` independent runs (rows of every per-run array) in parallel over the cores, run
-    ``i`` with steps of ``dt[i]`` seconds (azimuth-locked: a whole fraction of a revolution at its rotor speed).
-
-    ``scratch`` has shape ``(n_runs, N_STAGES_MAX + 1, n_x)`` (stage derivatives, then the trial state) and
-    ``work`` ``(n_runs, n_w)``; ``y_avg`` ``(n_runs, n_y + n_y)``: columns ``n_y:`` are scratch for the
-    outputs.
-    """
-    n_runs = x.shape[0]
-    ny = y_avg.shape[1] // 2
-    rec = np.zeros((0, 0))
-    for i in prange(n_runs):
-        s = scratch[i]
-        n_rhs[i] = run_kernel(
-            x[i], u_ctrl[i], en[i], hold, method, dt[i], n_steps, n_avg, model,
-            y_avg[i, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y_avg[i, ny:], work[i],
-        )
-
-
-@njit(cache=True, error_model="numpy")
 def feedback_controls(rates, u_pilot, gains, rates_ref, u):
     """Write the controls [rad] into ``u``: the pilot's ``u_pilot`` plus the rate feedback
     ``gains @ (rates - rates_ref)`` (``gains`` (N_U, 3) [rad per rad/s], ``rates`` and ``rates_ref`` (p, q, r)
@@ -177,7 +112,7 @@ def flight_kernel(x, u_sched, gains, rates_ref, en, n_hold, method, dt, model, r
                   rate_buf, rates, step_begin, step_end):
     """Hold for ``n_hold`` steps, then fly free, for ``u_sched.shape[0]`` steps of ``dt`` seconds in all.
 
-    The same explicit Runge-Kutta loop as :func:`run_kernel`, with controls that change within the run:
+    The same explicit Runge-Kutta loop as :func:`run_chunk`, with controls that change within the run:
     step ``n`` applies the pilot controls ``u_sched[n]`` (rad; held over the step) plus the rate feedback of
     :func:`feedback_controls`. The feedback samples the body rates once per step, at its start (a digital
     controller at the step rate), and feeds back their mean over the last ``rate_buf.shape[0]`` samples: with

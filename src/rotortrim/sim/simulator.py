@@ -24,9 +24,9 @@ from rotortrim._longrun import run_in_chunks
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.model import layout as L
 from rotortrim.model.pack import PackedModel, pack
-from rotortrim.sim import aot
+from rotortrim.sim import entries
 from rotortrim.sim.condition import FlightCondition, real_number
-from rotortrim.sim.kernels import METHODS, N_STAGES_MAX
+from rotortrim.sim.methods import METHODS, N_STAGES_MAX
 
 
 def controls_array(controls: Mapping[str, float] | np.ndarray | None) -> np.ndarray:
@@ -404,8 +404,8 @@ class Simulator:
         y, work, method, model = np.zeros(ny), np.zeros(self.n_work), METHODS[self.method], self.model
 
         def chunk(begin: int, end: int) -> int:  # steps begin..end-1 (Ctrl-C between chunks)
-            return aot.call("run_chunk", (x, u, en, hold, method, dt, n_steps, n_avg, begin, end, model,
-                                          y_avg, rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work))
+            return entries.run_chunk(x, u, en, hold, method, dt, n_steps, n_avg, begin, end, model, y_avg, rec,
+                                     s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work)
 
         n = run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")
         if n >= 0:
@@ -427,7 +427,8 @@ class Simulator:
         hold: bool = True,
     ) -> BatchResult:
         """Independent runs, one per row of ``x0`` (n, n_x), ``controls`` (n, 4) [rad] and
-        ``environment`` (n, 3), spread over the cores (numba ``prange``).
+        ``environment`` (n, 3), spread over the cores (numba ``prange``; one after the other on the
+        compiled-ahead extension, :mod:`rotortrim.sim.aot` rule 3).
 
         Parameters
         ----------
@@ -477,16 +478,15 @@ class Simulator:
             s = scratch[0]
 
             def chunk(begin: int, end: int) -> int:  # steps begin..end-1 (Ctrl-C between chunks)
-                return aot.call("run_chunk", (x[0], u[0], en[0], hold, method, dt[0], n_steps, n_avg, begin, end,
-                                              model, y[0, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y[0, ny:],
-                                              work[0]))
+                return entries.run_chunk(x[0], u[0], en[0], hold, method, dt[0], n_steps, n_avg, begin, end, model,
+                                         y[0, :ny], rec, s[:N_STAGES_MAX], s[N_STAGES_MAX], y[0, ny:], work[0])
 
             n_rhs[0] = run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")
         else:
             def chunk(begin: int, end: int) -> int:
                 before = np.abs(n_rhs).sum()
-                aot.call("batch_chunk", (x, u, en, hold, method, dt, n_steps, n_avg, begin, end, model, y,
-                                         n_rhs, scratch, work))
+                entries.batch_chunk(x, u, en, hold, method, dt, n_steps, n_avg, begin, end, model, y, n_rhs, scratch,
+                                    work)
                 return int(np.abs(n_rhs).sum() - before)  # never negative: each run stops on its own
 
             run_in_chunks(chunk, n_steps, self.steps_per_rev, "revolutions")
