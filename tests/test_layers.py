@@ -10,26 +10,45 @@ import rotortrim
 ROOT = Path(rotortrim.__file__).parent
 
 # Rank of each top-level module or package; a module may import only from ranks below its own (and from
-# its own package). The vocabulary (signals), file writing (_io), the numba cache set-up and the lazy njit
-# (_jit, above the cache set-up it configures) are below all.
+# its own package). The vocabulary (signals), file writing (_io), the version, the numba cache set-up and
+# the lazy njit (_jit, above the cache set-up it configures) are below all. The package root
+# (``rotortrim/__init__.py``, ROOT_PACKAGE below) is above all: its front door reaches every layer, so no
+# module imports a name from it (``from rotortrim import __version__`` was one such upward import).
 RANK = {
-    "signals": 0, "_io": 0, "_numba_cache": 0, "_jit": 0.5, "limits": 0, "_longrun": 0,
+    "signals": 0, "_io": 0, "_numba_cache": 0, "_jit": 0.5, "limits": 0, "_longrun": 0, "_version": 0,
     "airfoils": 1, "aircraft": 2, "model": 3, "sim": 4, "solver": 4,
     "problems": 5, "adapters": 5, "flight": 5, "analysis": 6, "api": 7, "cli": 8, "__main__": 9,
 }
 
 
+#: What :func:`_imports` reports for an import of the package root itself: ``import rotortrim`` or
+#: ``from rotortrim import NAME`` where NAME is not a module of the package (``__version__``, ``trim``, ...).
+ROOT_PACKAGE = "rotortrim (the package root)"
+
+
+def _is_module(name: str) -> bool:
+    return (ROOT / f"{name}.py").is_file() or (ROOT / name / "__init__.py").is_file()
+
+
 def _imports(path: Path) -> set[str]:
+    """The top-level modules of rotortrim that ``path`` imports (ROOT_PACKAGE for the package root)."""
     out = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module and node.module.startswith("rotortrim"):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module and (
+                node.module == "rotortrim" or node.module.startswith("rotortrim.")):
             parts = node.module.split(".")
             if len(parts) > 1:
                 out.add(parts[1])
-            else:  # from rotortrim import x
-                out |= {a.name for a in node.names if a.name in RANK}
+            else:  # from rotortrim import x: a module of the package, or a name of the root's
+                out |= {a.name if _is_module(a.name) else ROOT_PACKAGE for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.level > 1:
+            out.add(f"a relative import above its package ({'.' * node.level}{node.module or ''})")
         elif isinstance(node, ast.Import):
-            out |= {a.name.split(".")[1] for a in node.names if a.name.startswith("rotortrim.")}
+            for a in node.names:
+                if a.name == "rotortrim":
+                    out.add(ROOT_PACKAGE)
+                elif a.name.startswith("rotortrim."):
+                    out.add(a.name.split(".")[1])
     return out
 
 
@@ -47,11 +66,32 @@ def test_no_import_runs_upward():
         if top == "__init__":
             continue  # the package root's lazy front door
         for target in _imports(path) - {top}:
-            if target == "__version__":
-                continue
-            if RANK.get(target, -1) >= RANK[top]:
-                bad.append(f"{'/'.join(rel)} imports rotortrim.{target}")
+            if target not in RANK or RANK[target] >= RANK[top]:  # the root, or an unranked or upper layer
+                bad.append(f"{'/'.join(rel)} imports {target if target not in RANK else 'rotortrim.' + target}")
     assert not bad, bad
+
+
+def test_the_root_counts_as_upward():
+    """The check sees each form of an upward import (the package root, a name read from it, a module)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "m.py"
+        f.write_text("import rotortrim\nfrom rotortrim import __version__, limits\nimport rotortrim.cli.main\n"
+                     "from rotortrim.api import trim\n", encoding="utf-8")
+        assert _imports(f) == {ROOT_PACKAGE, "limits", "cli", "api"}
+
+
+def test_version_agrees_with_pyproject():
+    import tomllib
+
+    from rotortrim._version import __version__
+
+    pyproject = ROOT.parents[1] / "pyproject.toml"
+    if not pyproject.is_file():  # an installed copy, away from its source tree
+        return
+    assert tomllib.loads(pyproject.read_text(encoding="utf-8"))["project"]["version"] == __version__
+    assert rotortrim.__version__ == __version__
 
 
 def test_solver_knows_nothing_of_rotorcraft():

@@ -20,7 +20,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
+from rotortrim._version import __version__
 
 # public name -> module that defines it
 _EXPORTS = {

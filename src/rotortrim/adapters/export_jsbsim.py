@@ -21,8 +21,8 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
-from rotortrim import __version__
 from rotortrim._io import atomic_write
+from rotortrim._version import __version__
 from rotortrim.adapters.mapping import FT_TO_M, Mapping
 from rotortrim.sim.condition import FlightCondition
 

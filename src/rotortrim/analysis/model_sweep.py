@@ -33,8 +33,8 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim import __version__
 from rotortrim import signals as S
+from rotortrim._version import __version__
 from rotortrim.problems.sweep import MISSING, SweepAxis, axis, plan
 from rotortrim.problems.sweep_files import axes_problems
 from rotortrim.sim.condition import FlightCondition

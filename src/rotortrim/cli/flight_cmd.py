@@ -11,8 +11,8 @@ import argparse
 import math
 import sys
 
-from rotortrim import __version__
 from rotortrim import signals as S
+from rotortrim._version import __version__
 from rotortrim.cli import common as C
 from rotortrim.flight.free import (
     DEFAULT_SCAS_SIGNS,

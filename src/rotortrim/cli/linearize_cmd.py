@@ -8,8 +8,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rotortrim import __version__
 from rotortrim import signals as S
+from rotortrim._version import __version__
 from rotortrim.cli import common as C
 from rotortrim.flight.linear import linearize
 from rotortrim.problems.rotorcraft import TrimSettings, trim

@@ -13,8 +13,8 @@ import importlib
 import os
 import sys
 
-from rotortrim import __version__
 from rotortrim._longrun import Terminated, terminate_raises
+from rotortrim._version import __version__
 from rotortrim.aircraft import DefinitionError
 from rotortrim.airfoils import AirfoilError
 from rotortrim.cli.common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, CliError, CliParser

@@ -11,9 +11,10 @@ import argparse
 import math
 import sys
 
-from rotortrim import __version__, limits
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._longrun import show_progress
+from rotortrim._version import __version__
 from rotortrim.cli import common as C
 from rotortrim.cli import flight_cmd, guard
 from rotortrim.problems.rotorcraft import TrimSettings, trim

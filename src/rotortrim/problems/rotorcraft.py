@@ -27,8 +27,9 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim import __version__, limits
+from rotortrim import limits
 from rotortrim import signals as S
+from rotortrim._version import __version__
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import load_aircraft, with_overrides
 from rotortrim.model import layout as L

@@ -46,8 +46,9 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim import __version__, _jit
+from rotortrim import _jit
 from rotortrim import signals as S
+from rotortrim._version import __version__
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import with_overrides
 from rotortrim.problems.rotorcraft import (
