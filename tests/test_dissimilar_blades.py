@@ -130,8 +130,8 @@ def test_full_span_tab_acts_on_the_lift_as_a_pitch_offset():
     ("index = 0\ntab_deg = 2\ntab_start_r = 0.8\ntab_end_r = 0.7\ntab_chord_ratio = 0.2",
      r"tab_end_r = 0\.7: must be > tab_start_r = 0\.8"),
     ("index = 0\ntab_deg = 2\ntab_end_r = 0.8", r"tab_chord_ratio = 0\.0: must be > 0 and < 1 for a tab"),
-    ("index = 0\ntab_deg = 25\ntab_end_r = 0.8\ntab_chord_ratio = 0.2", r"tab_deg = 25: must be from -20 to 20"),
-    ("index = 0\ntab_deg = 2\ntab_end_r = 1.2\ntab_chord_ratio = 0.2", r"tab_end_r = 1\.2: must be >= 0 and <= 1"),
+    ("index = 0\ntab_deg = 25\ntab_end_r = 0.8\ntab_chord_ratio = 0.2", r"tab_deg = 25: is outside the physical range -20\.\.20 deg"),
+    ("index = 0\ntab_deg = 2\ntab_end_r = 1.2\ntab_chord_ratio = 0.2", r"tab_end_r = 1\.2: is outside the physical range 0\.\.1 "),
 ])
 def test_tab_errors(text, message):
     with pytest.raises(DefinitionError, match=message):

@@ -218,11 +218,13 @@ def test_a_byte_order_mark_is_accepted(tmp_path):
 
 
 def test_generic_magnitude_bound_for_keys_without_a_row():
-    """A key without a row of its own in limits.DEFINITION still has the +-1e9 bound."""
-    text = BELL.replace("flap_spring_Nm_per_rad = 0.0", "flap_spring_Nm_per_rad = 0.0", 1)
-    assert "rotor.precone_deg" not in limits.DEFINITION  # has its own loader bound (+-15 deg)
-    bad = re.sub(r"^polar_inertia_kgm2 = .*$", "polar_inertia_kgm2 = 1e300", text, count=1, flags=re.M)
-    with pytest.raises(DefinitionError, match=r"drivetrain.polar_inertia_kgm2 = 1e\+300: is outside"):
+    """A key without a row of its own in limits.DEFINITION still has the +-1e9 bound; one with a row has that."""
+    assert "rotor.flap_stop_stiffness_ratio" not in limits.DEFINITION
+    bad = re.sub(r"^(\[\[rotor\]\])$", "\\1\nflap_stop_stiffness_ratio = 1e300", BELL, count=1, flags=re.M)
+    with pytest.raises(DefinitionError, match=r"flap_stop_stiffness_ratio = 1e\+300: is outside \+-1e\+09"):
+        load_aircraft_toml(bad, "x.toml")
+    bad = re.sub(r"^polar_inertia_kgm2 = .*$", "polar_inertia_kgm2 = 1e300", BELL, count=1, flags=re.M)
+    with pytest.raises(DefinitionError, match=r"drivetrain.polar_inertia_kgm2 = 1e\+300: is outside the physical"):
         load_aircraft_toml(bad, "x.toml")
 
 

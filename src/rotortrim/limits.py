@@ -17,6 +17,7 @@ This module imports nothing from the package: every layer may use it.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 
@@ -121,9 +122,17 @@ CONDITION: dict[str, Limit] = _table(
 DEFINITION_MAGNITUDE = 1e9
 
 _SIZE = "no rotorcraft is larger than 50 m; the Mi-26 is 40 m long"
+_DIRECTION = "a direction: half a turn either way"
+_FLAP = "a blade flap angle: beyond 90 deg the blade would fold over the hub"
+_MIXING = "deg of blade pitch or deflection per deg of control: gains are of order 1"
+_WASH = "the wake far from a rotor moves at twice the induced velocity at its disc (momentum theory)"
+_SPAN = "r/R: a fraction of the rotor's radius"
 
 #: Aircraft-definition values (and the ``--mass`` / ``--cg`` overrides): ``TABLE.KEY``, blade keys as
-#: ``rotor.blade.KEY`` (overrides of single blades included). A vector's range applies to each element.
+#: ``rotor.blade.KEY`` (overrides of single blades included). A vector's range applies to each element (a
+#: mixing matrix's too); an integer key (``rotor.stations``) takes whole numbers within its range. The loader
+#: (:mod:`rotortrim.aircraft.loader`) reads every range from here; it adds only what depends on other keys
+#: (``root_cutout_m < tip_loss_factor * radius_m``) and signs (``> 0``).
 DEFINITION: dict[str, Limit] = _table(
     Limit("mass.mass_kg", "kg", 0.01, 200000.0, "from a 10 g model to beyond the heaviest rotorcraft, "
           "the 105 t Mi-12"),
@@ -145,19 +154,57 @@ DEFINITION: dict[str, Limit] = _table(
     Limit("rotor.hinge_offset_m", "m", 0.0, 50.0, _SIZE),
     Limit("rotor.root_cutout_m", "m", 0.0, 50.0, _SIZE),
     Limit("rotor.flap_spring_Nm_per_rad", "N m/rad", 0.0, 1e9, "beyond the stiffest hingeless hub"),
+    Limit("rotor.tilt_fwd_deg", "deg", -180.0, 180.0, _DIRECTION),
+    Limit("rotor.cant_right_deg", "deg", -180.0, 180.0, _DIRECTION),
+    Limit("rotor.phase_deg", "deg", -360.0, 360.0, "an azimuth: one turn either way"),
+    Limit("rotor.precone_deg", "deg", -15.0, 15.0, "built-in coning is about 2-3 deg on real hubs"),
+    Limit("rotor.azimuth_points", "", 1.0, 72.0, "72 samples of the disc are one every 5 deg of azimuth"),
+    Limit("rotor.stations", "", 2.0, 200.0, "15-30 stations resolve the span loading; 200 is beyond any need"),
+    Limit("rotor.blade_count", "", 1.0, 64.0, "rotors have 2-8 blades, ducted fans up to about 20"),
+    Limit("rotor.tip_loss_factor", "", 0.5, 1.0, "B is about 0.95-0.98 (1 - c / 2R, Prandtl); below 0.5 half "
+          "the blade would not lift"),
+    Limit("rotor.induced_power_factor", "", 1.0, 2.0, "kappa is about 1.1-1.2 on real rotors; 1 is momentum "
+          "theory's ideal"),
+    Limit("rotor.delta3_deg", "deg", -80.0, 80.0, "tan(delta3) grows without bound toward 90 deg; tail rotors "
+          "use up to about 45 deg"),
+    Limit("rotor.swashplate_phase_deg", "deg", -180.0, 180.0, "an azimuth offset: half a turn either way"),
+    Limit("rotor.flap_stop_up_deg", "deg", -90.0, 90.0, _FLAP),
+    Limit("rotor.flap_stop_down_deg", "deg", -90.0, 90.0, _FLAP),
+    Limit("rotor.mixing", "", -100.0, 100.0, _MIXING),
+    Limit("rotor.mixing_offset_deg", "deg", -60.0, 60.0, "beyond any swashplate's travel, as the controls "
+          "(control_deg)"),
+    Limit("rotor.wash_factor", "", 0.0, 2.0, _WASH),
     Limit("rotor.blade.chord_m", "m", 0.001, 5.0, "beyond the widest blade, about 1 m"),
     Limit("rotor.blade.mass_kg", "kg", 0.0, 10000.0, "beyond the heaviest blade, about 1 t on the Mi-26"),
     Limit("rotor.blade.flap_inertia_kgm2", "kg m^2", 0.0, 1e7, "beyond the heaviest blade's, about 1e5 kg m^2"),
     Limit("rotor.blade.flap_moment_kgm", "kg m", 0.0, 1e6, "beyond the heaviest blade's, about 1e4 kg m"),
+    Limit("rotor.blade.twist_deg", "deg", -45.0, 45.0, "helicopter blades twist by about -5..-20 deg, "
+          "tilt-rotor blades by up to about -40 deg"),
+    Limit("rotor.blade.pitch_offset_deg", "deg", -45.0, 45.0, "a rigging offset is a fraction of a degree; "
+          "45 deg is beyond any blade's pitch range"),
+    Limit("rotor.blade.span_r", "", 0.0, 1.0, _SPAN),
+    Limit("rotor.blade.tab_deg", "deg", -20.0, 20.0, "trim tabs are bent a few degrees; thin-aerofoil theory "
+          "of a plain flap holds for small deflections only"),
+    Limit("rotor.blade.tab_start_r", "", 0.0, 1.0, _SPAN),
+    Limit("rotor.blade.tab_end_r", "", 0.0, 1.0, _SPAN),
+    Limit("rotor.blade.tab_chord_ratio", "", 0.0, 1.0, "a share of the blade's chord, c_tab / c"),
     Limit("fuselage.position_m", "m", -50.0, 50.0, _SIZE),
     Limit("fuselage.drag_area_x_m2", "m^2", 0.0, 1000.0, "beyond the largest airframe's frontal area"),
     Limit("fuselage.drag_area_y_m2", "m^2", 0.0, 1000.0, "beyond the largest airframe's side area"),
     Limit("fuselage.drag_area_z_m2", "m^2", 0.0, 1000.0, "beyond the largest airframe's plan area"),
     Limit("fuselage.pitch_moment_volume_m3", "m^3", -10000.0, 10000.0, "beyond the largest airframe's volume"),
     Limit("fuselage.yaw_moment_volume_m3", "m^3", -10000.0, 10000.0, "beyond the largest airframe's volume"),
+    Limit("fuselage.wash_factor", "", 0.0, 2.0, _WASH),
     Limit("surface.position_m", "m", -50.0, 50.0, _SIZE),
     Limit("surface.area_m2", "m^2", 0.0, 1000.0, "beyond the largest wing of a compound", open_lo=True),
     Limit("surface.span_m", "m", 0.0, 100.0, "beyond the largest wing of a compound", open_lo=True),
+    Limit("surface.incidence_deg", "deg", -90.0, 90.0, "beyond 90 deg the surface faces backwards"),
+    Limit("surface.dihedral_deg", "deg", -180.0, 180.0, _DIRECTION),
+    Limit("surface.oswald_efficiency", "", 0.0, 1.0, "1 is the elliptic loading's ideal", open_lo=True),
+    Limit("surface.lift_slope_per_rad", "1/rad", 0.0, 2.0 * math.pi, "thin-aerofoil theory's 2 pi per rad is the "
+          "most a section lifts (0: the airfoil table's slope)"),
+    Limit("surface.mixing", "", -100.0, 100.0, _MIXING),
+    Limit("surface.wash_factor", "", 0.0, 2.0, _WASH),
 )
 
 #: Airfoil tables (C81 and CSV readers, :class:`rotortrim.airfoils.AirfoilTable`).
@@ -185,6 +232,13 @@ INPUTS: dict[str, Limit] = _table(
     Limit("epsilon", "", 0.0, 1e3, "a residual norm of 1e3 m/s^2 or rad/s^2 is no trim", open_lo=True),
     Limit("max_iterations", "iterations", 1.0, 10000.0, "a trim converges in 3-20 iterations or not at all"),
     Limit("max_step_deg", "deg", 0.0, 60.0, "the variables' whole range is 60 deg", open_lo=True),
+    Limit("steps_per_rev", "steps", 4.0, 3600.0, "4 steps (90 deg of azimuth) are the fewest a revolution is "
+          "integrated in; 3600 are 0.1 deg each"),
+    Limit("analysis_revolutions", "revolutions", 1.0, 100.0, "a harmonic analysis or a linearisation's runs: a "
+          "rotor settles in a few revolutions"),
+    Limit("flight_duration_s", "s", 0.0, 600.0, "a flight's time history is kept in memory, about 1 MB per "
+          "simulated second", open_lo=True),
+    Limit("flight_hold_s", "s", 0.0, 60.0, "a rotor settles in a few revolutions; a minute is beyond any need"),
 )
 
 #: Every physical range, by name.

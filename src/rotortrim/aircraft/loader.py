@@ -73,7 +73,7 @@ __all__ = [
 
 _REQUIRED = object()
 
-MAX_BLADES = 64
+MAX_BLADES = int(limits.DEFINITION["rotor.blade_count"].hi)
 _NAME_RE = re.compile(r"^[A-Za-z0-9_\-]+$")
 # C0 and C1 control characters (ESC starts terminal escape sequences), DEL, and the bidirectional overrides
 _CONTROL_CHAR = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
@@ -190,28 +190,14 @@ class _Reader:
         self.fail(key, None, expected, f"missing required key ({expected})")
 
     # -- typed values
-    def number(
-        self,
-        key: str,
-        default: Any = _REQUIRED,
-        *,
-        gt: float | None = None,
-        ge: float | None = None,
-        lt: float | None = None,
-        le: float | None = None,
-        absmax: float | None = None,
-    ) -> float:
+    def number(self, key: str, default: Any = _REQUIRED, *, gt: float | None = None, ge: float | None = None) -> float:
+        """A finite number, ``> gt`` or ``>= ge`` where given (a sign), within the key's physical range
+        (:meth:`physical`: every range is read from :data:`rotortrim.limits.DEFINITION`)."""
         parts = []
-        if absmax is not None:
-            parts.append(f"from {_g(-absmax)} to {_g(absmax)}")
         if gt is not None:
             parts.append(f"> {_g(gt)}")
         if ge is not None:
             parts.append(f">= {_g(ge)}")
-        if lt is not None:
-            parts.append(f"< {_g(lt)}")
-        if le is not None:
-            parts.append(f"<= {_g(le)}")
         allowed = _with_unit(" and ".join(parts) if parts else "a finite number", key)
         if key not in self.data:
             if default is _REQUIRED:
@@ -223,22 +209,21 @@ class _Reader:
         x = _to_float(v)
         if not math.isfinite(x):
             self.fail(key, v, allowed, f"must be a finite number ({allowed})")
-        if (
-            (absmax is not None and abs(x) > absmax)
-            or (gt is not None and not x > gt)
-            or (ge is not None and not x >= ge)
-            or (lt is not None and not x < lt)
-            or (le is not None and not x <= le)
-        ):
+        if (gt is not None and not x > gt) or (ge is not None and not x >= ge):
             self.fail(key, v, allowed, f"must be {allowed}")
         self.physical(key, v, x)
         return x
 
+    def limit(self, key: str) -> limits.Limit | None:
+        """The row of ``key`` in this table in :data:`rotortrim.limits.DEFINITION` (``rotor.tilt_fwd_deg``; a
+        blade override's keys are ``rotor.blade.KEY``), ``None`` where it has none."""
+        table = re.sub(r"\[\d+\]", "", self.key_path).replace("blade_override", "blade")
+        return limits.DEFINITION.get(f"{table}.{key}" if table else key)
+
     def physical(self, key: str, value: Any, x: float) -> None:
         """Fail unless ``x`` (the number or one element of ``value`` at ``key``) lies in its physical range
         (:data:`rotortrim.limits.DEFINITION`, else within +-:data:`rotortrim.limits.DEFINITION_MAGNITUDE`)."""
-        table = re.sub(r"\[\d+\]", "", self.key_path).replace("blade_override", "blade")
-        lim = limits.DEFINITION.get(f"{table}.{key}" if table else key)
+        lim = self.limit(key)
         if lim is not None:
             problem = lim.problem(x)
             if problem is not None:
@@ -248,7 +233,13 @@ class _Reader:
                       f"is outside +-{limits.DEFINITION_MAGNITUDE:g} (no number of a rotorcraft definition in "
                       "SI units is larger)")
 
-    def integer(self, key: str, default: Any = _REQUIRED, *, lo: int, hi: int | None = None) -> int:
+    def integer(self, key: str, default: Any = _REQUIRED, *, lo: int | None = None, hi: int | None = None) -> int:
+        """A whole number from ``lo`` to ``hi``; without them, within the key's row of
+        :data:`rotortrim.limits.DEFINITION` (a bound that depends on other keys is given as ``lo``, ``hi``)."""
+        if lo is None:
+            lim = self.limit(key)
+            assert lim is not None, f"{key}: an integer key needs lo or a row in rotortrim.limits.DEFINITION"
+            lo, hi = math.ceil(lim.lo), math.floor(lim.hi)
         allowed = f"an integer >= {lo}" if hi is None else f"an integer from {lo} to {hi}"
         if key not in self.data:
             if default is _REQUIRED:
@@ -368,8 +359,8 @@ class _Reader:
                 self.fail(key, v, allowed, f"must be {allowed}")
         return tuple(float(x) for x in v)
 
-    def number_or_table(self, key: str, default: Any, n: int, **limits: float) -> float | tuple[float, ...]:
-        """A number, or (``n`` > 0: a span table is given) a list of ``n`` numbers, each within ``limits``."""
+    def number_or_table(self, key: str, default: Any, n: int, **bounds: float) -> float | tuple[float, ...]:
+        """A number, or (``n`` > 0: a span table is given) a list of ``n`` numbers, each within ``bounds``."""
         if key not in self.data and isinstance(default, tuple):
             if len(default) != n:
                 self.fail(key, None, f"a number or a list of {n} numbers (one per span_r point)",
@@ -382,14 +373,14 @@ class _Reader:
                           f"has {len(values)} values; span_r has {n} points")
             for j, x in enumerate(values):
                 try:
-                    _Reader(self.ctx, {key: x}, self.key_path, self.display_path, (key,)).number(key, **limits)
+                    _Reader(self.ctx, {key: x}, self.key_path, self.display_path, (key,)).number(key, **bounds)
                 except DefinitionError as exc:
                     self.fail(f"{key}[{j}]", x, exc.allowed, f"{exc.problem} (point {j} of the span table)")
             return values
         if isinstance(self.data.get(key), (list, tuple)):
             self.fail(key, self.data[key], "a number (a list needs span_r)",
                       "is a list, but this blade has no span_r: give span_r = [r/R, ...] with one point per value")
-        return self.number(key, default, **limits)
+        return self.number(key, default, **bounds)
 
     def airfoil_or_table(self, key: str, default: Any, n: int) -> str | tuple[str, ...]:
         """An airfoil, or (``n`` > 0) a list of ``n`` airfoils, one per span point."""
@@ -561,21 +552,23 @@ def _read_blade(r: _Reader, model: str, base: Blade | None) -> Blade:
         r.fail("span_r", list(span), "[] (no span tables) or at least 2 r/R points",
                "needs at least 2 points (or [] for a uniform blade)")
     if span:
+        lim = r.limit("span_r")
+        assert lim is not None
         for j, x in enumerate(span):
-            if not 0.0 <= x <= 1.0:
-                r.fail("span_r", list(span), "r/R values from 0 to 1, strictly increasing",
-                       f"point {j} = {_g(x)} is outside 0..1 (span_r is r/R)")
+            if not lim.contains(x):
+                r.fail("span_r", list(span), f"r/R values from {_g(lim.lo)} to {_g(lim.hi)}, strictly increasing",
+                       f"point {j} = {_g(x)} is outside {lim.allowed()} (span_r is r/R)")
             if j > 0 and not x > span[j - 1]:
                 r.fail("span_r", list(span), "r/R values from 0 to 1, strictly increasing",
                        f"not increasing in radius: point {j} = {_g(x)} after {_g(span[j - 1])}")
     n = len(span)
 
-    def tab(key: str, **bounds) -> float:  # a tab key, from the base blade in an override
-        return r.number(key, getattr(base, key) if base is not None else 0.0, **bounds)
+    def tab(key: str) -> float:  # a tab key, from the base blade in an override
+        return r.number(key, getattr(base, key) if base is not None else 0.0)
 
-    tab_deg = tab("tab_deg", absmax=20)
-    tab_start, tab_end = tab("tab_start_r", ge=0, le=1), tab("tab_end_r", ge=0, le=1)
-    tab_e = tab("tab_chord_ratio", ge=0, le=1)
+    tab_deg = tab("tab_deg")
+    tab_start, tab_end = tab("tab_start_r"), tab("tab_end_r")
+    tab_e = tab("tab_chord_ratio")
     if tab_deg != 0.0:
         if not tab_end > tab_start:
             r.fail("tab_end_r", tab_end, f"> tab_start_r = {_g(tab_start)}",
@@ -586,7 +579,7 @@ def _read_blade(r: _Reader, model: str, base: Blade | None) -> Blade:
                    f"must be > 0 and < 1 for a tab (tab_deg = {_g(tab_deg)}): the tab's share of the chord")
     return Blade(
         chord_m=r.number_or_table("chord_m", dflt("chord_m"), n, gt=0),
-        twist_deg=r.number_or_table("twist_deg", dflt("twist_deg"), n, absmax=45),
+        twist_deg=r.number_or_table("twist_deg", dflt("twist_deg"), n),
         airfoil=r.airfoil_or_table("airfoil", dflt("airfoil"), n),
         mass_kg=r.number("mass_kg", dflt("mass_kg", 0.0), ge=0),
         flap_inertia_kgm2=(
@@ -595,9 +588,7 @@ def _read_blade(r: _Reader, model: str, base: Blade | None) -> Blade:
             else r.number("flap_inertia_kgm2", dflt("flap_inertia_kgm2", 0.0), ge=0)
         ),
         flap_moment_kgm=r.number("flap_moment_kgm", dflt("flap_moment_kgm", 0.0), ge=0),
-        pitch_offset_deg=r.number(
-            "pitch_offset_deg", base.pitch_offset_deg if base is not None else 0.0, absmax=45
-        ),
+        pitch_offset_deg=r.number("pitch_offset_deg", base.pitch_offset_deg if base is not None else 0.0),
         span_r=span,
         tab_deg=tab_deg,
         tab_start_r=tab_start,
@@ -616,9 +607,12 @@ def _read_mixing(r: _Reader, controls: tuple[str, ...]) -> tuple[tuple[tuple[flo
     if len(offset) != 3:
         r.fail("mixing_offset_deg", list(offset), "3 numbers (collective, lateral_cyclic, longitudinal_cyclic) deg",
                f"has {len(offset)} values; the blade-pitch inputs are 3")
+    lim = r.limit("mixing_offset_deg")
+    assert lim is not None
     for j, x in enumerate(offset):
-        if abs(x) > 60.0:
-            r.fail("mixing_offset_deg", list(offset), "3 numbers within +-60 deg", f"entry {j} = {_g(x)} deg")
+        if not lim.contains(x):
+            r.fail("mixing_offset_deg", list(offset), f"3 numbers within {lim.allowed()}",
+                   f"entry {j} = {_g(x)} deg is outside {lim.allowed()} ({lim.why})")
     if "mixing" in r.data:
         for k in ("collective_control", "cyclic"):
             if k in r.data:
@@ -629,14 +623,16 @@ def _read_mixing(r: _Reader, controls: tuple[str, ...]) -> tuple[tuple[tuple[flo
             got = f"{len(m)} entries" if isinstance(m, (list, tuple)) else _type_name(m)
             r.fail("mixing", m, shape, f"wrong shape: expected {shape}, got {got}")
         rows = []
+        gain = r.limit("mixing")
+        assert gain is not None
         for i, row in enumerate(m):
             if len(row) != n:
                 r.fail("mixing", m, shape, f"wrong shape: row {i} has {len(row)} entries; the aircraft has {n} "
                        f"controls ({', '.join(controls)})")
             for x in row:
-                if not _is_number(x) or not math.isfinite(_to_float(x)) or abs(_to_float(x)) > 100.0:
-                    r.fail("mixing", m, shape + ", each finite and within +-100",
-                           f"row {i} has the entry {format_value(x)}")
+                if not _is_number(x) or not gain.contains(_to_float(x)):
+                    r.fail("mixing", m, f"{shape}, each finite and within {gain.allowed()}",
+                           f"row {i} has the entry {format_value(x)} ({gain.why})")
             rows.append({c: float(x) for c, x in zip(controls, row, strict=True)})
     else:
         collective = r.string("collective_control", "collective", choices=COLLECTIVE_CONTROLS)
@@ -721,15 +717,15 @@ def _read_trim(top: _Reader, controls: tuple[str, ...], drivetrain: Drivetrain |
 def _read_rotor(r: _Reader, controls: tuple[str, ...] = CONTROL_NAMES) -> Rotor:
     name = r.name("name")
     position = r.vector3("position_m")
-    tilt = r.number("tilt_fwd_deg", 0.0, absmax=180)
-    cant = r.number("cant_right_deg", 0.0, absmax=180)
+    tilt = r.number("tilt_fwd_deg", 0.0)
+    cant = r.number("cant_right_deg", 0.0)
     rotation = r.string("rotation", "ccw", choices=ROTATIONS)
     gear_ratio = r.number("gear_ratio", 1.0, gt=0)
-    phase = r.number("phase_deg", 0.0, absmax=360)
+    phase = r.number("phase_deg", 0.0)
     hub = r.string("hub", "articulated", choices=HUB_TYPES)
     hinge = r.number("hinge_offset_m", 0.0, ge=0)
     spring = r.number("flap_spring_Nm_per_rad", 0.0, ge=0)
-    precone = r.number("precone_deg", 0.0, absmax=15)
+    precone = r.number("precone_deg", 0.0)
     model = r.string("model", "dynamic", choices=ROTOR_MODELS)
     drive = r.string("drive", "drivetrain", choices=ROTOR_DRIVES)
     if drive == "engine" and model != "quasi_steady":
@@ -737,24 +733,24 @@ def _read_rotor(r: _Reader, controls: tuple[str, ...] = CONTROL_NAMES) -> Rotor:
         r.fail("drive", drive, '"drivetrain", or model = "quasi_steady"',
                'an engine-driven rotor must be model = "quasi_steady" (its blades\' azimuth is not the drivetrain '
                'state\'s; a disc average needs none)')
-    azimuth_points = r.integer("azimuth_points", 8, lo=1, hi=72)
+    azimuth_points = r.integer("azimuth_points", 8)
     radius = r.number("radius_m", gt=0)
     cutout = r.number("root_cutout_m", 0.0, ge=0)
-    stations = r.integer("stations", 15, lo=2, hi=200)
-    tip_loss = r.number("tip_loss_factor", 0.97, ge=0.5, le=1)
+    stations = r.integer("stations", 15)
+    tip_loss = r.number("tip_loss_factor", 0.97)
     inflow = r.string("inflow", "uniform", choices=INFLOW_MODELS)
     mixing, mixing_offset = _read_mixing(r, controls)
-    blade_count = r.integer("blade_count", lo=1, hi=MAX_BLADES)
-    kappa = r.number("induced_power_factor", 1.0, ge=1, le=2)
+    blade_count = r.integer("blade_count")
+    kappa = r.number("induced_power_factor", 1.0)
     if inflow == "pitt_peters" and kappa != 1.0:
         r.fail("induced_power_factor", kappa, '1 with inflow = "pitt_peters"',
                'must be 1 with inflow = "pitt_peters" (its states carry the non-uniform induced velocity; '
                'kappa belongs to the uniform model)')
     tip_model = r.string("tip_loss", "constant", choices=TIP_LOSS_MODELS)
-    delta3 = r.number("delta3_deg", 0.0, absmax=80)
-    sw_phase = r.number("swashplate_phase_deg", 0.0, absmax=180)
-    stop_up = r.number("flap_stop_up_deg", 90.0, absmax=90)
-    stop_down = r.number("flap_stop_down_deg", -90.0, absmax=90)
+    delta3 = r.number("delta3_deg", 0.0)
+    sw_phase = r.number("swashplate_phase_deg", 0.0)
+    stop_up = r.number("flap_stop_up_deg", 90.0)
+    stop_down = r.number("flap_stop_down_deg", -90.0)
     stop_ratio = r.number("flap_stop_stiffness_ratio", 10.0, gt=0)
     if not stop_up > precone:
         r.fail("flap_stop_up_deg", stop_up, f"> precone_deg = {_g(precone)} deg",
@@ -877,7 +873,7 @@ def _read_wash(r: _Reader, rotor_names: tuple[str, ...]) -> tuple[str, float]:
             allowed,
             "no such rotor; allowed: " + ", ".join(format_value(a) for a in allowed),
         )
-    wash_factor = r.number("wash_factor", 0.0, ge=0, le=2)
+    wash_factor = r.number("wash_factor", 0.0)
     if wash_rotor == "" and wash_factor != 0.0:
         r.fail("wash_factor", wash_factor, "0 when wash_rotor is empty",
                'has no effect with wash_rotor = "": name the rotor whose wash acts here, or set 0')
@@ -923,20 +919,22 @@ def _read_surface(r: _Reader, rotor_names: tuple[str, ...], controls: tuple[str,
     position = r.vector3("position_m")
     area = r.number("area_m2", gt=0)
     span = r.number("span_m", gt=0)
-    incidence = r.number("incidence_deg", 0.0, absmax=90)
-    dihedral = r.number("dihedral_deg", 0.0, absmax=180)
+    incidence = r.number("incidence_deg", 0.0)
+    dihedral = r.number("dihedral_deg", 0.0)
     airfoil = r.airfoil("airfoil")
-    oswald = r.number("oswald_efficiency", 0.8, gt=0, le=1)
+    oswald = r.number("oswald_efficiency", 0.8)
     wash_rotor, wash_factor = _read_wash(r, rotor_names)
-    slope = r.number("lift_slope_per_rad", 0.0, ge=0, le=2 * math.pi)
+    slope = r.number("lift_slope_per_rad", 0.0)
     n = len(controls)
     shape = f"a list of {n} numbers (deflection per control: {', '.join(controls)}), deg per deg"
     gains = r.number_list("mixing", (0.0,) * n, min_len=1)
     if len(gains) != n:
         r.fail("mixing", list(gains), shape, f"wrong shape: {len(gains)} entries; the aircraft has {n} controls")
+    gain = r.limit("mixing")
+    assert gain is not None
     for x in gains:
-        if abs(x) > 100.0:
-            r.fail("mixing", list(gains), shape + ", each within +-100", f"has the entry {_g(x)}")
+        if not gain.contains(x):
+            r.fail("mixing", list(gains), f"{shape}, each within {gain.allowed()}", f"has the entry {_g(x)} ({gain.why})")
     by_name = dict(zip(controls, gains, strict=True))
     mixing = tuple(by_name.get(c, 0.0) for c in CONTROL_NAMES)
     return Surface(name, position, area, span, incidence, dihedral, airfoil, oswald, wash_rotor, wash_factor, slope,

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim.model import layout as L
 from rotortrim.problems.rotorcraft import RotorcraftTrimResult
@@ -46,7 +47,7 @@ _PHASE = _FIELD["phase"].display_key  # phase_deg
 _OMEGA = _FIELD["rotor_frequency"].key  # rotor_frequency_rad_s
 
 #: Most revolutions a harmonic analysis may run after a trim (a bound on the work asked for).
-MAX_REVOLUTIONS = 100
+MAX_REVOLUTIONS = int(limits.INPUTS["analysis_revolutions"].hi)
 
 
 def _positive_int(value, name: str, hi: int | None = None) -> int:

@@ -65,10 +65,14 @@ def number(
     ge: float | None = None,
     le: float | None = None,
     integer: bool = False,
+    limit: limits.Limit | None = None,
 ) -> Callable[[str], float]:
     """An argparse ``type`` for a finite number (``integer``: a whole number) within optional bounds, in
     ``unit``; where ``unit`` has input units (:data:`rotortrim.signals.INPUT_UNITS`: m/s, m, deg, kg) the
-    number may carry one (``60kt``, ``1000ft``, ``500fpm``, ``3deg``) and is converted to ``unit``."""
+    number may carry one (``60kt``, ``1000ft``, ``500fpm``, ``3deg``) and is converted to ``unit``.
+    ``limit`` (a row of :mod:`rotortrim.limits`) gives the bounds instead: a flag's range lives there."""
+    if limit is not None:
+        gt, ge, le = (limit.lo, None, limit.hi) if limit.open_lo else (None, limit.lo, limit.hi)
     units = S.INPUT_UNITS.get(unit) if not integer else None
     parts = ["an integer" if integer else "a finite number"]
     if gt is not None:

@@ -11,13 +11,13 @@ import argparse
 import math
 import sys
 
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._version import __version__
 from rotortrim.cli import common as C
 from rotortrim.flight.free import (
     DEFAULT_SCAS_SIGNS,
     MAX_DURATION_S,
-    MAX_HOLD_S,
     Doublet,
     InputHistory,
     PilotInput,
@@ -55,8 +55,8 @@ def triple(what: str, *, signs: bool = False):
 
 
 def hold_seconds(text: str) -> float:
-    """``--hold S``: seconds held before the release, 0..MAX_HOLD_S."""
-    return C.number("s", ge=0, le=MAX_HOLD_S)(text)
+    """``--hold S``: seconds held before the release, within limits.INPUTS["flight_hold_s"]."""
+    return C.number("s", limit=limits.INPUTS["flight_hold_s"])(text)
 
 
 def add_flight_args(p: argparse.ArgumentParser) -> None:
@@ -64,7 +64,7 @@ def add_flight_args(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group(
         "flight from trim (--from-trim --duration T): hold the trim for --hold S seconds, then release all six "
         "degrees of freedom; controls = trim + pilot inputs + SCAS")
-    g.add_argument("--duration", type=C.number("s", gt=0, le=MAX_DURATION_S), default=None, metavar="T",
+    g.add_argument("--duration", type=C.number("s", limit=limits.INPUTS["flight_duration_s"]), default=None, metavar="T",
                    help=f"free flight after the release [s], in (0, {MAX_DURATION_S:g}] (needs --from-trim)")
     g.add_argument("--scas", type=triple("kp,kq,kr [s]"), default=None, metavar="KP,KQ,KR",
                    help="rate-feedback SCAS gains [s = rad per rad/s]: lateral cyclic += sp kp p, longitudinal "

@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._version import __version__
 from rotortrim.cli import common as C
@@ -32,12 +33,12 @@ def add_parser(subparsers) -> None:
     C.add_aircraft_args(p)
     C.add_condition_args(p)
     r = p.add_argument_group("runs")
-    r.add_argument("--settle-revolutions", type=C.number("revolutions", ge=1, le=100, integer=True), default=8,
+    r.add_argument("--settle-revolutions", type=C.number("revolutions", integer=True, limit=limits.INPUTS["analysis_revolutions"]), default=8,
                    metavar="N", help="length of each perturbed held run [revolutions] (default 8)")
-    r.add_argument("--average-revolutions", type=C.number("revolutions", ge=1, le=100, integer=True), default=2,
+    r.add_argument("--average-revolutions", type=C.number("revolutions", integer=True, limit=limits.INPUTS["analysis_revolutions"]), default=2,
                    metavar="N", help="average over the last N revolutions (default 2)")
     r.add_argument("--integrator", choices=tuple(METHODS), default="rk3", help="time integrator (default rk3)")
-    r.add_argument("--steps-per-rev", type=C.number("steps", ge=4, le=3600, integer=True), default=36,
+    r.add_argument("--steps-per-rev", type=C.number("steps", integer=True, limit=limits.INPUTS["steps_per_rev"]), default=36,
                    metavar="N", help="integration steps per main-rotor revolution (default 36)")
     o = p.add_argument_group("output")
     o.add_argument("--json", type=C.output_path(allow_stdout=True), metavar="PATH|-",

@@ -45,7 +45,7 @@ def add_parser(subparsers) -> None:
     mode.add_argument("--hold", dest="hold_s", nargs="?", const=flight_cmd.HOLD_MODE, default=None,
                       type=flight_cmd.hold_seconds, metavar="S",
                       help="hold mode: velocity and attitude held (default); with --duration, the seconds the "
-                      f"trim is held before the release (0..{flight_cmd.MAX_HOLD_S:g}, default "
+                      f"trim is held before the release (0..{limits.INPUTS['flight_hold_s'].hi:g}, default "
                       f"{flight_cmd.DEFAULT_HOLD_S:g})")
     mode.add_argument("--free", dest="hold", action="store_false",
                       help="free flight: the 6-DOF equations are integrated from the same start")
@@ -73,7 +73,7 @@ def add_parser(subparsers) -> None:
     r.add_argument("--integrator", "--method", dest="integrator", choices=tuple(METHODS), default="rk3",
                    help="time integrator (default rk3, Bogacki-Shampine as Simulink ode3; --method is the old "
                    "spelling)")
-    r.add_argument("--steps-per-rev", type=C.number("steps", ge=4, le=3600, integer=True), default=36,
+    r.add_argument("--steps-per-rev", type=C.number("steps", integer=True, limit=limits.INPUTS["steps_per_rev"]), default=36,
                    metavar="N", help="integration steps per main-rotor revolution (default 36: 10 deg of azimuth)")
     flight_cmd.add_flight_args(p)
     o = p.add_argument_group("output")

@@ -11,6 +11,7 @@ import inspect
 import math
 import sys
 
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._longrun import report as report_progress
 from rotortrim._longrun import show_progress
@@ -116,7 +117,7 @@ def add_parser(subparsers) -> None:
     r.add_argument("--integrator", "--method", dest="integrator", choices=tuple(METHODS),
                    default=_SETTINGS.integrator,
                    help=f"time integrator (default {_SETTINGS.integrator}; --method is the old spelling)")
-    r.add_argument("--steps-per-rev", type=C.number("steps", ge=4, le=3600, integer=True),
+    r.add_argument("--steps-per-rev", type=C.number("steps", integer=True, limit=limits.INPUTS["steps_per_rev"]),
                    default=_SETTINGS.steps_per_rev, metavar="N",
                    help=f"integration steps per main-rotor revolution (default {_SETTINGS.steps_per_rev})")
     o = p.add_argument_group("output")

@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._io import atomic_write
 from rotortrim._longrun import run_in_chunks
@@ -45,9 +46,9 @@ from rotortrim.sim.kernels import METHODS, N_STAGES_MAX
 from rotortrim.sim.simulator import Simulator
 
 #: Longest free flight accepted [s] (the time history is kept in memory: about 1 MB per simulated second).
-MAX_DURATION_S = 600.0
+MAX_DURATION_S = limits.INPUTS["flight_duration_s"].hi
 #: Longest hold before the release [s].
-MAX_HOLD_S = 60.0
+MAX_HOLD_S = limits.INPUTS["flight_hold_s"].hi
 #: Signs of the SCAS feedback for which positive gains damp the rates on this model (module docstring).
 DEFAULT_SCAS_SIGNS = (-1.0, 1.0, 1.0)
 #: The paper's SCAS gains (Friedman & Rand 2008, fig. 5): kp, kq, kr = 0.1, 1, 1 [s].
