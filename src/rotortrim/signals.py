@@ -17,6 +17,10 @@ Naming rules (as JSBSim's property names, the unit is part of the key):
   ``collective_deg``, ``main.beta0_deg``. Trim variables, flapping and attitudes are reported this way in
   the JSON and the tables.
 
+The state, control and output tables here and the kernels' indices in :mod:`rotortrim.model.layout` describe
+the same vectors; ``tests/test_signals_layout.py`` ties the two (a row added or moved in one and not the
+other fails there).
+
 This module imports nothing from the package: every layer may read it.
 """
 
@@ -155,7 +159,7 @@ def _table(rows: Iterable[tuple[str, str, str]], start: int = 0) -> tuple[Signal
     return tuple(Signal(n, u, d, start + i) for i, (n, u, d) in enumerate(rows))
 
 
-# --- states (the order of the state vector; aircraft/layout.py X_* indices) ------------------------------
+# --- states (the order of the state vector; model/layout.py X_* indices) ---------------------------------
 BODY_STATES = _table([
     ("u", "m/s", "body-axis air-relative velocity, forward"),
     ("v", "m/s", "body-axis air-relative velocity, to the right"),
@@ -203,7 +207,7 @@ def rotor_states(
 #: The per-rotor state template (names without the rotor prefix), for documentation.
 ROTOR_STATES = rotor_states("ROTOR", 1, 0, n_inflow=3, quasi_static_flap=True)
 
-# --- control inputs (aircraft/layout.py U_* indices) -------------------------------------------------------
+# --- control inputs (model/layout.py U_* indices) ----------------------------------------------------------
 CONTROLS = _table([
     ("collective", "rad", "main-rotor collective pitch, up positive"),
     ("lateral_cyclic", "rad", "lateral cyclic: positive tilts the main-rotor disc to the right"),
@@ -211,7 +215,7 @@ CONTROLS = _table([
     ("pedal", "rad", "tail-rotor collective pitch: positive gives more tail-rotor thrust"),
 ])
 
-# --- outputs (aircraft/layout.py Y_*, RO_*, CO_* blocks) -----------------------------------------------------
+# --- outputs (model/layout.py Y_*, RO_*, CO_* blocks) --------------------------------------------------------
 ACCELERATIONS = _table([
     ("udot", "m/s^2", "body-axis acceleration du/dt"),
     ("vdot", "m/s^2", "body-axis acceleration dv/dt"),
@@ -258,7 +262,7 @@ _COMPONENT_OUTPUT_ROWS = [
 
 
 def rotor_outputs(rotor: str, start: int) -> tuple[Signal, ...]:
-    """Outputs (N, N m, W, m/s, rad) of ``rotor`` from index ``start`` (the ``RO_*`` block of aircraft/layout.py)."""
+    """Outputs (N, N m, W, m/s, rad) of ``rotor`` from index ``start`` (the ``RO_*`` block of model/layout.py)."""
     return tuple(Signal(f"{rotor}.{n}", u, d, start + i) for i, (n, u, d) in enumerate(_ROTOR_OUTPUT_ROWS))
 
 
