@@ -119,7 +119,7 @@ cn = [-0.3, 0.0, 0.3]
 def test_fuselage_coefficient_tables_closed_form(bare_aircraft, bell206):
     """X = q_xz S C_X(alpha), Z = q_xz S C_Z(alpha), M = q_xz S l C_M(alpha), Y = q S C_Y(beta),
     L = q S l C_L(beta), N = q S l C_N(beta), linear between breakpoints, plus r x F about the CG."""
-    from rotortrim.aircraft.loader import aircraft_to_toml
+    from rotortrim.aircraft import aircraft_to_toml
 
     text = aircraft_to_toml(bare_aircraft) + COEFF_FUSELAGE
     ac = load_aircraft_toml(text, "coeff.toml")
@@ -408,7 +408,7 @@ def test_trim_on_a_teeter_stop_says_so(bell206, tmp_path):
     assert r.result.success and r.reason == "converged_on_stop" and r.status == 9
     assert "main" in r.stops and r.stops["main"] > 0.0 and "stop" in r.message
     assert r.to_dict()["status"] == "converged_on_stop"
-    from rotortrim.aircraft.loader import aircraft_to_toml
+    from rotortrim.aircraft import aircraft_to_toml
     from rotortrim.cli.main import main
 
     path = tmp_path / "stopped.toml"
@@ -452,10 +452,10 @@ BAD = [
 @pytest.mark.parametrize(("what", "rotor_line", "blade_lines", "key", "says"), BAD, ids=[b[0] for b in BAD])
 def test_bad_geometry_is_a_named_error(what, rotor_line, blade_lines, key, says, tmp_path, capsys):
     from rotortrim.aircraft import DefinitionError
-    from rotortrim.aircraft.loader import _builtin_dir
+    from rotortrim.aircraft.toml_format import builtin_dir
     from rotortrim.cli.main import main
 
-    text = (_builtin_dir() / "bell206.toml").read_text(encoding="utf-8")
+    text = (builtin_dir() / "bell206.toml").read_text(encoding="utf-8")
     text = text.replace('blade_count = 2             # [spec]\n', f"blade_count = 2\n{rotor_line}\n", 1)
     if blade_lines:
         text = text.replace("chord_m = 0.33 ", "# chord_m = 0.33 ", 1) if "chord_m" in blade_lines else text
@@ -474,10 +474,10 @@ def test_bad_geometry_is_a_named_error(what, rotor_line, blade_lines, key, says,
 def test_zero_chord_in_a_blade_override_is_a_named_error(tmp_path, capsys):
     """A blade override is read like the base blade: a zero chord there is a named error too, exit code 2."""
     from rotortrim.aircraft import DefinitionError
-    from rotortrim.aircraft.loader import _builtin_dir
+    from rotortrim.aircraft.toml_format import builtin_dir
     from rotortrim.cli.main import main
 
-    text = (_builtin_dir() / "bell206.toml").read_text(encoding="utf-8")
+    text = (builtin_dir() / "bell206.toml").read_text(encoding="utf-8")
     tail = text.index("[[rotor]]", text.index("[[rotor]]") + 1)  # the main rotor's tables end here
     text = text[:tail] + "[[rotor.blade_override]]\nindex = 1\nchord_m = 0.0\n\n" + text[tail:]
     with pytest.raises(DefinitionError) as info:
@@ -506,7 +506,7 @@ def test_bo105_flap_frequency_and_sources():
     every number of the definition carries its source tag on its line, or sits under the fuselage block whose
     comment gives the source of its tables."""
     from rotortrim.aircraft import load_aircraft
-    from rotortrim.aircraft.loader import _builtin_dir
+    from rotortrim.aircraft.toml_format import builtin_dir
 
     ac = load_aircraft("bo105")
     main = ac.rotor("main")
@@ -515,7 +515,7 @@ def test_bo105_flap_frequency_and_sources():
     assert nu == pytest.approx(1.117, abs=1e-3)
     table_keys = {"alpha_deg", "cx", "cz", "cm", "beta_deg", "cy", "cl", "cn", "reference_area_m2",
                   "reference_length_m"}
-    for line in (_builtin_dir() / "bo105.toml").read_text(encoding="utf-8").splitlines():
+    for line in (builtin_dir() / "bo105.toml").read_text(encoding="utf-8").splitlines():
         if line.lstrip().startswith("#"):
             continue
         key, _, rest = line.partition(" = ")

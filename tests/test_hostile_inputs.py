@@ -211,6 +211,27 @@ def test_bad_definition_exits_2_naming_file_and_key(capsys, tmp_path, pattern, r
     assert len(err) < 600 and listing(tmp_path) == ["hostile.toml"]
 
 
+def test_one_number_check_everywhere():
+    """rotortrim._checks is what counts as a number for the flight condition, the definition loader and the
+    mapping files alike: a bool is none, an integer beyond the float range is a non-finite one (never an
+    OverflowError), a numpy scalar is one."""
+    from rotortrim._checks import is_real, real_number
+    from rotortrim.adapters.mapping import MappingError, _number
+
+    assert is_real(np.float32(1.5)) and is_real(3) and not is_real(True) and not is_real(np.bool_(True))
+    assert not is_real("1")
+    with pytest.raises(ValueError, match=r"FlightCondition.speed_m_s = 1000.*: must be a finite number"):
+        FlightCondition(speed_m_s=10**400)
+    with pytest.raises(TypeError, match="must be a real number"):
+        real_number(True, "x")
+    bad = re.sub(r"^mass_kg = 1451.*$", "mass_kg = 1" + "0" * 400, BELL, count=1, flags=re.M)
+    with pytest.raises(DefinitionError, match="must be a finite number"):
+        load_aircraft_toml(bad, "x.toml")
+    with pytest.raises(MappingError, match="must be a finite number"):
+        _number(10**400, "m.toml", "timing.dt_s", gt=0)
+    assert _number(np.float64(0.5), "m.toml", "timing.dt_s", gt=0) == 0.5
+
+
 def test_a_byte_order_mark_is_accepted(tmp_path):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbf" + BELL.encode("utf-8"))

@@ -10,12 +10,13 @@ import rotortrim
 ROOT = Path(rotortrim.__file__).parent
 
 # Rank of each top-level module or package; a module may import only from ranks below its own (and from
-# its own package). The vocabulary (signals), file writing (_io), the version, the numba cache set-up and
-# the lazy njit (_jit, above the cache set-up it configures) are below all. The package root
-# (``rotortrim/__init__.py``, ROOT_PACKAGE below) is above all: its front door reaches every layer, so no
-# module imports a name from it (``from rotortrim import __version__`` was one such upward import).
+# its own package). The vocabulary (signals), file writing (_io), the version, what counts as a number
+# (_checks), the numba cache set-up and the lazy njit (_jit, above the cache set-up it configures) are below
+# all. The package root (``rotortrim/__init__.py``, ROOT_PACKAGE below) is above all: its front door reaches
+# every layer, so no module imports a name from it (``from rotortrim import __version__`` was one such).
 RANK = {
     "signals": 0, "_io": 0, "_numba_cache": 0, "_jit": 0.5, "limits": 0, "_longrun": 0, "_version": 0,
+    "_checks": 0,
     "airfoils": 1, "aircraft": 2, "model": 3, "sim": 4, "solver": 4,
     "problems": 5, "adapters": 5, "flight": 5, "analysis": 6, "api": 7, "cli": 8, "__main__": 9,
 }

@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 
 import rotortrim
-from rotortrim.aircraft import DefinitionError, load_aircraft, load_aircraft_toml
-from rotortrim.aircraft.loader import aircraft_to_toml
+from rotortrim.aircraft import DefinitionError, aircraft_to_toml, load_aircraft, load_aircraft_toml
 from rotortrim.cli.main import main
 from rotortrim.model import layout as L
 from rotortrim.model.inflow import disc_overlap

@@ -45,6 +45,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from rotortrim._checks import as_float, is_real
 from rotortrim.signals import UNIT_SUFFIX
 from rotortrim.solver import Residual, Variable
 
@@ -261,9 +262,9 @@ def _where(src: str, entry: str) -> str:
 
 def _number(value: Any, src: str, entry: str, *, gt: float | None = None, ge: float | None = None,
             allow_inf: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
+    if not is_real(value):
         raise MappingError(f"{_where(src, entry)} = {value!r}: must be a number")
-    v = float(value)
+    v = as_float(value)
     if math.isnan(v) or (math.isinf(v) and not allow_inf):
         raise MappingError(f"{_where(src, entry)} = {value!r}: must be a finite number")
     if gt is not None and not v > gt:

@@ -17,8 +17,6 @@ from .definition import (
 )
 from .errors import DefinitionError
 from .loader import (
-    aircraft_to_dict,
-    aircraft_to_toml,
     builtin_aircraft,
     inertia_tensor,
     load_aircraft,
@@ -26,6 +24,8 @@ from .loader import (
     with_overrides,
 )
 from .toml_writer import (
+    aircraft_to_dict,
+    aircraft_to_toml,
     builtin_aircraft_toml,
     dump_aircraft_toml,
     generated_aircraft_toml,

@@ -1,4 +1,4 @@
-"""Load, validate and write aircraft definitions (TOML).
+"""Load and validate aircraft definitions (TOML); writing them is :mod:`rotortrim.aircraft.toml_writer`'s.
 
 A definition file becomes a frozen :class:`~rotortrim.aircraft.definition.Aircraft` only after every key has
 been checked: unknown keys, missing keys, wrong types (booleans are never numbers), non-finite numbers,
@@ -29,7 +29,6 @@ import numbers
 import os
 import re
 import tomllib
-from importlib import resources
 from pathlib import Path
 from typing import Any, Literal, NoReturn, overload
 
@@ -37,6 +36,7 @@ import numpy as np
 
 from rotortrim import limits
 from rotortrim import signals as S
+from rotortrim._checks import as_float, is_real
 from rotortrim.airfoils import AirfoilError, builtin_airfoils, load_airfoil
 
 from .definition import (
@@ -50,7 +50,6 @@ from .definition import (
     ROTOR_DRIVES,
     ROTOR_MODELS,
     TIP_LOSS_MODELS,
-    TRIM_ATTITUDES,
     Aircraft,
     Blade,
     Drivetrain,
@@ -61,11 +60,27 @@ from .definition import (
     TrimSet,
 )
 from .errors import DefinitionError, format_value
+from .toml_format import (
+    BLADE_KEYS,
+    BUILTIN_PREFIX,
+    CONTROL_NAMES,
+    DRIVETRAIN_KEYS,
+    FUSELAGE_KEYS,
+    MASS_KEYS,
+    OVERRIDE_KEYS,
+    ROTOR_KEYS,
+    SURFACE_KEYS,
+    TOP_KEYS,
+    TRIM_KEYS,
+    TRIM_RESIDUAL_NAMES,
+    TRIM_VARIABLE_NAMES,
+    builtin_aircraft,
+    builtin_dir,
+)
 
 __all__ = [
-    "aircraft_to_dict",
-    "aircraft_to_toml",
     "builtin_aircraft",
+    "inertia_tensor",
     "load_aircraft",
     "load_aircraft_toml",
     "with_overrides",
@@ -78,27 +93,6 @@ _NAME_RE = re.compile(r"^[A-Za-z0-9_\-]+$")
 # C0 and C1 control characters (ESC starts terminal escape sequences), DEL, and the bidirectional overrides
 _CONTROL_CHAR = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
 
-
-def _field_names(cls: type) -> tuple[str, ...]:
-    return tuple(f.name for f in dataclasses.fields(cls))
-
-
-TOP_KEYS = ("name", "description", "mass", "drivetrain", "rotor", "fuselage", "surface", "controls", "trim")
-MASS_KEYS = _field_names(MassProperties)
-DRIVETRAIN_KEYS = _field_names(Drivetrain)
-BLADE_KEYS = _field_names(Blade)
-# collective_control and cyclic: the shorthand of the default mixing (identity rows), read into Rotor.mixing
-ROTOR_KEYS = tuple(k for k in _field_names(Rotor) if k != "blades") + (
-    "blade_count", "blade", "blade_override", "collective_control", "cyclic")
-TRIM_KEYS = _field_names(TrimSet)
-CONTROL_NAMES = tuple(s.name for s in S.CONTROLS)
-#: Flight-condition quantities a trim variable may set (signals.CONDITION less density, temperature, manoeuvres).
-TRIM_CONDITIONS = ("speed", "lateral_speed", "climb", "sideslip", "altitude")
-TRIM_VARIABLE_NAMES = CONTROL_NAMES + tuple(TRIM_ATTITUDES) + TRIM_CONDITIONS + (S.ROTOR_SPEED.name,)
-TRIM_RESIDUAL_NAMES = tuple(s.name for s in S.ACCELERATIONS + S.DRIVETRAIN_OUTPUTS)
-OVERRIDE_KEYS = ("index",) + BLADE_KEYS
-FUSELAGE_KEYS = _field_names(Fuselage)
-SURFACE_KEYS = _field_names(Surface)
 
 _UNITS = (
     ("_Nm_per_rad", "N m/rad"),
@@ -204,9 +198,9 @@ class _Reader:
                 self._missing(key, f"a number, {allowed}" if parts else allowed)
             return float(default)
         v = self.data[key]
-        if not _is_number(v):
+        if not is_real(v):
             self.fail(key, v, allowed, f"wrong type: expected a number ({allowed}), got {_type_name(v)}")
-        x = _to_float(v)
+        x = as_float(v)
         if not math.isfinite(x):
             self.fail(key, v, allowed, f"must be a finite number ({allowed})")
         if (gt is not None and not x > gt) or (ge is not None and not x >= ge):
@@ -302,9 +296,9 @@ class _Reader:
             got = f"{len(v)} values" if isinstance(v, (list, tuple)) else _type_name(v)
             self.fail(key, v, allowed, f"wrong type: expected {allowed}, got {got}")
         for x in v:
-            if not _is_number(x):
+            if not is_real(x):
                 self.fail(key, v, allowed, f"wrong type: expected {allowed}, got an element {format_value(x)}")
-            if not math.isfinite(_to_float(x)):
+            if not math.isfinite(as_float(x)):
                 self.fail(key, v, allowed, f"must be {allowed}")
         for x in v:
             self.physical(key, v, float(x))
@@ -353,9 +347,9 @@ class _Reader:
             got = f"{len(v)} values" if isinstance(v, (list, tuple)) else _type_name(v)
             self.fail(key, v, allowed, f"wrong type: expected {allowed}, got {got}")
         for x in v:
-            if not _is_number(x):
+            if not is_real(x):
                 self.fail(key, v, allowed, f"wrong type: expected {allowed}, got an element {format_value(x)}")
-            if not math.isfinite(_to_float(x)):
+            if not math.isfinite(as_float(x)):
                 self.fail(key, v, allowed, f"must be {allowed}")
         return tuple(float(x) for x in v)
 
@@ -441,17 +435,6 @@ class _Reader:
                 disp += f" ({t[label]})"
             readers.append(_Reader(self.ctx, t, f"{k}[{i}]", disp, allowed))
         return readers
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
-
-
-def _to_float(v: Any) -> float:
-    try:
-        return float(v)
-    except OverflowError:  # an integer beyond the float range
-        return math.inf if v > 0 else -math.inf
 
 
 def _type_name(v: Any) -> str:
@@ -630,7 +613,7 @@ def _read_mixing(r: _Reader, controls: tuple[str, ...]) -> tuple[tuple[tuple[flo
                 r.fail("mixing", m, shape, f"wrong shape: row {i} has {len(row)} entries; the aircraft has {n} "
                        f"controls ({', '.join(controls)})")
             for x in row:
-                if not _is_number(x) or not gain.contains(_to_float(x)):
+                if not is_real(x) or not gain.contains(as_float(x)):
                     r.fail("mixing", m, f"{shape}, each finite and within {gain.allowed()}",
                            f"row {i} has the entry {format_value(x)} ({gain.why})")
             rows.append({c: float(x) for c, x in zip(controls, row, strict=True)})
@@ -995,19 +978,10 @@ def _build(data: dict, ctx: _Ctx, source: str) -> Aircraft:
 # --------------------------------------------------------------------------------------------- public API
 
 
-def _builtin_dir():
-    return resources.files("rotortrim.aircraft").joinpath("builtin")
-
-
 def _file_label(source: str) -> str:
-    if source.startswith("builtin:"):
-        return source[len("builtin:"):] + ".toml"
+    if source.startswith(BUILTIN_PREFIX):
+        return source[len(BUILTIN_PREFIX):] + ".toml"
     return source
-
-
-def builtin_aircraft() -> list[str]:
-    """Names of the built-in aircraft definitions (``builtin/*.toml``), sorted."""
-    return sorted(p.name[: -len(".toml")] for p in _builtin_dir().iterdir() if p.name.endswith(".toml"))
 
 
 def load_aircraft_toml(
@@ -1021,8 +995,8 @@ def load_aircraft_toml(
     """
     label = file if file is not None else _file_label(source)
     if base_dir is None:
-        if source.startswith("builtin:"):
-            base_dir = Path(str(_builtin_dir()))
+        if source.startswith(BUILTIN_PREFIX):
+            base_dir = Path(str(builtin_dir()))
         elif source.startswith("<"):
             base_dir = Path.cwd()
         else:
@@ -1069,8 +1043,8 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
     """
     names = builtin_aircraft()
     if isinstance(name_or_path, str) and name_or_path in names:
-        text = _builtin_dir().joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
-        return load_aircraft_toml(text, f"builtin:{name_or_path}")
+        text = builtin_dir().joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
+        return load_aircraft_toml(text, BUILTIN_PREFIX + name_or_path)
     shown = os.fspath(name_or_path)
     path = Path(shown).expanduser()
     if not path.is_file():
@@ -1126,146 +1100,3 @@ def with_overrides(
     if cg_m is not None:
         changes["cg_m"] = r.vector3("cg_m")
     return dataclasses.replace(ac, mass=dataclasses.replace(ac.mass, **changes))
-
-
-# --------------------------------------------------------------------------------------------- writing
-
-
-def _blade_dict(b: Blade) -> dict[str, Any]:
-    return {k: (list(v) if isinstance(v, tuple) else v) for k in BLADE_KEYS for v in (getattr(b, k),)}
-
-
-def _columns(row: tuple[float, ...], controls: tuple[str, ...]) -> list[float]:
-    """A mixing row (CONTROL_NAMES order) in the order of the aircraft's ``controls``."""
-    return [row[CONTROL_NAMES.index(c)] for c in controls]
-
-
-def _rotor_dict(r: Rotor, controls: tuple[str, ...] = CONTROL_NAMES) -> dict[str, Any]:
-    d: dict[str, Any] = {}
-    for k in ROTOR_KEYS:
-        if k in ("blade", "blade_override", "collective_control", "cyclic"):
-            continue
-        if k == "blade_count":
-            d[k] = len(r.blades)
-        elif k == "position_m":
-            d[k] = list(r.position_m)
-        elif k == "mixing":
-            d[k] = [_columns(row, controls) for row in r.mixing]
-        elif k == "mixing_offset_deg":
-            d[k] = list(r.mixing_offset_deg)
-        else:
-            d[k] = getattr(r, k)
-    base = _blade_dict(r.blades[0])
-    d["blade"] = base
-    overrides = []
-    for i, b in enumerate(r.blades):
-        bd = _blade_dict(b)
-        diff = {k: v for k, v in bd.items() if v != base[k]}
-        if diff:
-            overrides.append({"index": i, **diff})
-    if overrides:
-        d["blade_override"] = overrides
-    return d
-
-
-def _plain(obj: Any) -> dict[str, Any]:
-    d: dict[str, Any] = {}
-    for f in dataclasses.fields(obj):
-        v = getattr(obj, f.name)
-        d[f.name] = list(v) if isinstance(v, tuple) else v
-    return d
-
-
-def aircraft_to_dict(ac: Aircraft) -> dict[str, Any]:
-    """The definition as plain JSON-serialisable data, keyed exactly as the TOML schema.
-
-    ``load_aircraft_toml(aircraft_to_toml(ac), ac.source) == ac``. ``source`` is not part of the schema and is
-    left out; ``rotor`` and ``surface`` are always present (possibly empty), ``fuselage`` only if there is one.
-    Airfoil file paths are absolute.
-    """
-    d: dict[str, Any] = {
-        "name": ac.name,
-        "description": ac.description,
-        "mass": _plain(ac.mass),
-        "controls": list(ac.controls),
-        "drivetrain": _plain(ac.drivetrain),
-        "rotor": [_rotor_dict(r, ac.controls) for r in ac.rotors],
-    }
-    if ac.fuselage is not None:
-        d["fuselage"] = _plain(ac.fuselage)
-    d["surface"] = [{**_plain(s), "mixing": _columns(s.mixing, ac.controls)} for s in ac.surfaces]
-    d["trim"] = _plain(ac.trim)
-    return d
-
-
-_BARE_KEY = re.compile(r"^[A-Za-z0-9_\-]+$")
-
-
-def _toml_str(s: str) -> str:
-    out = ['"']
-    for ch in s:
-        if ch == '"':
-            out.append('\\"')
-        elif ch == "\\":
-            out.append("\\\\")
-        elif ch == "\n":
-            out.append("\\n")
-        elif ch == "\t":
-            out.append("\\t")
-        elif ch == "\r":
-            out.append("\\r")
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04X}")
-        else:
-            out.append(ch)
-    out.append('"')
-    return "".join(out)
-
-
-def _toml_key(k: str) -> str:
-    return k if _BARE_KEY.match(k) else _toml_str(k)
-
-
-def _toml_value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, numbers.Integral):
-        return str(int(v))
-    if isinstance(v, numbers.Real):
-        x = float(v)
-        if not math.isfinite(x):
-            raise ValueError(f"cannot write the non-finite number {x!r} to TOML")
-        return repr(x)
-    if isinstance(v, str):
-        return _toml_str(v)
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")
-
-
-def _is_table_array(v: Any) -> bool:
-    return isinstance(v, list) and len(v) > 0 and all(isinstance(x, dict) for x in v)
-
-
-def _dump_table(d: dict[str, Any], prefix: str, out: list[str]) -> None:
-    for k, v in d.items():
-        if not isinstance(v, dict) and not _is_table_array(v):
-            out.append(f"{_toml_key(k)} = {_toml_value(v)}")
-    for k, v in d.items():
-        name = prefix + _toml_key(k)
-        if isinstance(v, dict):
-            out.extend(["", f"[{name}]"])
-            _dump_table(v, name + ".", out)
-        elif _is_table_array(v):
-            for item in v:
-                out.extend(["", f"[[{name}]]"])
-                _dump_table(item, name + ".", out)
-
-
-def aircraft_to_toml(ac: Aircraft) -> str:
-    """The definition ``ac`` as TOML text in the schema :func:`load_aircraft_toml` reads (see
-    :func:`aircraft_to_dict`: every key written out, airfoil file paths absolute)."""
-
-    out: list[str] = []
-    _dump_table(aircraft_to_dict(ac), "", out)
-    return "\n".join(out) + "\n"

@@ -1,6 +1,8 @@
 """Write an aircraft definition back out as TOML that :func:`~rotortrim.aircraft.load_aircraft` reads.
 
-Two outputs:
+The definition as plain data keyed as the schema is :func:`aircraft_to_dict`, as TOML :func:`aircraft_to_toml`
+(the keys of each table and the string escapes are :mod:`rotortrim.aircraft.toml_format`'s, shared with the
+loader). Two outputs:
 
 * a built-in aircraft, unchanged, is its own file's text: comments, the source of every number and the
   key order of ``builtin/NAME.toml`` are kept (:func:`builtin_aircraft_toml`);
@@ -17,17 +19,36 @@ loader would reject them) and raise ``ValueError``.
 
 from __future__ import annotations
 
+import dataclasses
+import math
+import numbers
 import os
+import re
+from typing import Any
 
 from rotortrim._io import atomic_write_text
 from rotortrim._version import __version__
 
-from .definition import Aircraft
-from .loader import _builtin_dir, _toml_str, aircraft_to_toml, builtin_aircraft, load_aircraft_toml
+from .definition import Aircraft, Blade, Rotor
+from .loader import load_aircraft_toml
+from .toml_format import (
+    BLADE_KEYS,
+    BUILTIN_PREFIX,
+    CONTROL_NAMES,
+    ROTOR_KEYS,
+    builtin_aircraft,
+    builtin_dir,
+    toml_string,
+)
 
-__all__ = ["builtin_aircraft_toml", "dump_aircraft_toml", "generated_aircraft_toml", "write_aircraft_toml"]
-
-_BUILTIN_PREFIX = "builtin:"
+__all__ = [
+    "aircraft_to_dict",
+    "aircraft_to_toml",
+    "builtin_aircraft_toml",
+    "dump_aircraft_toml",
+    "generated_aircraft_toml",
+    "write_aircraft_toml",
+]
 
 
 def builtin_aircraft_toml(name: str) -> str:
@@ -35,12 +56,137 @@ def builtin_aircraft_toml(name: str) -> str:
     names = builtin_aircraft()
     if name not in names:
         raise KeyError(f"no built-in aircraft {name!r}; built-in: {', '.join(names)}")
-    return _builtin_dir().joinpath(f"{name}.toml").read_text(encoding="utf-8")
+    return builtin_dir().joinpath(f"{name}.toml").read_text(encoding="utf-8")
+
+
+# ----------------------------------------------------------------------------------- the definition as data
+
+
+def _blade_dict(b: Blade) -> dict[str, Any]:
+    return {k: (list(v) if isinstance(v, tuple) else v) for k in BLADE_KEYS for v in (getattr(b, k),)}
+
+
+def _columns(row: tuple[float, ...], controls: tuple[str, ...]) -> list[float]:
+    """A mixing row (CONTROL_NAMES order) in the order of the aircraft's ``controls``."""
+    return [row[CONTROL_NAMES.index(c)] for c in controls]
+
+
+def _rotor_dict(r: Rotor, controls: tuple[str, ...] = CONTROL_NAMES) -> dict[str, Any]:
+    d: dict[str, Any] = {}
+    for k in ROTOR_KEYS:
+        if k in ("blade", "blade_override", "collective_control", "cyclic"):
+            continue
+        if k == "blade_count":
+            d[k] = len(r.blades)
+        elif k == "position_m":
+            d[k] = list(r.position_m)
+        elif k == "mixing":
+            d[k] = [_columns(row, controls) for row in r.mixing]
+        elif k == "mixing_offset_deg":
+            d[k] = list(r.mixing_offset_deg)
+        else:
+            d[k] = getattr(r, k)
+    base = _blade_dict(r.blades[0])
+    d["blade"] = base
+    overrides = []
+    for i, b in enumerate(r.blades):
+        bd = _blade_dict(b)
+        diff = {k: v for k, v in bd.items() if v != base[k]}
+        if diff:
+            overrides.append({"index": i, **diff})
+    if overrides:
+        d["blade_override"] = overrides
+    return d
+
+
+def _plain(obj: Any) -> dict[str, Any]:
+    d: dict[str, Any] = {}
+    for f in dataclasses.fields(obj):
+        v = getattr(obj, f.name)
+        d[f.name] = list(v) if isinstance(v, tuple) else v
+    return d
+
+
+def aircraft_to_dict(ac: Aircraft) -> dict[str, Any]:
+    """The definition as plain JSON-serialisable data, keyed exactly as the TOML schema.
+
+    ``load_aircraft_toml(aircraft_to_toml(ac), ac.source) == ac``. ``source`` is not part of the schema and is
+    left out; ``rotor`` and ``surface`` are always present (possibly empty), ``fuselage`` only if there is one.
+    Airfoil file paths are absolute.
+    """
+    d: dict[str, Any] = {
+        "name": ac.name,
+        "description": ac.description,
+        "mass": _plain(ac.mass),
+        "controls": list(ac.controls),
+        "drivetrain": _plain(ac.drivetrain),
+        "rotor": [_rotor_dict(r, ac.controls) for r in ac.rotors],
+    }
+    if ac.fuselage is not None:
+        d["fuselage"] = _plain(ac.fuselage)
+    d["surface"] = [{**_plain(s), "mixing": _columns(s.mixing, ac.controls)} for s in ac.surfaces]
+    d["trim"] = _plain(ac.trim)
+    return d
+
+
+_BARE_KEY = re.compile(r"^[A-Za-z0-9_\-]+$")
+
+
+def _toml_key(k: str) -> str:
+    return k if _BARE_KEY.match(k) else toml_string(k)
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, numbers.Integral):
+        return str(int(v))
+    if isinstance(v, numbers.Real):
+        x = float(v)
+        if not math.isfinite(x):
+            raise ValueError(f"cannot write the non-finite number {x!r} to TOML")
+        return repr(x)
+    if isinstance(v, str):
+        return toml_string(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def _is_table_array(v: Any) -> bool:
+    return isinstance(v, list) and len(v) > 0 and all(isinstance(x, dict) for x in v)
+
+
+def _dump_table(d: dict[str, Any], prefix: str, out: list[str]) -> None:
+    for k, v in d.items():
+        if not isinstance(v, dict) and not _is_table_array(v):
+            out.append(f"{_toml_key(k)} = {_toml_value(v)}")
+    for k, v in d.items():
+        name = prefix + _toml_key(k)
+        if isinstance(v, dict):
+            out.extend(["", f"[{name}]"])
+            _dump_table(v, name + ".", out)
+        elif _is_table_array(v):
+            for item in v:
+                out.extend(["", f"[[{name}]]"])
+                _dump_table(item, name + ".", out)
+
+
+def aircraft_to_toml(ac: Aircraft) -> str:
+    """The definition ``ac`` as TOML text in the schema :func:`load_aircraft_toml` reads (see
+    :func:`aircraft_to_dict`: every key written out, airfoil file paths absolute)."""
+
+    out: list[str] = []
+    _dump_table(aircraft_to_dict(ac), "", out)
+    return "\n".join(out) + "\n"
+
+
+# ------------------------------------------------------------------------------------------- the file
 
 
 def _comment(text: str) -> str:
     """``text`` safe inside a TOML comment (one line, no control characters): its escaped string form."""
-    return _toml_str(text)[1:-1]
+    return toml_string(text)[1:-1]
 
 
 def generated_aircraft_toml(ac: Aircraft) -> str:
@@ -58,8 +204,8 @@ def generated_aircraft_toml(ac: Aircraft) -> str:
 def dump_aircraft_toml(ac: Aircraft) -> str:
     """TOML text of ``ac``: the built-in file's own text when ``ac`` is that built-in unchanged, else the
     generated text (:func:`generated_aircraft_toml`)."""
-    if ac.source.startswith(_BUILTIN_PREFIX):
-        name = ac.source[len(_BUILTIN_PREFIX) :]
+    if ac.source.startswith(BUILTIN_PREFIX):
+        name = ac.source[len(BUILTIN_PREFIX) :]
         if name in builtin_aircraft():
             text = builtin_aircraft_toml(name)
             if load_aircraft_toml(text, ac.source) == ac:

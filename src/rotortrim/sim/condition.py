@@ -3,33 +3,20 @@
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
 
 from rotortrim import limits
+from rotortrim._checks import real_number
 from rotortrim.model import layout as L
 from rotortrim.model.atmosphere import G0_M_S2, isa, speed_of_sound
+
+__all__ = ["FlightCondition", "real_number"]
 
 #: The fields of :class:`FlightCondition` that are always numbers, and those that may be ``None``.
 _NUMBER_FIELDS = ("speed_m_s", "lateral_speed_m_s", "climb_m_s", "sideslip_deg", "altitude_m")
 _OPTIONAL_FIELDS = ("density_kg_m3", "temperature_K", "turn_rate_deg_s", "bank_deg", "flight_path_deg")
-
-
-def real_number(value, name: str) -> float:
-    """``value`` as a finite float (in whatever unit ``name`` carries): any real number (Python or numpy
-    scalar) but a bool or a string.
-
-    Raises ``TypeError`` for a value that is not a real number and ``ValueError`` for a non-finite one,
-    each naming ``name``, the value and what is allowed.
-    """
-    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} = {value!r}: must be a real number, not {type(value).__name__}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} = {value!r}: must be a finite number")
-    return v
 
 
 @dataclass(frozen=True)
