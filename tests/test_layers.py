@@ -12,11 +12,11 @@ ROOT = Path(rotortrim.__file__).parent
 # Rank of each top-level module or package; a module may import only from ranks below its own (and from
 # its own package). The vocabulary (signals), file writing (_io), the version, what counts as a number
 # (_checks), the numba cache set-up and the lazy njit (_jit, above the cache set-up it configures) are below
-# all. The package root (``rotortrim/__init__.py``, ROOT_PACKAGE below) is above all: its front door reaches
+# all, and the flight condition (condition, with the atmosphere it reads) just above them. The package root (``rotortrim/__init__.py``, ROOT_PACKAGE below) is above all: its front door reaches
 # every layer, so no module imports a name from it (``from rotortrim import __version__`` was one such).
 RANK = {
     "signals": 0, "_io": 0, "_numba_cache": 0, "_jit": 0.5, "limits": 0, "_longrun": 0, "_version": 0,
-    "_checks": 0,
+    "_checks": 0, "atmosphere": 0, "condition": 0.5,
     "airfoils": 1, "aircraft": 2, "model": 3, "sim": 4, "solver": 4,
     "problems": 5, "adapters": 5, "flight": 5, "analysis": 6, "api": 7, "cli": 8, "__main__": 9,
 }
@@ -98,3 +98,18 @@ def test_version_agrees_with_pyproject():
 def test_solver_knows_nothing_of_rotorcraft():
     for path in (ROOT / "solver").glob("*.py"):
         assert _imports(path) <= {"solver"}, path.name
+
+
+def test_adapters_do_not_import_the_simulator():
+    """The adapters to foreign models take a FlightCondition from its bottom module, not through ``sim``."""
+    for path in (ROOT / "adapters").glob("*.py"):
+        assert "sim" not in _imports(path), path.name
+
+
+def test_the_flight_condition_is_reexported():
+    from rotortrim.condition import FlightCondition
+    from rotortrim.sim import condition
+
+    assert condition.FlightCondition is FlightCondition is rotortrim.FlightCondition
+    assert condition.real_number(3, "x") == 3.0
+

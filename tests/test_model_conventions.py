@@ -15,8 +15,8 @@ import pytest
 from conftest import RHO
 
 from rotortrim import signals
+from rotortrim.atmosphere import G0_M_S2
 from rotortrim.model import layout as L
-from rotortrim.model.atmosphere import G0_M_S2
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator
 

@@ -17,8 +17,8 @@ from conftest import CHORD_M, LIFT_SLOPE, OMEGA_RAD_S, RADIUS_M, RHO, blade_iner
 from scipy.optimize import brentq, curve_fit
 
 from rotortrim.aircraft import Surface
+from rotortrim.atmosphere import G0_M_S2
 from rotortrim.model import layout as L
-from rotortrim.model.atmosphere import G0_M_S2
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator
 

@@ -54,6 +54,17 @@ def test_fixed_blocks_and_control_names():
     assert L.N_FIXED_OUTPUTS == len(S.ACCELERATIONS) + len(S.DRIVETRAIN_OUTPUTS)
 
 
+def test_environment_vector():
+    from rotortrim.condition import FlightCondition
+
+    have = _by_name(S.ENVIRONMENT)
+    assert (L.E_RHO, L.E_SOUND, L.E_G) == (have["density"], have["speed_of_sound"], have["gravity"])
+    assert L.N_EN == len(S.ENVIRONMENT)
+    en = FlightCondition(altitude_m=1000.0).environment()
+    rho, _, a = FlightCondition(altitude_m=1000.0).air()
+    assert (en[L.E_RHO], en[L.E_SOUND], en[L.E_G]) == (rho, a, 9.80665)
+
+
 def test_rotor_output_block():
     have = _by_name(S.ROTOR_OUTPUTS, "ROTOR.")
     expected = dict(ROTOR_OUTPUTS)

@@ -40,7 +40,7 @@ _EXPORTS = {
     "load_aircraft": "rotortrim.aircraft",
     "Aircraft": "rotortrim.aircraft",
     "DefinitionError": "rotortrim.aircraft",
-    "FlightCondition": "rotortrim.sim.condition",
+    "FlightCondition": "rotortrim.condition",
     "SimulationResult": "rotortrim.sim.simulator",
     "TrimSettings": "rotortrim.problems.rotorcraft",
     "TrimAxis": "rotortrim.problems.rotorcraft",
@@ -56,6 +56,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
     from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft  # noqa: F401
     from rotortrim.analysis.harmonics import Harmonics  # noqa: F401
     from rotortrim.api import fly, harmonics, linearize, simulate, trim  # noqa: F401
+    from rotortrim.condition import FlightCondition  # noqa: F401
     from rotortrim.flight.free import Doublet, FlightResult, InputHistory, Scas, Step  # noqa: F401
     from rotortrim.flight.linear import LinearModel  # noqa: F401
     from rotortrim.problems.rotorcraft import (  # noqa: F401
@@ -66,7 +67,6 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
         TrimSettings,
     )
     from rotortrim.signals import Signal  # noqa: F401
-    from rotortrim.sim.condition import FlightCondition  # noqa: F401
     from rotortrim.sim.simulator import SimulationResult  # noqa: F401
 
 

@@ -102,7 +102,7 @@ def _table(*limits: Limit) -> dict[str, Limit]:
 
 _FASTEST = "the fastest rotorcraft, the Eurocopter X3, flew 130 m/s"
 
-#: Flight condition (:class:`rotortrim.sim.condition.FlightCondition` fields).
+#: Flight condition (:class:`rotortrim.condition.FlightCondition` fields).
 CONDITION: dict[str, Limit] = _table(
     Limit("speed_m_s", "m/s", -150.0, 150.0, _FASTEST),
     Limit("lateral_speed_m_s", "m/s", -150.0, 150.0, _FASTEST),

@@ -41,6 +41,7 @@ __all__ = [
     "DISPLAY_UNITS",
     "DRIVETRAIN_OUTPUTS",
     "DRIVETRAIN_STATES",
+    "ENVIRONMENT",
     "HARMONIC_FIELDS",
     "INPUT_UNITS",
     "ROTOR_OUTPUTS",
@@ -277,6 +278,13 @@ def component_outputs(component: str, start: int) -> tuple[Signal, ...]:
 ROTOR_OUTPUTS = rotor_outputs("ROTOR", 0)
 COMPONENT_OUTPUTS = component_outputs("COMPONENT", 0)
 
+# --- the environment of a run (model/layout.py E_* indices; FlightCondition.environment() fills it) -----------
+ENVIRONMENT = _table([
+    ("density", "kg/m^3", "air density used"),
+    ("speed_of_sound", "m/s", "speed of sound used"),
+    ("gravity", "m/s^2", "gravitational acceleration"),
+])
+
 # --- stability augmentation (sim/flight.py Scas): rate feedback, control [rad] per rate [rad/s] ------------
 SCAS_GAINS = _table([
     ("scas.kp", "s", "roll-rate feedback to the lateral cyclic (rad per rad/s)"),
@@ -298,7 +306,7 @@ HARMONIC_FIELDS = _table([
     ("rotor_frequency", "rad/s", "the reference rotor's speed Omega"),
 ])
 
-# --- flight condition (the fields of sim/condition.py FlightCondition are the keys) -------------------------
+# --- flight condition (the fields of condition.py FlightCondition are the keys) -------------------------
 CONDITION = _table([
     ("speed", "m/s", "horizontal airspeed along the flight path"),
     ("lateral_speed", "m/s", "horizontal airspeed to the right of the flight path"),

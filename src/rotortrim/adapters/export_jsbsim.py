@@ -24,7 +24,7 @@ import numpy as np
 from rotortrim._io import atomic_write
 from rotortrim._version import __version__
 from rotortrim.adapters.mapping import FT_TO_M, Mapping
-from rotortrim.sim.condition import FlightCondition
+from rotortrim.condition import FlightCondition
 
 __all__ = ["SPEED_FUNCTION", "initial_conditions_xml", "table_name", "trim_tables_xml", "write"]
 

@@ -57,7 +57,7 @@ from rotortrim.adapters.mapping import (
     ModelError,
     load_mapping,
 )
-from rotortrim.sim.condition import FlightCondition
+from rotortrim.condition import FlightCondition
 from rotortrim.solver import Evaluation, TrimProblem, TrimResult, solve
 
 __all__ = ["FMUTrimProblem", "HOLD_STATE_QUANTITIES", "HOST_GRACE_S", "read_fmu", "trim_fmu"]

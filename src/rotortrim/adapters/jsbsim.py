@@ -19,7 +19,7 @@ One run of :meth:`JSBSimTrimProblem.evaluate` (per row of ``X``):
    single-mode decay seen in three windows - see :class:`~rotortrim.adapters.mapping.Timing`).
 
 Units: the trim variables are in their properties' units (the mapping says which); the residuals are SI
-(m/s^2, rad/s^2); the flight condition is a :class:`rotortrim.sim.condition.FlightCondition` (SI).
+(m/s^2, rad/s^2); the flight condition is a :class:`rotortrim.condition.FlightCondition` (SI).
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ from rotortrim.adapters.mapping import (
     builtin_mapping_path,
     load_mapping,
 )
-from rotortrim.sim.condition import FlightCondition
+from rotortrim.condition import FlightCondition
 from rotortrim.solver import Evaluation, TrimProblem, TrimResult, solve
 
 __all__ = [

@@ -403,7 +403,7 @@ def release_offset(simulator: Simulator, held: np.ndarray, u: np.ndarray, en: np
     """The departure (u, v, w [m/s], p, q, r [rad/s]) of the trim's periodic free-flight orbit from the held
     body states at the end of the last held revolution, from the held states ``held`` (one main-rotor
     revolution of rows, at the starts of consecutive steps, SI) with the controls ``u`` [rad] in the
-    environment ``en`` (:meth:`rotortrim.sim.condition.FlightCondition.environment`); ``simulator`` gives
+    environment ``en`` (:meth:`rotortrim.condition.FlightCondition.environment`); ``simulator`` gives
     the model, the step [s] and the scratch sizes.
 
     At each held state the free-flight body acceleration b_k is evaluated (the blades seeing it,

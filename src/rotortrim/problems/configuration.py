@@ -53,7 +53,7 @@ def axis_specs(ac: Aircraft) -> tuple[tuple[tuple[str, str, str, str], ...], tup
     -------
     (tuple of 4-tuples of str, tuple of str)
         Per variable: its name, what it drives (``"control"``, ``"attitude"``, ``"condition"``,
-        ``"drivetrain"`` for ``rotor_speed``), the control, attitude state (``theta``, ``phi``), ``omega`` or :class:`~rotortrim.sim.condition.FlightCondition` field
+        ``"drivetrain"`` for ``rotor_speed``), the control, attitude state (``theta``, ``phi``), ``omega`` or :class:`~rotortrim.condition.FlightCondition` field
         (``climb_m_s``) it sets, and the residual it mostly balances; then the residuals.
     """
     from rotortrim import signals as S

@@ -1,4 +1,8 @@
-"""International Standard Atmosphere (ISO 2533), troposphere and lower stratosphere (0-20 km)."""
+"""International Standard Atmosphere (ISO 2533), troposphere and lower stratosphere (0-20 km).
+
+This module imports nothing from the package: every layer may use it (the flight condition,
+:mod:`rotortrim.condition`, reads it).
+"""
 
 from __future__ import annotations
 
