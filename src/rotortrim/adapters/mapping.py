@@ -449,6 +449,25 @@ def parse_mapping(data: dict, source: str = "<dict>", base_dir: Path | None = No
     """
     src = source
     data = _check_keys(data, _TOP_KEYS, src, "top level")
+    kind, model_out = _model(data, src, Path(base_dir) if base_dir is not None else Path.cwd())
+    name = data.get("name", model_out.get("aircraft") or Path(model_out.get("path", "model")).stem)
+    name = _string(name, src, "name")
+    variables, residuals = _variables_and_residuals(data, kind, src)
+    timing = _timing(data.get("timing", {}), src)
+    set_values = _scalar_table(data.get("set", {}), src, "set")
+    hold_out = _hold(data, kind, src)
+    cond = _check_keys(data.get("condition", {}), set(_CONDITION_FIELDS), src, "condition")
+    cond_out = {k: _string(v, src, f"condition.{k}") for k, v in cond.items()}
+    outputs = data.get("outputs", [])
+    if not isinstance(outputs, list):
+        raise MappingError(f"{_where(src, 'outputs')}: must be a list of names")
+    outputs = tuple(_string(o, src, f"outputs[{i}]") for i, o in enumerate(outputs))
+    return Mapping(kind, name, model_out, variables, residuals, timing, set_values, hold_out, cond_out,
+                   outputs, src)
+
+
+def _model(data: dict, src: str, base: Path) -> tuple[str, dict[str, Any]]:
+    """The ``[model]`` table: its kind and its keys, paths made absolute from ``base``."""
     model = _check_keys(data.get("model"), set().union(*_MODEL_KEYS.values()), src, "model") \
         if "model" in data else None
     if model is None:
@@ -457,7 +476,6 @@ def parse_mapping(data: dict, source: str = "<dict>", base_dir: Path | None = No
     if kind not in KINDS:
         raise MappingError(f"{_where(src, 'model.kind')} = {kind!r}: must be one of {', '.join(KINDS)}")
     _check_keys(model, _MODEL_KEYS[kind], src, "model")
-    base = Path(base_dir) if base_dir is not None else Path.cwd()
     model_out: dict[str, Any] = {}
     if kind == "jsbsim":
         model_out["aircraft"] = _string(model.get("aircraft", ""), src, "model.aircraft")
@@ -466,9 +484,12 @@ def parse_mapping(data: dict, source: str = "<dict>", base_dir: Path | None = No
     else:
         if "path" in model:
             model_out["path"] = str((base / _string(model["path"], src, "model.path")).resolve())
-    name = data.get("name", model_out.get("aircraft") or Path(model_out.get("path", "model")).stem)
-    name = _string(name, src, "name")
+    return kind, model_out
 
+
+def _variables_and_residuals(data: dict, kind: str, src: str) -> tuple[tuple[VariableMap, ...], tuple[ResidualMap, ...]]:
+    """The ``[[variables]]`` and ``[[residuals]]`` (a JSBSim model's default: its body accelerations), each
+    name used once, no two variables writing the same target or attitude."""
     raw_vars = data.get("variables")
     if not isinstance(raw_vars, list) or not raw_vars:
         raise MappingError(f"{src}: needs at least one [[variables]] entry")
@@ -494,8 +515,12 @@ def parse_mapping(data: dict, source: str = "<dict>", base_dir: Path | None = No
     atts = [v.attitude for v in variables if v.attitude]
     if len(set(atts)) != len(atts):
         raise MappingError(f"{src}: an attitude is mapped twice")
-    timing = _timing(data.get("timing", {}), src)
-    set_values = _scalar_table(data.get("set", {}), src, "set")
+    return variables, residuals
+
+
+def _hold(data: dict, kind: str, src: str) -> dict[str, Any]:
+    """The ``[hold]`` table: the model's own hold switch and its value, or the inputs that hold its body
+    states (an FMU needs one of them)."""
     hold = _check_keys(data.get("hold", {}), _HOLD_KEYS, src, "hold")
     hold_out: dict[str, Any] = {}
     if "switch" in hold:
@@ -510,14 +535,7 @@ def parse_mapping(data: dict, source: str = "<dict>", base_dir: Path | None = No
     if kind == "fmu" and not hold_out:
         raise MappingError(f"{src}: an FMU mapping needs [hold]: the FMU's own hold switch (switch = 'name') "
                            "or the inputs that hold its body states (states = {{...}})")
-    cond = _check_keys(data.get("condition", {}), set(_CONDITION_FIELDS), src, "condition")
-    cond_out = {k: _string(v, src, f"condition.{k}") for k, v in cond.items()}
-    outputs = data.get("outputs", [])
-    if not isinstance(outputs, list):
-        raise MappingError(f"{_where(src, 'outputs')}: must be a list of names")
-    outputs = tuple(_string(o, src, f"outputs[{i}]") for i, o in enumerate(outputs))
-    return Mapping(kind, name, model_out, variables, residuals, timing, set_values, hold_out, cond_out,
-                   outputs, src)
+    return hold_out
 
 
 def load_mapping(path: str | Path) -> Mapping:

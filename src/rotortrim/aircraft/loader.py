@@ -698,50 +698,89 @@ def _read_trim(top: _Reader, controls: tuple[str, ...], drivetrain: Drivetrain |
 
 
 def _read_rotor(r: _Reader, controls: tuple[str, ...] = CONTROL_NAMES) -> Rotor:
-    name = r.name("name")
-    position = r.vector3("position_m")
-    tilt = r.number("tilt_fwd_deg", 0.0)
-    cant = r.number("cant_right_deg", 0.0)
-    rotation = r.string("rotation", "ccw", choices=ROTATIONS)
-    gear_ratio = r.number("gear_ratio", 1.0, gt=0)
-    phase = r.number("phase_deg", 0.0)
-    hub = r.string("hub", "articulated", choices=HUB_TYPES)
-    hinge = r.number("hinge_offset_m", 0.0, ge=0)
-    spring = r.number("flap_spring_Nm_per_rad", 0.0, ge=0)
-    precone = r.number("precone_deg", 0.0)
-    model = r.string("model", "dynamic", choices=ROTOR_MODELS)
-    drive = r.string("drive", "drivetrain", choices=ROTOR_DRIVES)
-    if drive == "engine" and model != "quasi_steady":
+    """One ``[[rotor]]`` table as a :class:`~rotortrim.aircraft.definition.Rotor`.
+
+    In the order a file's errors are reported: the shaft and hub (:func:`_read_hub`), the disc (:func:`_read_disc`:
+    stations, inflow, mixing, blade count, stops), the checks between them (:func:`_check_disc`), the
+    undersling, then the blades (:func:`_read_blades`). ``controls`` are the aircraft's pilot controls, the
+    columns of the rotor's ``mixing``. The wash keys are read after every rotor's name is known (``_build``).
+    """
+    hub = _read_hub(r)
+    disc, blade_count = _read_disc(r, controls, hub["precone_deg"])
+    _check_disc(r, hub, disc, blade_count)
+    undersling = _read_undersling(r, hub["hub"], disc["radius_m"])
+    blades = _read_blades(r, hub["model"], blade_count, disc)
+    return Rotor(**hub, **disc, blades=blades, undersling_m=undersling)
+
+
+def _read_hub(r: _Reader) -> dict[str, Any]:
+    """The rotor's name, shaft (position [m], tilt and cant [deg]), rotation, gearing, hub (hinge offset [m],
+    flap spring [N m/rad], precone [deg]), flapping model and drive, as :class:`Rotor` fields."""
+    hub: dict[str, Any] = dict(
+        name=r.name("name"),
+        position_m=r.vector3("position_m"),
+        tilt_fwd_deg=r.number("tilt_fwd_deg", 0.0),
+        cant_right_deg=r.number("cant_right_deg", 0.0),
+        rotation=r.string("rotation", "ccw", choices=ROTATIONS),
+        gear_ratio=r.number("gear_ratio", 1.0, gt=0),
+        phase_deg=r.number("phase_deg", 0.0),
+        hub=r.string("hub", "articulated", choices=HUB_TYPES),
+        hinge_offset_m=r.number("hinge_offset_m", 0.0, ge=0),
+        flap_spring_Nm_per_rad=r.number("flap_spring_Nm_per_rad", 0.0, ge=0),
+        precone_deg=r.number("precone_deg", 0.0),
+        model=r.string("model", "dynamic", choices=ROTOR_MODELS),
+        drive=r.string("drive", "drivetrain", choices=ROTOR_DRIVES),
+    )
+    if hub["drive"] == "engine" and hub["model"] != "quasi_steady":
         # the drivetrain azimuth state is the shaft's, not the engine's: only a disc average needs no azimuth
-        r.fail("drive", drive, '"drivetrain", or model = "quasi_steady"',
+        r.fail("drive", hub["drive"], '"drivetrain", or model = "quasi_steady"',
                'an engine-driven rotor must be model = "quasi_steady" (its blades\' azimuth is not the drivetrain '
                'state\'s; a disc average needs none)')
-    azimuth_points = r.integer("azimuth_points", 8)
-    radius = r.number("radius_m", gt=0)
-    cutout = r.number("root_cutout_m", 0.0, ge=0)
-    stations = r.integer("stations", 15)
-    tip_loss = r.number("tip_loss_factor", 0.97)
-    inflow = r.string("inflow", "uniform", choices=INFLOW_MODELS)
-    mixing, mixing_offset = _read_mixing(r, controls)
+    return hub
+
+
+def _read_disc(r: _Reader, controls: tuple[str, ...], precone: float) -> tuple[dict[str, Any], int]:
+    """The disc's sampling (azimuth points, stations), size (radius, root cutout [m]), tip loss, inflow, mixing,
+    pitch-flap coupling and swashplate phase [deg] and flap stops [deg] (above and below ``precone`` [deg]), as
+    :class:`Rotor` fields; and the blade count."""
+    disc: dict[str, Any] = dict(
+        azimuth_points=r.integer("azimuth_points", 8),
+        radius_m=r.number("radius_m", gt=0),
+        root_cutout_m=r.number("root_cutout_m", 0.0, ge=0),
+        stations=r.integer("stations", 15),
+        tip_loss_factor=r.number("tip_loss_factor", 0.97),
+        inflow=r.string("inflow", "uniform", choices=INFLOW_MODELS),
+    )
+    mixing, offset = _read_mixing(r, controls)
+    disc.update(mixing=mixing, mixing_offset_deg=(offset[0], offset[1], offset[2]))
     blade_count = r.integer("blade_count")
-    kappa = r.number("induced_power_factor", 1.0)
-    if inflow == "pitt_peters" and kappa != 1.0:
+    kappa = disc["induced_power_factor"] = r.number("induced_power_factor", 1.0)
+    if disc["inflow"] == "pitt_peters" and kappa != 1.0:
         r.fail("induced_power_factor", kappa, '1 with inflow = "pitt_peters"',
                'must be 1 with inflow = "pitt_peters" (its states carry the non-uniform induced velocity; '
                'kappa belongs to the uniform model)')
-    tip_model = r.string("tip_loss", "constant", choices=TIP_LOSS_MODELS)
-    delta3 = r.number("delta3_deg", 0.0)
-    sw_phase = r.number("swashplate_phase_deg", 0.0)
-    stop_up = r.number("flap_stop_up_deg", 90.0)
-    stop_down = r.number("flap_stop_down_deg", -90.0)
-    stop_ratio = r.number("flap_stop_stiffness_ratio", 10.0, gt=0)
-    if not stop_up > precone:
-        r.fail("flap_stop_up_deg", stop_up, f"> precone_deg = {_g(precone)} deg",
-               f"must be above the precone (precone_deg = {_g(precone)} deg): the blade would rest on the stop")
-    if not stop_down < precone:
-        r.fail("flap_stop_down_deg", stop_down, f"< precone_deg = {_g(precone)} deg",
-               f"must be below the precone (precone_deg = {_g(precone)} deg): the blade would rest on the stop")
+    disc.update(
+        tip_loss=r.string("tip_loss", "constant", choices=TIP_LOSS_MODELS),
+        delta3_deg=r.number("delta3_deg", 0.0),
+        swashplate_phase_deg=r.number("swashplate_phase_deg", 0.0),
+        flap_stop_up_deg=r.number("flap_stop_up_deg", 90.0),
+        flap_stop_down_deg=r.number("flap_stop_down_deg", -90.0),
+        flap_stop_stiffness_ratio=r.number("flap_stop_stiffness_ratio", 10.0, gt=0),
+    )
+    for key, above in (("flap_stop_up_deg", True), ("flap_stop_down_deg", False)):
+        stop = disc[key]
+        if not (stop > precone if above else stop < precone):
+            where = "above" if above else "below"
+            r.fail(key, stop, f"{'>' if above else '<'} precone_deg = {_g(precone)} deg",
+                   f"must be {where} the precone (precone_deg = {_g(precone)} deg): the blade would rest on the stop")
+    return disc, blade_count
 
+
+def _check_disc(r: _Reader, hub: dict[str, Any], disc: dict[str, Any], blade_count: int) -> None:
+    """The checks between keys of the rotor table: a lifting span outboard of the root cutout and of the
+    hinge, and a teetering hub's two blades on a hinge on the shaft."""
+    radius, cutout, tip_loss = disc["radius_m"], disc["root_cutout_m"], disc["tip_loss_factor"]
+    hinge = hub["hinge_offset_m"]
     if not cutout < radius:
         r.fail("root_cutout_m", cutout, f"< radius_m = {_g(radius)} m", f"must be >= 0 and < radius_m = {_g(radius)} m")
     if not cutout < tip_loss * radius:
@@ -760,13 +799,17 @@ def _read_rotor(r: _Reader, controls: tuple[str, ...] = CONTROL_NAMES) -> Rotor:
             f"must be >= 0 and < tip_loss_factor * radius_m = {_g(tip_loss * radius)} m (a blade outboard of "
             "the hinge must lift)",
         )
-    if hub == "teetering":
+    if hub["hub"] == "teetering":
         if blade_count != 2:
             r.fail("blade_count", blade_count, (2,), 'must be 2 for hub = "teetering"')
         if hinge != 0.0:
             r.fail("hinge_offset_m", hinge, "0 m", 'must be 0 m for hub = "teetering" (teeter hinge on the shaft)')
-    undersling = _read_undersling(r, hub, radius)
 
+
+def _read_blades(r: _Reader, model: str, blade_count: int, disc: dict[str, Any]) -> tuple[Blade, ...]:
+    """The ``blade_count`` blades: ``[rotor.blade]`` for all, each ``[[rotor.blade_override]]`` for its
+    ``index``; the span tables of each checked against the disc's root cutout and radius [m]."""
+    cutout, radius, azimuth_points = disc["root_cutout_m"], disc["radius_m"], disc["azimuth_points"]
     base = _read_blade(r.table("blade", BLADE_KEYS, required=True), model, None)
     _check_span(r.table("blade", BLADE_KEYS, required=True), base, cutout, radius)
     blades = [base] * blade_count
@@ -784,39 +827,7 @@ def _read_rotor(r: _Reader, controls: tuple[str, ...] = CONTROL_NAMES) -> Rotor:
         r.fail("azimuth_points", azimuth_points, f"a multiple of blade_count = {blade_count}",
                f"must be a multiple of blade_count = {blade_count} for a quasi_steady rotor with a "
                "blade_override (its disc average weighs every blade equally only so)")
-
-    return Rotor(
-        name=name,
-        position_m=position,
-        tilt_fwd_deg=tilt,
-        cant_right_deg=cant,
-        rotation=rotation,
-        gear_ratio=gear_ratio,
-        phase_deg=phase,
-        hub=hub,
-        hinge_offset_m=hinge,
-        flap_spring_Nm_per_rad=spring,
-        precone_deg=precone,
-        model=model,
-        azimuth_points=azimuth_points,
-        radius_m=radius,
-        root_cutout_m=cutout,
-        stations=stations,
-        tip_loss_factor=tip_loss,
-        inflow=inflow,
-        mixing=mixing,
-        mixing_offset_deg=(mixing_offset[0], mixing_offset[1], mixing_offset[2]),
-        blades=tuple(blades),
-        induced_power_factor=kappa,
-        tip_loss=tip_model,
-        delta3_deg=delta3,
-        swashplate_phase_deg=sw_phase,
-        flap_stop_up_deg=stop_up,
-        flap_stop_down_deg=stop_down,
-        flap_stop_stiffness_ratio=stop_ratio,
-        undersling_m=undersling,
-        drive=drive,
-    )
+    return tuple(blades)
 
 
 UNDERSLING_MAX_R = 0.05  # largest undersling / radius: Johnson's and Bramwell's hubs are ~0.01-0.02 R
