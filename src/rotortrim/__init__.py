@@ -12,7 +12,8 @@ The front door (each name is imported on first use, so ``import rotortrim`` is c
     ac = rotortrim.load_aircraft("bell206")
 
 Layers (each imports only the ones below it): cli, api, analysis -> problems -> solver | sim -> model ->
-aircraft, airfoils; ``signals`` (the vocabulary) and ``_io`` (file writing) are read by all.
+aircraft, airfoils -> condition; ``signals`` (the vocabulary), ``limits`` (every range), ``_version`` and
+``_io`` (file writing) are read by all, and nothing imports this root (the picture: docs/conventions.md).
 """
 
 from __future__ import annotations
@@ -20,10 +21,9 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from rotortrim._version import __version__
-
 # public name -> module that defines it
 _EXPORTS = {
+    "__version__": "rotortrim._version",  # (a bottom module: every module may read the version from it)
     "trim": "rotortrim.api",
     "sweep": "rotortrim.problems.sweep",
     "simulate": "rotortrim.api",
@@ -50,9 +50,10 @@ _EXPORTS = {
     "Signal": "rotortrim.signals",
 }
 
-__all__ = ["__version__", *sorted(_EXPORTS)]
+__all__ = ["__version__", *sorted(set(_EXPORTS) - {"__version__"})]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
+    from rotortrim._version import __version__  # noqa: F401
     from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft  # noqa: F401
     from rotortrim.analysis.harmonics import Harmonics  # noqa: F401
     from rotortrim.api import fly, harmonics, linearize, simulate, trim  # noqa: F401
