@@ -12,7 +12,8 @@ The front door (each name is imported on first use, so ``import rotortrim`` is c
     ac = rotortrim.load_aircraft("bell206")
 
 Layers (each imports only the ones below it): cli, api, analysis -> problems -> solver | sim -> model ->
-aircraft, airfoils; ``signals`` (the vocabulary) and ``_io`` (file writing) are read by all.
+aircraft, airfoils -> condition; ``signals`` (the vocabulary), ``limits`` (every range), ``_version`` and
+``_io`` (file writing) are read by all, and nothing imports this root (the picture: docs/conventions.md).
 """
 
 from __future__ import annotations
@@ -20,10 +21,9 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
-
 # public name -> module that defines it
 _EXPORTS = {
+    "__version__": "rotortrim._version",  # (a bottom module: every module may read the version from it)
     "trim": "rotortrim.api",
     "sweep": "rotortrim.sweeps",
     "simulate": "rotortrim.api",
@@ -40,7 +40,7 @@ _EXPORTS = {
     "load_aircraft": "rotortrim.aircraft",
     "Aircraft": "rotortrim.aircraft",
     "DefinitionError": "rotortrim.aircraft",
-    "FlightCondition": "rotortrim.sim.condition",
+    "FlightCondition": "rotortrim.condition",
     "SimulationResult": "rotortrim.sim.simulator",
     "TrimSettings": "rotortrim.problems.rotorcraft",
     "TrimAxis": "rotortrim.problems.rotorcraft",
@@ -50,12 +50,14 @@ _EXPORTS = {
     "Signal": "rotortrim.signals",
 }
 
-__all__ = ["__version__", *sorted(_EXPORTS)]
+__all__ = ["__version__", *sorted(set(_EXPORTS) - {"__version__"})]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
+    from rotortrim._version import __version__  # noqa: F401
     from rotortrim.aircraft import Aircraft, DefinitionError, load_aircraft  # noqa: F401
     from rotortrim.analysis.harmonics import Harmonics  # noqa: F401
     from rotortrim.api import fly, harmonics, linearize, simulate, trim  # noqa: F401
+    from rotortrim.condition import FlightCondition  # noqa: F401
     from rotortrim.flight.free import Doublet, FlightResult, InputHistory, Scas, Step  # noqa: F401
     from rotortrim.flight.linear import LinearModel  # noqa: F401
     from rotortrim.problems.rotorcraft import (  # noqa: F401
@@ -66,7 +68,6 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
         TrimSettings,
     )
     from rotortrim.signals import Signal  # noqa: F401
-    from rotortrim.sim.condition import FlightCondition  # noqa: F401
     from rotortrim.sim.simulator import SimulationResult  # noqa: F401
 
 

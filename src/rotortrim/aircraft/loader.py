@@ -1,4 +1,4 @@
-"""Load, validate and write aircraft definitions (TOML).
+"""Load and validate aircraft definitions (TOML); writing them is :mod:`rotortrim.aircraft.toml_writer`'s.
 
 A definition file becomes a frozen :class:`~rotortrim.aircraft.definition.Aircraft` only after every key has
 been checked: unknown keys, missing keys, wrong types (booleans are never numbers), non-finite numbers,
@@ -29,7 +29,6 @@ import numbers
 import os
 import re
 import tomllib
-from importlib import resources
 from pathlib import Path
 from typing import Any, Literal, NoReturn, overload
 
@@ -37,6 +36,7 @@ import numpy as np
 
 from rotortrim import limits
 from rotortrim import signals as S
+from rotortrim._checks import as_float, is_real
 from rotortrim.airfoils import AirfoilError, builtin_airfoils, load_airfoil
 
 from .definition import (
@@ -50,7 +50,6 @@ from .definition import (
     ROTOR_DRIVES,
     ROTOR_MODELS,
     TIP_LOSS_MODELS,
-    TRIM_ATTITUDES,
     Aircraft,
     Blade,
     Drivetrain,
@@ -61,11 +60,27 @@ from .definition import (
     TrimSet,
 )
 from .errors import DefinitionError, format_value
+from .toml_format import (
+    BLADE_KEYS,
+    BUILTIN_PREFIX,
+    CONTROL_NAMES,
+    DRIVETRAIN_KEYS,
+    FUSELAGE_KEYS,
+    MASS_KEYS,
+    OVERRIDE_KEYS,
+    ROTOR_KEYS,
+    SURFACE_KEYS,
+    TOP_KEYS,
+    TRIM_KEYS,
+    TRIM_RESIDUAL_NAMES,
+    TRIM_VARIABLE_NAMES,
+    builtin_aircraft,
+    builtin_dir,
+)
 
 __all__ = [
-    "aircraft_to_dict",
-    "aircraft_to_toml",
     "builtin_aircraft",
+    "inertia_tensor",
     "load_aircraft",
     "load_aircraft_toml",
     "with_overrides",
@@ -73,32 +88,11 @@ __all__ = [
 
 _REQUIRED = object()
 
-MAX_BLADES = 64
+MAX_BLADES = int(limits.DEFINITION["rotor.blade_count"].hi)
 _NAME_RE = re.compile(r"^[A-Za-z0-9_\-]+$")
 # C0 and C1 control characters (ESC starts terminal escape sequences), DEL, and the bidirectional overrides
 _CONTROL_CHAR = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
 
-
-def _field_names(cls: type) -> tuple[str, ...]:
-    return tuple(f.name for f in dataclasses.fields(cls))
-
-
-TOP_KEYS = ("name", "description", "mass", "drivetrain", "rotor", "fuselage", "surface", "controls", "trim")
-MASS_KEYS = _field_names(MassProperties)
-DRIVETRAIN_KEYS = _field_names(Drivetrain)
-BLADE_KEYS = _field_names(Blade)
-# collective_control and cyclic: the shorthand of the default mixing (identity rows), read into Rotor.mixing
-ROTOR_KEYS = tuple(k for k in _field_names(Rotor) if k != "blades") + (
-    "blade_count", "blade", "blade_override", "collective_control", "cyclic")
-TRIM_KEYS = _field_names(TrimSet)
-CONTROL_NAMES = tuple(s.name for s in S.CONTROLS)
-#: Flight-condition quantities a trim variable may set (signals.CONDITION less density, temperature, manoeuvres).
-TRIM_CONDITIONS = ("speed", "lateral_speed", "climb", "sideslip", "altitude")
-TRIM_VARIABLE_NAMES = CONTROL_NAMES + tuple(TRIM_ATTITUDES) + TRIM_CONDITIONS + (S.ROTOR_SPEED.name,)
-TRIM_RESIDUAL_NAMES = tuple(s.name for s in S.ACCELERATIONS + S.DRIVETRAIN_OUTPUTS)
-OVERRIDE_KEYS = ("index",) + BLADE_KEYS
-FUSELAGE_KEYS = _field_names(Fuselage)
-SURFACE_KEYS = _field_names(Surface)
 
 _UNITS = (
     ("_Nm_per_rad", "N m/rad"),
@@ -190,55 +184,40 @@ class _Reader:
         self.fail(key, None, expected, f"missing required key ({expected})")
 
     # -- typed values
-    def number(
-        self,
-        key: str,
-        default: Any = _REQUIRED,
-        *,
-        gt: float | None = None,
-        ge: float | None = None,
-        lt: float | None = None,
-        le: float | None = None,
-        absmax: float | None = None,
-    ) -> float:
+    def number(self, key: str, default: Any = _REQUIRED, *, gt: float | None = None, ge: float | None = None) -> float:
+        """A finite number, ``> gt`` or ``>= ge`` where given (a sign), within the key's physical range
+        (:meth:`physical`: every range is read from :data:`rotortrim.limits.DEFINITION`)."""
         parts = []
-        if absmax is not None:
-            parts.append(f"from {_g(-absmax)} to {_g(absmax)}")
         if gt is not None:
             parts.append(f"> {_g(gt)}")
         if ge is not None:
             parts.append(f">= {_g(ge)}")
-        if lt is not None:
-            parts.append(f"< {_g(lt)}")
-        if le is not None:
-            parts.append(f"<= {_g(le)}")
         allowed = _with_unit(" and ".join(parts) if parts else "a finite number", key)
         if key not in self.data:
             if default is _REQUIRED:
                 self._missing(key, f"a number, {allowed}" if parts else allowed)
             return float(default)
         v = self.data[key]
-        if not _is_number(v):
+        if not is_real(v):
             self.fail(key, v, allowed, f"wrong type: expected a number ({allowed}), got {_type_name(v)}")
-        x = _to_float(v)
+        x = as_float(v)
         if not math.isfinite(x):
             self.fail(key, v, allowed, f"must be a finite number ({allowed})")
-        if (
-            (absmax is not None and abs(x) > absmax)
-            or (gt is not None and not x > gt)
-            or (ge is not None and not x >= ge)
-            or (lt is not None and not x < lt)
-            or (le is not None and not x <= le)
-        ):
+        if (gt is not None and not x > gt) or (ge is not None and not x >= ge):
             self.fail(key, v, allowed, f"must be {allowed}")
         self.physical(key, v, x)
         return x
 
+    def limit(self, key: str) -> limits.Limit | None:
+        """The row of ``key`` in this table in :data:`rotortrim.limits.DEFINITION` (``rotor.tilt_fwd_deg``; a
+        blade override's keys are ``rotor.blade.KEY``), ``None`` where it has none."""
+        table = re.sub(r"\[\d+\]", "", self.key_path).replace("blade_override", "blade")
+        return limits.DEFINITION.get(f"{table}.{key}" if table else key)
+
     def physical(self, key: str, value: Any, x: float) -> None:
         """Fail unless ``x`` (the number or one element of ``value`` at ``key``) lies in its physical range
         (:data:`rotortrim.limits.DEFINITION`, else within +-:data:`rotortrim.limits.DEFINITION_MAGNITUDE`)."""
-        table = re.sub(r"\[\d+\]", "", self.key_path).replace("blade_override", "blade")
-        lim = limits.DEFINITION.get(f"{table}.{key}" if table else key)
+        lim = self.limit(key)
         if lim is not None:
             problem = lim.problem(x)
             if problem is not None:
@@ -248,7 +227,13 @@ class _Reader:
                       f"is outside +-{limits.DEFINITION_MAGNITUDE:g} (no number of a rotorcraft definition in "
                       "SI units is larger)")
 
-    def integer(self, key: str, default: Any = _REQUIRED, *, lo: int, hi: int | None = None) -> int:
+    def integer(self, key: str, default: Any = _REQUIRED, *, lo: int | None = None, hi: int | None = None) -> int:
+        """A whole number from ``lo`` to ``hi``; without them, within the key's row of
+        :data:`rotortrim.limits.DEFINITION` (a bound that depends on other keys is given as ``lo``, ``hi``)."""
+        if lo is None:
+            lim = self.limit(key)
+            assert lim is not None, f"{key}: an integer key needs lo or a row in rotortrim.limits.DEFINITION"
+            lo, hi = math.ceil(lim.lo), math.floor(lim.hi)
         allowed = f"an integer >= {lo}" if hi is None else f"an integer from {lo} to {hi}"
         if key not in self.data:
             if default is _REQUIRED:
@@ -311,9 +296,9 @@ class _Reader:
             got = f"{len(v)} values" if isinstance(v, (list, tuple)) else _type_name(v)
             self.fail(key, v, allowed, f"wrong type: expected {allowed}, got {got}")
         for x in v:
-            if not _is_number(x):
+            if not is_real(x):
                 self.fail(key, v, allowed, f"wrong type: expected {allowed}, got an element {format_value(x)}")
-            if not math.isfinite(_to_float(x)):
+            if not math.isfinite(as_float(x)):
                 self.fail(key, v, allowed, f"must be {allowed}")
         for x in v:
             self.physical(key, v, float(x))
@@ -362,14 +347,14 @@ class _Reader:
             got = f"{len(v)} values" if isinstance(v, (list, tuple)) else _type_name(v)
             self.fail(key, v, allowed, f"wrong type: expected {allowed}, got {got}")
         for x in v:
-            if not _is_number(x):
+            if not is_real(x):
                 self.fail(key, v, allowed, f"wrong type: expected {allowed}, got an element {format_value(x)}")
-            if not math.isfinite(_to_float(x)):
+            if not math.isfinite(as_float(x)):
                 self.fail(key, v, allowed, f"must be {allowed}")
         return tuple(float(x) for x in v)
 
-    def number_or_table(self, key: str, default: Any, n: int, **limits: float) -> float | tuple[float, ...]:
-        """A number, or (``n`` > 0: a span table is given) a list of ``n`` numbers, each within ``limits``."""
+    def number_or_table(self, key: str, default: Any, n: int, **bounds: float) -> float | tuple[float, ...]:
+        """A number, or (``n`` > 0: a span table is given) a list of ``n`` numbers, each within ``bounds``."""
         if key not in self.data and isinstance(default, tuple):
             if len(default) != n:
                 self.fail(key, None, f"a number or a list of {n} numbers (one per span_r point)",
@@ -382,14 +367,14 @@ class _Reader:
                           f"has {len(values)} values; span_r has {n} points")
             for j, x in enumerate(values):
                 try:
-                    _Reader(self.ctx, {key: x}, self.key_path, self.display_path, (key,)).number(key, **limits)
+                    _Reader(self.ctx, {key: x}, self.key_path, self.display_path, (key,)).number(key, **bounds)
                 except DefinitionError as exc:
                     self.fail(f"{key}[{j}]", x, exc.allowed, f"{exc.problem} (point {j} of the span table)")
             return values
         if isinstance(self.data.get(key), (list, tuple)):
             self.fail(key, self.data[key], "a number (a list needs span_r)",
                       "is a list, but this blade has no span_r: give span_r = [r/R, ...] with one point per value")
-        return self.number(key, default, **limits)
+        return self.number(key, default, **bounds)
 
     def airfoil_or_table(self, key: str, default: Any, n: int) -> str | tuple[str, ...]:
         """An airfoil, or (``n`` > 0) a list of ``n`` airfoils, one per span point."""
@@ -450,17 +435,6 @@ class _Reader:
                 disp += f" ({t[label]})"
             readers.append(_Reader(self.ctx, t, f"{k}[{i}]", disp, allowed))
         return readers
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
-
-
-def _to_float(v: Any) -> float:
-    try:
-        return float(v)
-    except OverflowError:  # an integer beyond the float range
-        return math.inf if v > 0 else -math.inf
 
 
 def _type_name(v: Any) -> str:
@@ -561,21 +535,23 @@ def _read_blade(r: _Reader, model: str, base: Blade | None) -> Blade:
         r.fail("span_r", list(span), "[] (no span tables) or at least 2 r/R points",
                "needs at least 2 points (or [] for a uniform blade)")
     if span:
+        lim = r.limit("span_r")
+        assert lim is not None
         for j, x in enumerate(span):
-            if not 0.0 <= x <= 1.0:
-                r.fail("span_r", list(span), "r/R values from 0 to 1, strictly increasing",
-                       f"point {j} = {_g(x)} is outside 0..1 (span_r is r/R)")
+            if not lim.contains(x):
+                r.fail("span_r", list(span), f"r/R values from {_g(lim.lo)} to {_g(lim.hi)}, strictly increasing",
+                       f"point {j} = {_g(x)} is outside {lim.allowed()} (span_r is r/R)")
             if j > 0 and not x > span[j - 1]:
                 r.fail("span_r", list(span), "r/R values from 0 to 1, strictly increasing",
                        f"not increasing in radius: point {j} = {_g(x)} after {_g(span[j - 1])}")
     n = len(span)
 
-    def tab(key: str, **bounds) -> float:  # a tab key, from the base blade in an override
-        return r.number(key, getattr(base, key) if base is not None else 0.0, **bounds)
+    def tab(key: str) -> float:  # a tab key, from the base blade in an override
+        return r.number(key, getattr(base, key) if base is not None else 0.0)
 
-    tab_deg = tab("tab_deg", absmax=20)
-    tab_start, tab_end = tab("tab_start_r", ge=0, le=1), tab("tab_end_r", ge=0, le=1)
-    tab_e = tab("tab_chord_ratio", ge=0, le=1)
+    tab_deg = tab("tab_deg")
+    tab_start, tab_end = tab("tab_start_r"), tab("tab_end_r")
+    tab_e = tab("tab_chord_ratio")
     if tab_deg != 0.0:
         if not tab_end > tab_start:
             r.fail("tab_end_r", tab_end, f"> tab_start_r = {_g(tab_start)}",
@@ -586,7 +562,7 @@ def _read_blade(r: _Reader, model: str, base: Blade | None) -> Blade:
                    f"must be > 0 and < 1 for a tab (tab_deg = {_g(tab_deg)}): the tab's share of the chord")
     return Blade(
         chord_m=r.number_or_table("chord_m", dflt("chord_m"), n, gt=0),
-        twist_deg=r.number_or_table("twist_deg", dflt("twist_deg"), n, absmax=45),
+        twist_deg=r.number_or_table("twist_deg", dflt("twist_deg"), n),
         airfoil=r.airfoil_or_table("airfoil", dflt("airfoil"), n),
         mass_kg=r.number("mass_kg", dflt("mass_kg", 0.0), ge=0),
         flap_inertia_kgm2=(
@@ -595,9 +571,7 @@ def _read_blade(r: _Reader, model: str, base: Blade | None) -> Blade:
             else r.number("flap_inertia_kgm2", dflt("flap_inertia_kgm2", 0.0), ge=0)
         ),
         flap_moment_kgm=r.number("flap_moment_kgm", dflt("flap_moment_kgm", 0.0), ge=0),
-        pitch_offset_deg=r.number(
-            "pitch_offset_deg", base.pitch_offset_deg if base is not None else 0.0, absmax=45
-        ),
+        pitch_offset_deg=r.number("pitch_offset_deg", base.pitch_offset_deg if base is not None else 0.0),
         span_r=span,
         tab_deg=tab_deg,
         tab_start_r=tab_start,
@@ -616,9 +590,12 @@ def _read_mixing(r: _Reader, controls: tuple[str, ...]) -> tuple[tuple[tuple[flo
     if len(offset) != 3:
         r.fail("mixing_offset_deg", list(offset), "3 numbers (collective, lateral_cyclic, longitudinal_cyclic) deg",
                f"has {len(offset)} values; the blade-pitch inputs are 3")
+    lim = r.limit("mixing_offset_deg")
+    assert lim is not None
     for j, x in enumerate(offset):
-        if abs(x) > 60.0:
-            r.fail("mixing_offset_deg", list(offset), "3 numbers within +-60 deg", f"entry {j} = {_g(x)} deg")
+        if not lim.contains(x):
+            r.fail("mixing_offset_deg", list(offset), f"3 numbers within {lim.allowed()}",
+                   f"entry {j} = {_g(x)} deg is outside {lim.allowed()} ({lim.why})")
     if "mixing" in r.data:
         for k in ("collective_control", "cyclic"):
             if k in r.data:
@@ -629,14 +606,16 @@ def _read_mixing(r: _Reader, controls: tuple[str, ...]) -> tuple[tuple[tuple[flo
             got = f"{len(m)} entries" if isinstance(m, (list, tuple)) else _type_name(m)
             r.fail("mixing", m, shape, f"wrong shape: expected {shape}, got {got}")
         rows = []
+        gain = r.limit("mixing")
+        assert gain is not None
         for i, row in enumerate(m):
             if len(row) != n:
                 r.fail("mixing", m, shape, f"wrong shape: row {i} has {len(row)} entries; the aircraft has {n} "
                        f"controls ({', '.join(controls)})")
             for x in row:
-                if not _is_number(x) or not math.isfinite(_to_float(x)) or abs(_to_float(x)) > 100.0:
-                    r.fail("mixing", m, shape + ", each finite and within +-100",
-                           f"row {i} has the entry {format_value(x)}")
+                if not is_real(x) or not gain.contains(as_float(x)):
+                    r.fail("mixing", m, f"{shape}, each finite and within {gain.allowed()}",
+                           f"row {i} has the entry {format_value(x)} ({gain.why})")
             rows.append({c: float(x) for c, x in zip(controls, row, strict=True)})
     else:
         collective = r.string("collective_control", "collective", choices=COLLECTIVE_CONTROLS)
@@ -719,50 +698,89 @@ def _read_trim(top: _Reader, controls: tuple[str, ...], drivetrain: Drivetrain |
 
 
 def _read_rotor(r: _Reader, controls: tuple[str, ...] = CONTROL_NAMES) -> Rotor:
-    name = r.name("name")
-    position = r.vector3("position_m")
-    tilt = r.number("tilt_fwd_deg", 0.0, absmax=180)
-    cant = r.number("cant_right_deg", 0.0, absmax=180)
-    rotation = r.string("rotation", "ccw", choices=ROTATIONS)
-    gear_ratio = r.number("gear_ratio", 1.0, gt=0)
-    phase = r.number("phase_deg", 0.0, absmax=360)
-    hub = r.string("hub", "articulated", choices=HUB_TYPES)
-    hinge = r.number("hinge_offset_m", 0.0, ge=0)
-    spring = r.number("flap_spring_Nm_per_rad", 0.0, ge=0)
-    precone = r.number("precone_deg", 0.0, absmax=15)
-    model = r.string("model", "dynamic", choices=ROTOR_MODELS)
-    drive = r.string("drive", "drivetrain", choices=ROTOR_DRIVES)
-    if drive == "engine" and model != "quasi_steady":
+    """One ``[[rotor]]`` table as a :class:`~rotortrim.aircraft.definition.Rotor`.
+
+    In the order a file's errors are reported: the shaft and hub (:func:`_read_hub`), the disc (:func:`_read_disc`:
+    stations, inflow, mixing, blade count, stops), the checks between them (:func:`_check_disc`), the
+    undersling, then the blades (:func:`_read_blades`). ``controls`` are the aircraft's pilot controls, the
+    columns of the rotor's ``mixing``. The wash keys are read after every rotor's name is known (``_build``).
+    """
+    hub = _read_hub(r)
+    disc, blade_count = _read_disc(r, controls, hub["precone_deg"])
+    _check_disc(r, hub, disc, blade_count)
+    undersling = _read_undersling(r, hub["hub"], disc["radius_m"])
+    blades = _read_blades(r, hub["model"], blade_count, disc)
+    return Rotor(**hub, **disc, blades=blades, undersling_m=undersling)
+
+
+def _read_hub(r: _Reader) -> dict[str, Any]:
+    """The rotor's name, shaft (position [m], tilt and cant [deg]), rotation, gearing, hub (hinge offset [m],
+    flap spring [N m/rad], precone [deg]), flapping model and drive, as :class:`Rotor` fields."""
+    hub: dict[str, Any] = dict(
+        name=r.name("name"),
+        position_m=r.vector3("position_m"),
+        tilt_fwd_deg=r.number("tilt_fwd_deg", 0.0),
+        cant_right_deg=r.number("cant_right_deg", 0.0),
+        rotation=r.string("rotation", "ccw", choices=ROTATIONS),
+        gear_ratio=r.number("gear_ratio", 1.0, gt=0),
+        phase_deg=r.number("phase_deg", 0.0),
+        hub=r.string("hub", "articulated", choices=HUB_TYPES),
+        hinge_offset_m=r.number("hinge_offset_m", 0.0, ge=0),
+        flap_spring_Nm_per_rad=r.number("flap_spring_Nm_per_rad", 0.0, ge=0),
+        precone_deg=r.number("precone_deg", 0.0),
+        model=r.string("model", "dynamic", choices=ROTOR_MODELS),
+        drive=r.string("drive", "drivetrain", choices=ROTOR_DRIVES),
+    )
+    if hub["drive"] == "engine" and hub["model"] != "quasi_steady":
         # the drivetrain azimuth state is the shaft's, not the engine's: only a disc average needs no azimuth
-        r.fail("drive", drive, '"drivetrain", or model = "quasi_steady"',
+        r.fail("drive", hub["drive"], '"drivetrain", or model = "quasi_steady"',
                'an engine-driven rotor must be model = "quasi_steady" (its blades\' azimuth is not the drivetrain '
                'state\'s; a disc average needs none)')
-    azimuth_points = r.integer("azimuth_points", 8, lo=1, hi=72)
-    radius = r.number("radius_m", gt=0)
-    cutout = r.number("root_cutout_m", 0.0, ge=0)
-    stations = r.integer("stations", 15, lo=2, hi=200)
-    tip_loss = r.number("tip_loss_factor", 0.97, ge=0.5, le=1)
-    inflow = r.string("inflow", "uniform", choices=INFLOW_MODELS)
-    mixing, mixing_offset = _read_mixing(r, controls)
-    blade_count = r.integer("blade_count", lo=1, hi=MAX_BLADES)
-    kappa = r.number("induced_power_factor", 1.0, ge=1, le=2)
-    if inflow == "pitt_peters" and kappa != 1.0:
+    return hub
+
+
+def _read_disc(r: _Reader, controls: tuple[str, ...], precone: float) -> tuple[dict[str, Any], int]:
+    """The disc's sampling (azimuth points, stations), size (radius, root cutout [m]), tip loss, inflow, mixing,
+    pitch-flap coupling and swashplate phase [deg] and flap stops [deg] (above and below ``precone`` [deg]), as
+    :class:`Rotor` fields; and the blade count."""
+    disc: dict[str, Any] = dict(
+        azimuth_points=r.integer("azimuth_points", 8),
+        radius_m=r.number("radius_m", gt=0),
+        root_cutout_m=r.number("root_cutout_m", 0.0, ge=0),
+        stations=r.integer("stations", 15),
+        tip_loss_factor=r.number("tip_loss_factor", 0.97),
+        inflow=r.string("inflow", "uniform", choices=INFLOW_MODELS),
+    )
+    mixing, offset = _read_mixing(r, controls)
+    disc.update(mixing=mixing, mixing_offset_deg=(offset[0], offset[1], offset[2]))
+    blade_count = r.integer("blade_count")
+    kappa = disc["induced_power_factor"] = r.number("induced_power_factor", 1.0)
+    if disc["inflow"] == "pitt_peters" and kappa != 1.0:
         r.fail("induced_power_factor", kappa, '1 with inflow = "pitt_peters"',
                'must be 1 with inflow = "pitt_peters" (its states carry the non-uniform induced velocity; '
                'kappa belongs to the uniform model)')
-    tip_model = r.string("tip_loss", "constant", choices=TIP_LOSS_MODELS)
-    delta3 = r.number("delta3_deg", 0.0, absmax=80)
-    sw_phase = r.number("swashplate_phase_deg", 0.0, absmax=180)
-    stop_up = r.number("flap_stop_up_deg", 90.0, absmax=90)
-    stop_down = r.number("flap_stop_down_deg", -90.0, absmax=90)
-    stop_ratio = r.number("flap_stop_stiffness_ratio", 10.0, gt=0)
-    if not stop_up > precone:
-        r.fail("flap_stop_up_deg", stop_up, f"> precone_deg = {_g(precone)} deg",
-               f"must be above the precone (precone_deg = {_g(precone)} deg): the blade would rest on the stop")
-    if not stop_down < precone:
-        r.fail("flap_stop_down_deg", stop_down, f"< precone_deg = {_g(precone)} deg",
-               f"must be below the precone (precone_deg = {_g(precone)} deg): the blade would rest on the stop")
+    disc.update(
+        tip_loss=r.string("tip_loss", "constant", choices=TIP_LOSS_MODELS),
+        delta3_deg=r.number("delta3_deg", 0.0),
+        swashplate_phase_deg=r.number("swashplate_phase_deg", 0.0),
+        flap_stop_up_deg=r.number("flap_stop_up_deg", 90.0),
+        flap_stop_down_deg=r.number("flap_stop_down_deg", -90.0),
+        flap_stop_stiffness_ratio=r.number("flap_stop_stiffness_ratio", 10.0, gt=0),
+    )
+    for key, above in (("flap_stop_up_deg", True), ("flap_stop_down_deg", False)):
+        stop = disc[key]
+        if not (stop > precone if above else stop < precone):
+            where = "above" if above else "below"
+            r.fail(key, stop, f"{'>' if above else '<'} precone_deg = {_g(precone)} deg",
+                   f"must be {where} the precone (precone_deg = {_g(precone)} deg): the blade would rest on the stop")
+    return disc, blade_count
 
+
+def _check_disc(r: _Reader, hub: dict[str, Any], disc: dict[str, Any], blade_count: int) -> None:
+    """The checks between keys of the rotor table: a lifting span outboard of the root cutout and of the
+    hinge, and a teetering hub's two blades on a hinge on the shaft."""
+    radius, cutout, tip_loss = disc["radius_m"], disc["root_cutout_m"], disc["tip_loss_factor"]
+    hinge = hub["hinge_offset_m"]
     if not cutout < radius:
         r.fail("root_cutout_m", cutout, f"< radius_m = {_g(radius)} m", f"must be >= 0 and < radius_m = {_g(radius)} m")
     if not cutout < tip_loss * radius:
@@ -781,13 +799,17 @@ def _read_rotor(r: _Reader, controls: tuple[str, ...] = CONTROL_NAMES) -> Rotor:
             f"must be >= 0 and < tip_loss_factor * radius_m = {_g(tip_loss * radius)} m (a blade outboard of "
             "the hinge must lift)",
         )
-    if hub == "teetering":
+    if hub["hub"] == "teetering":
         if blade_count != 2:
             r.fail("blade_count", blade_count, (2,), 'must be 2 for hub = "teetering"')
         if hinge != 0.0:
             r.fail("hinge_offset_m", hinge, "0 m", 'must be 0 m for hub = "teetering" (teeter hinge on the shaft)')
-    undersling = _read_undersling(r, hub, radius)
 
+
+def _read_blades(r: _Reader, model: str, blade_count: int, disc: dict[str, Any]) -> tuple[Blade, ...]:
+    """The ``blade_count`` blades: ``[rotor.blade]`` for all, each ``[[rotor.blade_override]]`` for its
+    ``index``; the span tables of each checked against the disc's root cutout and radius [m]."""
+    cutout, radius, azimuth_points = disc["root_cutout_m"], disc["radius_m"], disc["azimuth_points"]
     base = _read_blade(r.table("blade", BLADE_KEYS, required=True), model, None)
     _check_span(r.table("blade", BLADE_KEYS, required=True), base, cutout, radius)
     blades = [base] * blade_count
@@ -805,39 +827,7 @@ def _read_rotor(r: _Reader, controls: tuple[str, ...] = CONTROL_NAMES) -> Rotor:
         r.fail("azimuth_points", azimuth_points, f"a multiple of blade_count = {blade_count}",
                f"must be a multiple of blade_count = {blade_count} for a quasi_steady rotor with a "
                "blade_override (its disc average weighs every blade equally only so)")
-
-    return Rotor(
-        name=name,
-        position_m=position,
-        tilt_fwd_deg=tilt,
-        cant_right_deg=cant,
-        rotation=rotation,
-        gear_ratio=gear_ratio,
-        phase_deg=phase,
-        hub=hub,
-        hinge_offset_m=hinge,
-        flap_spring_Nm_per_rad=spring,
-        precone_deg=precone,
-        model=model,
-        azimuth_points=azimuth_points,
-        radius_m=radius,
-        root_cutout_m=cutout,
-        stations=stations,
-        tip_loss_factor=tip_loss,
-        inflow=inflow,
-        mixing=mixing,
-        mixing_offset_deg=(mixing_offset[0], mixing_offset[1], mixing_offset[2]),
-        blades=tuple(blades),
-        induced_power_factor=kappa,
-        tip_loss=tip_model,
-        delta3_deg=delta3,
-        swashplate_phase_deg=sw_phase,
-        flap_stop_up_deg=stop_up,
-        flap_stop_down_deg=stop_down,
-        flap_stop_stiffness_ratio=stop_ratio,
-        undersling_m=undersling,
-        drive=drive,
-    )
+    return tuple(blades)
 
 
 UNDERSLING_MAX_R = 0.05  # largest undersling / radius: Johnson's and Bramwell's hubs are ~0.01-0.02 R
@@ -877,7 +867,7 @@ def _read_wash(r: _Reader, rotor_names: tuple[str, ...]) -> tuple[str, float]:
             allowed,
             "no such rotor; allowed: " + ", ".join(format_value(a) for a in allowed),
         )
-    wash_factor = r.number("wash_factor", 0.0, ge=0, le=2)
+    wash_factor = r.number("wash_factor", 0.0)
     if wash_rotor == "" and wash_factor != 0.0:
         r.fail("wash_factor", wash_factor, "0 when wash_rotor is empty",
                'has no effect with wash_rotor = "": name the rotor whose wash acts here, or set 0')
@@ -923,20 +913,22 @@ def _read_surface(r: _Reader, rotor_names: tuple[str, ...], controls: tuple[str,
     position = r.vector3("position_m")
     area = r.number("area_m2", gt=0)
     span = r.number("span_m", gt=0)
-    incidence = r.number("incidence_deg", 0.0, absmax=90)
-    dihedral = r.number("dihedral_deg", 0.0, absmax=180)
+    incidence = r.number("incidence_deg", 0.0)
+    dihedral = r.number("dihedral_deg", 0.0)
     airfoil = r.airfoil("airfoil")
-    oswald = r.number("oswald_efficiency", 0.8, gt=0, le=1)
+    oswald = r.number("oswald_efficiency", 0.8)
     wash_rotor, wash_factor = _read_wash(r, rotor_names)
-    slope = r.number("lift_slope_per_rad", 0.0, ge=0, le=2 * math.pi)
+    slope = r.number("lift_slope_per_rad", 0.0)
     n = len(controls)
     shape = f"a list of {n} numbers (deflection per control: {', '.join(controls)}), deg per deg"
     gains = r.number_list("mixing", (0.0,) * n, min_len=1)
     if len(gains) != n:
         r.fail("mixing", list(gains), shape, f"wrong shape: {len(gains)} entries; the aircraft has {n} controls")
+    gain = r.limit("mixing")
+    assert gain is not None
     for x in gains:
-        if abs(x) > 100.0:
-            r.fail("mixing", list(gains), shape + ", each within +-100", f"has the entry {_g(x)}")
+        if not gain.contains(x):
+            r.fail("mixing", list(gains), f"{shape}, each within {gain.allowed()}", f"has the entry {_g(x)} ({gain.why})")
     by_name = dict(zip(controls, gains, strict=True))
     mixing = tuple(by_name.get(c, 0.0) for c in CONTROL_NAMES)
     return Surface(name, position, area, span, incidence, dihedral, airfoil, oswald, wash_rotor, wash_factor, slope,
@@ -997,19 +989,10 @@ def _build(data: dict, ctx: _Ctx, source: str) -> Aircraft:
 # --------------------------------------------------------------------------------------------- public API
 
 
-def _builtin_dir():
-    return resources.files("rotortrim.aircraft").joinpath("builtin")
-
-
 def _file_label(source: str) -> str:
-    if source.startswith("builtin:"):
-        return source[len("builtin:"):] + ".toml"
+    if source.startswith(BUILTIN_PREFIX):
+        return source[len(BUILTIN_PREFIX):] + ".toml"
     return source
-
-
-def builtin_aircraft() -> list[str]:
-    """Names of the built-in aircraft definitions (``builtin/*.toml``), sorted."""
-    return sorted(p.name[: -len(".toml")] for p in _builtin_dir().iterdir() if p.name.endswith(".toml"))
 
 
 def load_aircraft_toml(
@@ -1023,8 +1006,8 @@ def load_aircraft_toml(
     """
     label = file if file is not None else _file_label(source)
     if base_dir is None:
-        if source.startswith("builtin:"):
-            base_dir = Path(str(_builtin_dir()))
+        if source.startswith(BUILTIN_PREFIX):
+            base_dir = Path(str(builtin_dir()))
         elif source.startswith("<"):
             base_dir = Path.cwd()
         else:
@@ -1071,8 +1054,8 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
     """
     names = builtin_aircraft()
     if isinstance(name_or_path, str) and name_or_path in names:
-        text = _builtin_dir().joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
-        return load_aircraft_toml(text, f"builtin:{name_or_path}")
+        text = builtin_dir().joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
+        return load_aircraft_toml(text, BUILTIN_PREFIX + name_or_path)
     shown = os.fspath(name_or_path)
     path = Path(shown).expanduser()
     if not path.is_file():
@@ -1128,146 +1111,3 @@ def with_overrides(
     if cg_m is not None:
         changes["cg_m"] = r.vector3("cg_m")
     return dataclasses.replace(ac, mass=dataclasses.replace(ac.mass, **changes))
-
-
-# --------------------------------------------------------------------------------------------- writing
-
-
-def _blade_dict(b: Blade) -> dict[str, Any]:
-    return {k: (list(v) if isinstance(v, tuple) else v) for k in BLADE_KEYS for v in (getattr(b, k),)}
-
-
-def _columns(row: tuple[float, ...], controls: tuple[str, ...]) -> list[float]:
-    """A mixing row (CONTROL_NAMES order) in the order of the aircraft's ``controls``."""
-    return [row[CONTROL_NAMES.index(c)] for c in controls]
-
-
-def _rotor_dict(r: Rotor, controls: tuple[str, ...] = CONTROL_NAMES) -> dict[str, Any]:
-    d: dict[str, Any] = {}
-    for k in ROTOR_KEYS:
-        if k in ("blade", "blade_override", "collective_control", "cyclic"):
-            continue
-        if k == "blade_count":
-            d[k] = len(r.blades)
-        elif k == "position_m":
-            d[k] = list(r.position_m)
-        elif k == "mixing":
-            d[k] = [_columns(row, controls) for row in r.mixing]
-        elif k == "mixing_offset_deg":
-            d[k] = list(r.mixing_offset_deg)
-        else:
-            d[k] = getattr(r, k)
-    base = _blade_dict(r.blades[0])
-    d["blade"] = base
-    overrides = []
-    for i, b in enumerate(r.blades):
-        bd = _blade_dict(b)
-        diff = {k: v for k, v in bd.items() if v != base[k]}
-        if diff:
-            overrides.append({"index": i, **diff})
-    if overrides:
-        d["blade_override"] = overrides
-    return d
-
-
-def _plain(obj: Any) -> dict[str, Any]:
-    d: dict[str, Any] = {}
-    for f in dataclasses.fields(obj):
-        v = getattr(obj, f.name)
-        d[f.name] = list(v) if isinstance(v, tuple) else v
-    return d
-
-
-def aircraft_to_dict(ac: Aircraft) -> dict[str, Any]:
-    """The definition as plain JSON-serialisable data, keyed exactly as the TOML schema.
-
-    ``load_aircraft_toml(aircraft_to_toml(ac), ac.source) == ac``. ``source`` is not part of the schema and is
-    left out; ``rotor`` and ``surface`` are always present (possibly empty), ``fuselage`` only if there is one.
-    Airfoil file paths are absolute.
-    """
-    d: dict[str, Any] = {
-        "name": ac.name,
-        "description": ac.description,
-        "mass": _plain(ac.mass),
-        "controls": list(ac.controls),
-        "drivetrain": _plain(ac.drivetrain),
-        "rotor": [_rotor_dict(r, ac.controls) for r in ac.rotors],
-    }
-    if ac.fuselage is not None:
-        d["fuselage"] = _plain(ac.fuselage)
-    d["surface"] = [{**_plain(s), "mixing": _columns(s.mixing, ac.controls)} for s in ac.surfaces]
-    d["trim"] = _plain(ac.trim)
-    return d
-
-
-_BARE_KEY = re.compile(r"^[A-Za-z0-9_\-]+$")
-
-
-def _toml_str(s: str) -> str:
-    out = ['"']
-    for ch in s:
-        if ch == '"':
-            out.append('\\"')
-        elif ch == "\\":
-            out.append("\\\\")
-        elif ch == "\n":
-            out.append("\\n")
-        elif ch == "\t":
-            out.append("\\t")
-        elif ch == "\r":
-            out.append("\\r")
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04X}")
-        else:
-            out.append(ch)
-    out.append('"')
-    return "".join(out)
-
-
-def _toml_key(k: str) -> str:
-    return k if _BARE_KEY.match(k) else _toml_str(k)
-
-
-def _toml_value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, numbers.Integral):
-        return str(int(v))
-    if isinstance(v, numbers.Real):
-        x = float(v)
-        if not math.isfinite(x):
-            raise ValueError(f"cannot write the non-finite number {x!r} to TOML")
-        return repr(x)
-    if isinstance(v, str):
-        return _toml_str(v)
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")
-
-
-def _is_table_array(v: Any) -> bool:
-    return isinstance(v, list) and len(v) > 0 and all(isinstance(x, dict) for x in v)
-
-
-def _dump_table(d: dict[str, Any], prefix: str, out: list[str]) -> None:
-    for k, v in d.items():
-        if not isinstance(v, dict) and not _is_table_array(v):
-            out.append(f"{_toml_key(k)} = {_toml_value(v)}")
-    for k, v in d.items():
-        name = prefix + _toml_key(k)
-        if isinstance(v, dict):
-            out.extend(["", f"[{name}]"])
-            _dump_table(v, name + ".", out)
-        elif _is_table_array(v):
-            for item in v:
-                out.extend(["", f"[[{name}]]"])
-                _dump_table(item, name + ".", out)
-
-
-def aircraft_to_toml(ac: Aircraft) -> str:
-    """The definition ``ac`` as TOML text in the schema :func:`load_aircraft_toml` reads (see
-    :func:`aircraft_to_dict`: every key written out, airfoil file paths absolute)."""
-
-    out: list[str] = []
-    _dump_table(aircraft_to_dict(ac), "", out)
-    return "\n".join(out) + "\n"

@@ -19,7 +19,6 @@ converged residual is that of the periodic solution.
 from __future__ import annotations
 
 import math
-import numbers
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -27,8 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim import __version__, limits
+from rotortrim import limits
 from rotortrim import signals as S
+from rotortrim._checks import is_real
+from rotortrim._version import __version__
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import load_aircraft, with_overrides
 from rotortrim.model import layout as L
@@ -155,9 +156,9 @@ RESIDUAL_NAMES = DEFAULT_RESIDUALS
 # (max_step_deg) applies to angles. Angles: the paper's 5 deg scale, 0.02 deg perturbation, +-60 deg.
 _VARIABLE_SETTINGS = {
     "rad": (5.0 * DEG, 0.02 * DEG, limits.INPUTS["control_deg"].hi * DEG),
-    "m/s": (1.0, 1e-3, 150.0),
-    "deg": (5.0, 0.02, 90.0),
-    "m": (100.0, 0.1, 20000.0),
+    "m/s": (1.0, 1e-3, limits.CONDITION["speed_m_s"].hi),
+    "deg": (5.0, 0.02, limits.CONDITION["sideslip_deg"].hi),
+    "m": (100.0, 0.1, limits.CONDITION["altitude_m"].hi),
 }
 
 
@@ -939,7 +940,7 @@ def trim(
         raise TypeError(f"settings = {settings!r}: expected a TrimSettings, not {type(settings).__name__}")
     max_step_deg = limits.INPUTS["max_step_deg"].check(real_number(max_step_deg, "max_step_deg"))
     for name, value in (("epsilon", epsilon), ("max_iterations", max_iterations)):
-        if isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_) and math.isfinite(value):
+        if is_real(value) and math.isfinite(value):
             limits.INPUTS[name].check(float(value), name)  # types and the rest: solve()'s own checks
     if mass_kg is not None or cg_m is not None:
         ac = with_overrides(ac, mass_kg=mass_kg, cg_m=cg_m)

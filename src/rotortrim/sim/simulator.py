@@ -220,10 +220,12 @@ class Simulator:
     def __init__(self, aircraft: Aircraft | PackedModel, method: str = "rk3", steps_per_rev: int = 36):
         if method not in METHODS:
             raise ValueError(f"method {method!r}: unknown; allowed: {', '.join(METHODS)}")
+        spr = limits.INPUTS["steps_per_rev"]
         if isinstance(steps_per_rev, bool) or not isinstance(steps_per_rev, numbers.Integral) or not (
-            4 <= steps_per_rev <= 3600
+            spr.lo <= steps_per_rev <= spr.hi
         ):
-            raise ValueError(f"steps_per_rev = {steps_per_rev!r}: must be an integer in 4..3600")
+            raise ValueError(f"steps_per_rev = {steps_per_rev!r}: must be an integer in {spr.lo:g}..{spr.hi:g} "
+                             f"({spr.why})")
         self.packed: PackedModel = aircraft if isinstance(aircraft, PackedModel) else pack(aircraft)
         self.method: str = method
         self.steps_per_rev: int = int(steps_per_rev)

@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim import __version__
 from rotortrim import signals as S
+from rotortrim._version import __version__
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sweeps.engine import (
     PointResult,
