@@ -37,18 +37,25 @@ def _env() -> dict:
 
 @pytest.fixture(scope="module")
 def extension():
-    """The extension for today's kernel sources (``make setup`` builds it; built here when it is not)."""
+    """The extension for today's kernel sources (``make setup`` builds it; built here when it is not).
+    These tests are of the extension, so a user's ``ROTORTRIM_AOT=0`` (the suite run with numba's kernels
+    alone, ``make test-portable``) is lifted while they run and put back after."""
     from rotortrim.cli.compile_cmd import build
 
+    env = pytest.MonkeyPatch()
+    env.delenv("ROTORTRIM_AOT", raising=False)
     aot.reset()
-    if aot.load() is None or set(aot.compiled_entries()) != set(aot.ENTRIES):
-        if shutil.which(os.environ.get("CC", "cc")) is None and shutil.which("gcc") is None:
-            pytest.skip("no C compiler on this machine: the kernels cannot be compiled ahead of time")
-        build()
-    module = aot.load()
-    assert module is not None, "built, but not loadable"
-    yield module
-    aot.reset()
+    try:
+        if aot.load() is None or set(aot.compiled_entries()) != set(aot.ENTRIES):
+            if shutil.which(os.environ.get("CC", "cc")) is None and shutil.which("gcc") is None:
+                pytest.skip("no C compiler on this machine: the kernels cannot be compiled ahead of time")
+            build()
+        module = aot.load()
+        assert module is not None, "built, but not loadable"
+        yield module
+    finally:
+        env.undo()
+        aot.reset()
 
 
 @pytest.fixture
@@ -331,7 +338,7 @@ def test_the_run_time_side_imports_neither_numba_nor_kernels_nor_the_simulator()
 def test_constants_and_entry_points_import_no_numba():
     """_jit rule 4: what other layers read lives outside the kernel modules; entries rule 2."""
     code = (
-        "import sys, rotortrim.model.layout, rotortrim.model.pack, rotortrim.model.atmosphere, "
+        "import sys, rotortrim.model.layout, rotortrim.model.pack, rotortrim.atmosphere, "
         "rotortrim.model.momentum, rotortrim.sim.methods, rotortrim.sim.entries, rotortrim.sim.aot, "
         "rotortrim.sim.simulator, rotortrim._jit; print('numba' in sys.modules, rotortrim._jit.loaded())"
     )

@@ -18,7 +18,7 @@ needs neither, so numba is imported only where a kernel is defined. The rules:
    points of :mod:`rotortrim.sim.entries`, which import a kernel module only when they run numba's kernel
    (not when the extension compiled ahead of time serves the call), and the constants and Python
    functions other layers read live in modules without kernels (``model/layout.py``,
-   ``model/atmosphere.py``, ``model/momentum.py``, ``model/pack.py``, ``sim/methods.py``).
+   ``rotortrim/atmosphere.py``, ``model/momentum.py``, ``model/pack.py``, ``sim/methods.py``).
 
 This module imports only :mod:`rotortrim._numba_cache` (when it loads numba).
 """
