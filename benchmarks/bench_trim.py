@@ -14,7 +14,7 @@ import time
 
 from rotortrim import _jit
 from rotortrim.aircraft import load_aircraft
-from rotortrim.problems.rotorcraft import trim
+from rotortrim.problems.front import trim
 from rotortrim.sim.condition import FlightCondition
 
 TARGET_WALL_S = 0.1

@@ -20,7 +20,7 @@ import pytest
 import rotortrim
 from rotortrim import _jit, _numba_cache
 from rotortrim.cli.main import main
-from rotortrim.problems.rotorcraft import trim
+from rotortrim.problems.front import trim
 from rotortrim.sim import aot, aot_build, entries
 from rotortrim.sim.condition import FlightCondition
 

@@ -17,7 +17,9 @@ import pytest
 import rotortrim
 from rotortrim import signals as S
 from rotortrim.aircraft import aircraft_to_toml
-from rotortrim.problems.rotorcraft import DEFAULT_AXES, RotorcraftTrim, TrimAxis, TrimFailure
+from rotortrim.problems.axes import DEFAULT_AXES, TrimAxis
+from rotortrim.problems.result import TrimFailure
+from rotortrim.problems.rotorcraft import RotorcraftTrim
 from rotortrim.sim.condition import FlightCondition
 
 G = 9.80665

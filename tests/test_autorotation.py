@@ -7,7 +7,7 @@ import pytest
 
 import rotortrim
 from rotortrim.cli.main import main
-from rotortrim.problems.rotorcraft import TrimAxis, autorotating
+from rotortrim.problems.axes import TrimAxis, autorotating
 
 G = 9.80665
 SPEEDS = (15.0, 25.0, 40.0)
@@ -121,13 +121,12 @@ def test_runs_start_at_the_rotor_speed_their_variables_say_not_a_warm_starts(bel
     import numpy as np
 
     from rotortrim.model import layout as L
-    from rotortrim.problems.rotorcraft import (
+    from rotortrim.problems.axes import (
         AUTOROTATION_AXES,
         AUTOROTATION_RESIDUALS,
         AUTOROTATION_ROTOR_SPEED_AXES,
-        RotorcraftTrim,
-        SettledState,
     )
+    from rotortrim.problems.rotorcraft import RotorcraftTrim, SettledState
     from rotortrim.sim.condition import FlightCondition
 
     free = autorotating(bell)
@@ -194,7 +193,7 @@ def test_a_powered_free_rotor_solves_its_speed_with_the_engine_torque_that_holds
     import numpy as np
 
     from rotortrim.model import layout as L
-    from rotortrim.problems.rotorcraft import DEFAULT_AXES, DEFAULT_RESIDUALS, ROTOR_SPEED_AXIS
+    from rotortrim.problems.axes import DEFAULT_AXES, DEFAULT_RESIDUALS, ROTOR_SPEED_AXIS
     from rotortrim.sim.simulator import Simulator
 
     gov = rotortrim.trim(bell, epsilon=1e-6)
@@ -232,7 +231,7 @@ def test_cli_autorotation_with_the_descent_given_solves_the_rotor_speed(capsys):
 
 
 def test_a_governed_rotor_whose_speed_is_solved_is_refused_before_any_run(bell, monkeypatch, capsys):
-    from rotortrim.problems.rotorcraft import DEFAULT_AXES, DEFAULT_RESIDUALS, ROTOR_SPEED_AXIS
+    from rotortrim.problems.axes import DEFAULT_AXES, DEFAULT_RESIDUALS, ROTOR_SPEED_AXIS
     from rotortrim.sim.simulator import Simulator
 
     def no_runs(*a, **k):

@@ -82,7 +82,7 @@ EVERYTHING = PUBLIC + [(n, o) for n, o in CALLABLES if n not in _names]
 
 def test_the_api_is_found():
     names = {n for n, _ in PUBLIC}
-    assert "rotortrim.api.trim" in names or "rotortrim.problems.rotorcraft.trim" in names
+    assert "rotortrim.api.trim" in names or "rotortrim.problems.front.trim" in names
     assert "rotortrim.solver.newton.solve" in names and "rotortrim.signals.Signal" in names
 
 

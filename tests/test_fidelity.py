@@ -18,7 +18,7 @@ from rotortrim.model import layout as L
 from rotortrim.model.aircraft import aircraft_rhs
 from rotortrim.model.inflow import WASH_EDGE, rotor_wash
 from rotortrim.model.pack import pack
-from rotortrim.problems.rotorcraft import trim
+from rotortrim.problems.front import trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator, controls_array
 

@@ -22,7 +22,7 @@ from rotortrim.aircraft import load_aircraft
 from rotortrim.analysis import paper as P
 from rotortrim.analysis.paper import figures as F
 from rotortrim.cli import paper_cmd
-from rotortrim.problems.rotorcraft import VARIABLE_NAMES
+from rotortrim.problems.axes import VARIABLE_NAMES
 
 G0 = 9.80665
 MASS_KG = 1451.0

@@ -7,7 +7,8 @@ import pytest
 
 from rotortrim.aircraft import inertia_tensor, load_aircraft, with_overrides
 from rotortrim.model.momentum import glauert_inflow
-from rotortrim.problems.rotorcraft import VARIABLE_NAMES, trim
+from rotortrim.problems.axes import VARIABLE_NAMES
+from rotortrim.problems.front import trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator
 

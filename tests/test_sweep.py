@@ -12,7 +12,7 @@ import pytest
 from rotortrim import signals as S
 from rotortrim import sweeps as SW
 from rotortrim.cli import common as C
-from rotortrim.problems.rotorcraft import trim
+from rotortrim.problems.front import trim
 from rotortrim.sweeps import check_resume, read_results, write_results
 
 VARS = ("collective_rad", "lateral_cyclic_rad", "longitudinal_cyclic_rad", "pedal_rad", "pitch_rad", "roll_rad")

@@ -9,7 +9,8 @@ import pytest
 import rotortrim
 from rotortrim import sweeps as SW
 from rotortrim.cli.main import main
-from rotortrim.problems.rotorcraft import DEFAULT_AXES, DEFAULT_RESIDUALS, TrimAxis, trim
+from rotortrim.problems.axes import DEFAULT_AXES, DEFAULT_RESIDUALS, TrimAxis
+from rotortrim.problems.front import trim
 from rotortrim.sweeps import check_resume
 
 AUTO_SPEEDS = [15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0]

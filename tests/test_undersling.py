@@ -19,7 +19,7 @@ from conftest import BLADE_MASS_KG, OMEGA_RAD_S, RADIUS_M, blade_inertia, rotor_
 from rotortrim.aircraft import DefinitionError, load_aircraft_toml
 from rotortrim.model import layout as L
 from rotortrim.model.aircraft import aircraft_rhs
-from rotortrim.problems.rotorcraft import trim
+from rotortrim.problems.front import trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator, controls_array
 

@@ -43,10 +43,10 @@ _EXPORTS = {
     "FlightCondition": "rotortrim.condition",
     "SimulationResult": "rotortrim.sim.simulator",
     "TrimSettings": "rotortrim.problems.rotorcraft",
-    "TrimAxis": "rotortrim.problems.rotorcraft",
-    "TrimFailure": "rotortrim.problems.rotorcraft",
-    "RotorcraftTrimResult": "rotortrim.problems.rotorcraft",
-    "OperatingPoint": "rotortrim.problems.rotorcraft",
+    "TrimAxis": "rotortrim.problems.axes",
+    "TrimFailure": "rotortrim.problems.result",
+    "RotorcraftTrimResult": "rotortrim.problems.result",
+    "OperatingPoint": "rotortrim.problems.result",
     "Signal": "rotortrim.signals",
 }
 
@@ -60,13 +60,9 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
     from rotortrim.condition import FlightCondition  # noqa: F401
     from rotortrim.flight.free import Doublet, FlightResult, InputHistory, Scas, Step  # noqa: F401
     from rotortrim.flight.linear import LinearModel  # noqa: F401
-    from rotortrim.problems.rotorcraft import (  # noqa: F401
-        OperatingPoint,
-        RotorcraftTrimResult,
-        TrimAxis,
-        TrimFailure,
-        TrimSettings,
-    )
+    from rotortrim.problems.axes import TrimAxis  # noqa: F401
+    from rotortrim.problems.result import OperatingPoint, RotorcraftTrimResult, TrimFailure  # noqa: F401
+    from rotortrim.problems.rotorcraft import TrimSettings  # noqa: F401
     from rotortrim.signals import Signal  # noqa: F401
     from rotortrim.sim.simulator import SimulationResult  # noqa: F401
 

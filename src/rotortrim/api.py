@@ -19,13 +19,8 @@ from rotortrim.flight.free import FlightResult, PilotInput, Scas
 from rotortrim.flight.free import fly as _fly
 from rotortrim.flight.linear import LinearModel
 from rotortrim.flight.linear import linearize as _linearize
-from rotortrim.problems.rotorcraft import (
-    RotorcraftTrimResult,
-    TrimFailure,
-    resolve_aircraft,
-    resolve_condition,
-    trim,
-)
+from rotortrim.problems.front import resolve_aircraft, resolve_condition, trim
+from rotortrim.problems.result import RotorcraftTrimResult, TrimFailure
 from rotortrim.sim.condition import FlightCondition, real_number
 from rotortrim.sim.simulator import SimulationResult, Simulator
 
@@ -114,7 +109,7 @@ def simulate(
 
 
 def _from_trim(from_trim, what: str):
-    from rotortrim.problems.rotorcraft import RotorcraftTrimResult as _R
+    from rotortrim.problems.result import RotorcraftTrimResult as _R
 
     if not isinstance(from_trim, _R):
         raise TypeError(f"{what}: expected the result of rotortrim.trim(), not {type(from_trim).__name__}")

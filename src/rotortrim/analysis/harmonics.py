@@ -36,7 +36,7 @@ import numpy as np
 from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim.model import layout as L
-from rotortrim.problems.rotorcraft import RotorcraftTrimResult
+from rotortrim.problems.result import RotorcraftTrimResult
 from rotortrim.sim.simulator import SimulationResult
 
 __all__ = ["Harmonics", "default_signals", "fourier_coefficients", "history_harmonics", "trim_harmonics"]

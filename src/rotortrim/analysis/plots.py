@@ -13,7 +13,7 @@ from typing import Any
 
 from rotortrim import signals as S
 from rotortrim.analysis.style import new_figure, save_figure, styled
-from rotortrim.problems.rotorcraft import DEFAULT_AXES
+from rotortrim.problems.axes import DEFAULT_AXES
 
 #: Signals whose keys a trim result carries, to find a unit where the result has no ``units`` map.
 _KNOWN = (*(a.signal for a in DEFAULT_AXES), *S.ACCELERATIONS, *S.DRIVETRAIN_OUTPUTS, *S.CONTROLS)
@@ -62,7 +62,7 @@ def describe_condition(d: dict) -> str:
     """The flight condition of a trim result dict, with units: speed, climb, sideslip, altitude and mass
     always; lateral speed when not zero; density and temperature when given (ISA otherwise).
 
-    ``d`` is the dict of :meth:`~rotortrim.problems.rotorcraft.RotorcraftTrimResult.to_dict`: its
+    ``d`` is the dict of :meth:`~rotortrim.problems.result.RotorcraftTrimResult.to_dict`: its
     ``condition`` keyed by SI key (``speed_m_s`` ...) and ``aircraft.mass_kg``; missing entries are left
     out (the always-shown ones as 0).
     Returns one line, e.g. ``"speed 50 m/s, climb 0 m/s, sideslip 0 deg, altitude 0 m, mass 1451 kg"``.

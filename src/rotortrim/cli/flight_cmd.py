@@ -25,7 +25,8 @@ from rotortrim.flight.free import (
     Step,
     fly,
 )
-from rotortrim.problems.rotorcraft import TrimSettings, trim
+from rotortrim.problems.front import trim
+from rotortrim.problems.rotorcraft import TrimSettings
 
 #: ``--hold`` given without seconds: hold mode (the simulate command's own meaning of the flag).
 HOLD_MODE = -1.0

@@ -13,7 +13,8 @@ from rotortrim import signals as S
 from rotortrim._version import __version__
 from rotortrim.cli import common as C
 from rotortrim.flight.linear import linearize
-from rotortrim.problems.rotorcraft import TrimSettings, trim
+from rotortrim.problems.front import trim
+from rotortrim.problems.rotorcraft import TrimSettings
 from rotortrim.sim.simulator import METHODS
 
 #: Derivatives printed in the table (all of them are in the JSON).

@@ -17,7 +17,8 @@ from rotortrim._longrun import show_progress
 from rotortrim._version import __version__
 from rotortrim.cli import common as C
 from rotortrim.cli import flight_cmd, guard
-from rotortrim.problems.rotorcraft import TrimSettings, trim
+from rotortrim.problems.front import trim
+from rotortrim.problems.rotorcraft import TrimSettings
 from rotortrim.problems.validity import validity_warnings
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS, Simulator, check_history

@@ -17,14 +17,9 @@ from rotortrim._longrun import report as report_progress
 from rotortrim._longrun import show_progress
 from rotortrim.cli import common as C
 from rotortrim.cli import export_cmd, guard
-from rotortrim.problems.rotorcraft import (
-    DEFAULT_AXES,
-    DEFAULT_RESIDUALS,
-    ROTOR_SPEED_AXIS,
-    SOLVER_DEFAULTS,
-    TrimSettings,
-    trim,
-)
+from rotortrim.problems.axes import DEFAULT_AXES, DEFAULT_RESIDUALS, ROTOR_SPEED_AXIS
+from rotortrim.problems.front import trim
+from rotortrim.problems.rotorcraft import SOLVER_DEFAULTS, TrimSettings
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import METHODS
 from rotortrim.solver import GLOBALIZATIONS, JACOBIAN_METHODS, JACOBIAN_UPDATES, LIMITERS

@@ -2,7 +2,7 @@
 
 The definition names its trim variables (controls, attitudes ``pitch`` / ``roll``, flight-condition
 quantities such as ``climb``) and its residuals (averaged accelerations); :func:`axis_specs` maps each name to
-what it drives, in the terms of :class:`rotortrim.problems.rotorcraft.TrimAxis`. Two checks stop a
+what it drives, in the terms of :class:`rotortrim.problems.axes.TrimAxis`. Two checks stop a
 configuration that cannot balance before (or, the second, right after the first Jacobian, before any Newton
 step) the trim spends its work:
 

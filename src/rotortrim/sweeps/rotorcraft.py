@@ -3,10 +3,10 @@ sweep's aircraft (its mass and centre of gravity may be axes) at the point's fli
 the one engine (:mod:`rotortrim.sweeps.engine`: chains, continuation, executors, resume, Dataset).
 
 Every point trims the aircraft's own trim set: the variables and residuals its definition declares
-(:func:`~rotortrim.problems.rotorcraft.declared_axes`; the paper's six for most), or the ``trim_axes`` and
+(:func:`~rotortrim.problems.axes.declared_axes`; the paper's six for most), or the ``trim_axes`` and
 ``trim_residuals`` given, or, with ``autorotation``, those plus autorotation's seventh (the descent rate, or
-the rotor speed at a given descent), resolved once by :func:`~rotortrim.problems.rotorcraft.resolve_trim_set`
-as :func:`~rotortrim.problems.rotorcraft.trim` resolves them; the seventh variable is continued along the
+the rotor speed at a given descent), resolved once by :func:`~rotortrim.problems.axes.resolve_trim_set`
+as :func:`~rotortrim.problems.front.trim` resolves them; the seventh variable is continued along the
 chain like the others. A "zero guess" is the single trim's own start (zero; a rotor speed at its
 reference; autorotation's documented guess), so that a point trimmed from it is the single trim bit for bit.
 Along a chain each point continues from its neighbour's variables, its settled rotor state (the solver's
@@ -30,20 +30,10 @@ from rotortrim import signals as S
 from rotortrim._version import __version__
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.aircraft.loader import with_overrides
-from rotortrim.problems.rotorcraft import (
-    DEFAULT_AXES,
-    DEFAULT_RESIDUALS,
-    SOLVER_DEFAULTS,
-    RotorcraftTrim,
-    RotorcraftTrimResult,
-    SettledState,
-    TrimAxis,
-    TrimSettings,
-    initial_vector,
-    resolve_aircraft,
-    resolve_condition,
-    resolve_trim_set,
-)
+from rotortrim.problems.axes import DEFAULT_AXES, DEFAULT_RESIDUALS, TrimAxis, resolve_trim_set
+from rotortrim.problems.front import initial_vector, resolve_aircraft, resolve_condition
+from rotortrim.problems.result import RotorcraftTrimResult
+from rotortrim.problems.rotorcraft import SOLVER_DEFAULTS, RotorcraftTrim, SettledState, TrimSettings
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.simulator import Simulator
 from rotortrim.solver import solve
@@ -96,7 +86,7 @@ class RotorcraftSweep(SweepDefinition):
     trim_axes: tuple[TrimAxis, ...] = DEFAULT_AXES
     trim_residuals: tuple[str, ...] = DEFAULT_RESIDUALS
     #: ``trim(autorotation=...)``'s form (False, ``"descent"`` or ``"rotor_speed"``); the aircraft is then
-    #: already the engine-off one (:func:`~rotortrim.problems.rotorcraft.autorotating`)
+    #: already the engine-off one (:func:`~rotortrim.problems.axes.autorotating`)
     autorotation: bool | str = False
     #: a zero start's guess ``((variable, display value), ...)`` (autorotation: its documented guess)
     initial: tuple[tuple[str, float], ...] = ()
@@ -413,9 +403,9 @@ def sweep(
         An earlier result of this same sweep (same aircraft, axes and trim set): its finished points are
         kept, only the others are run.
     trim_axes, trim_residuals : optional
-        Every point's trim variables (:class:`~rotortrim.problems.rotorcraft.TrimAxis`) and residuals (names
+        Every point's trim variables (:class:`~rotortrim.problems.axes.TrimAxis`) and residuals (names
         of averaged outputs), as many of each; default the aircraft's ``[trim]`` set
-        (:func:`~rotortrim.problems.rotorcraft.declared_axes`: the paper's six for most).
+        (:func:`~rotortrim.problems.axes.declared_axes`: the paper's six for most).
     autorotation : bool or str, optional
         Trim every point in autorotation as ``trim(autorotation=...)`` does: engine off, ``omega_dot`` the
         seventh residual; ``True`` (``"descent"``): the descent rate (``climb_m_s``, m/s) the seventh

@@ -31,7 +31,7 @@ Four modules, each using only the ones before it:
 ==============  ===================================================================================
 
 Every trim starts from a zero guess (or the stated swapped solution) and uses the library's defaults
-(:func:`rotortrim.problems.rotorcraft.trim`: forward-difference Jacobian every iteration, the solver
+(:func:`rotortrim.problems.front.trim`: forward-difference Jacobian every iteration, the solver
 options of :data:`~rotortrim.problems.rotorcraft.SOLVER_DEFAULTS` ("box" limiter of 5 deg per angle, warm
 starts), and the run lengths of :class:`~rotortrim.problems.rotorcraft.TrimSettings`, which
 :func:`report.settings_line` prints in the summary) unless a result says otherwise.

@@ -266,7 +266,7 @@ def convergence(
     key : str, optional
         The result's key; default ``"fig2"`` at hover, ``"fig3"`` otherwise.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -365,7 +365,7 @@ def swapped_guesses(
     max_iterations : int, optional
         The solver's iteration cap per trim. Default 20.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -486,7 +486,7 @@ def epsilon_sweep(
         Whether to repeat the sweep with :data:`~.experiments.COMPARISON_SETTINGS` (reported, not checked).
         Default True.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -571,7 +571,7 @@ def speed_sweep(
     max_iterations : int, optional
         The solver's iteration cap per trim. Default 20.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -649,7 +649,7 @@ def robustness(
     speeds : sequence of float, optional
         Level-flight speeds [m/s] added to the cases. Default :data:`~.experiments.SWEEP_SPEEDS`.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -737,7 +737,7 @@ def hover_physics(
     fm_range : (float, float), optional
         Allowed figure of merit (dimensionless), inclusive. Default :data:`FM_RANGE` (0.6, 0.8).
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------

@@ -7,7 +7,7 @@ the unit in every key that carries one (``speed_m_s``, ``variables_deg``, ``main
 :mod:`.claims` checks the data against the paper, :mod:`.figures` draws it, :mod:`.report` writes files.
 
 Every trim starts from a zero guess (or the stated swapped solution) with the library's defaults
-(:func:`rotortrim.problems.rotorcraft.trim`: :data:`~rotortrim.problems.rotorcraft.SOLVER_DEFAULTS` and the
+(:func:`rotortrim.problems.front.trim`: :data:`~rotortrim.problems.rotorcraft.SOLVER_DEFAULTS` and the
 run lengths of :class:`~rotortrim.problems.rotorcraft.TrimSettings`) unless the caller passes options.
 """
 
@@ -23,13 +23,9 @@ import numpy as np
 from rotortrim import signals as S
 from rotortrim.aircraft import Aircraft, load_aircraft
 from rotortrim.model import layout as L
-from rotortrim.problems.rotorcraft import (
-    AUTOROTATION_GUESS,
-    RESIDUAL_NAMES,
-    VARIABLE_NAMES,
-    TrimSettings,
-    trim,
-)
+from rotortrim.problems.axes import AUTOROTATION_GUESS, RESIDUAL_NAMES, VARIABLE_NAMES
+from rotortrim.problems.front import trim
+from rotortrim.problems.rotorcraft import TrimSettings
 from rotortrim.sim.condition import FlightCondition
 
 __all__ = [
@@ -159,7 +155,7 @@ def run_convergence(
     max_iterations : int, optional
         The solver's iteration cap. Default 20.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -225,7 +221,7 @@ def run_swapped_guesses(
     swaps : sequence of (str, sequence of (str, str)), optional
         ``(label, pairs of trim variable names)`` per case. Default :data:`SWAPS`.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -308,7 +304,7 @@ def run_epsilon_sweep(
     comparison : bool, optional
         Whether to add the comparison curves. Default True.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`, for every curve.
+        Further options of :func:`rotortrim.problems.front.trim`, for every curve.
 
     Returns
     -------
@@ -374,7 +370,7 @@ def run_speed_sweep(
     max_iterations : int, optional
         The solver's iteration cap per trim. Default 20.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -433,7 +429,7 @@ def run_robustness(
     speeds : sequence of float, optional
         Level-flight speeds [m/s] added after the cases. Default :data:`SWEEP_SPEEDS`.
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -477,7 +473,7 @@ def run_hover_physics(
         Convergence threshold on the residual norm (mixed m/s^2 and rad/s^2). Default
         :data:`CLAIM_EPSILON` (1e-3).
     **trim_options
-        Further options of :func:`rotortrim.problems.rotorcraft.trim`.
+        Further options of :func:`rotortrim.problems.front.trim`.
 
     Returns
     -------
@@ -578,7 +574,7 @@ def run_free_flight(*, aircraft: Aircraft | str | None = None, epsilon: float = 
 def run_autorotation(*, aircraft: Aircraft | str | None = None, epsilon: float = CLAIM_EPSILON) -> dict[str, Any]:
     """Fig. 6 on ``aircraft`` (default bell206): the autorotation trim in hover (engine off, the descent rate
     the seventh variable, ``trim(autorotation=True)`` from its documented guess
-    :data:`~rotortrim.problems.rotorcraft.AUTOROTATION_GUESS`) to ``epsilon``, and the powered hover trim
+    :data:`~rotortrim.problems.axes.AUTOROTATION_GUESS`) to ``epsilon``, and the powered hover trim
     from a zero guess for the iteration count the paper compares with.
 
     Returns ``series`` (``iteration``, ``climb_m_s`` the descent variable per iterate, negative down, and

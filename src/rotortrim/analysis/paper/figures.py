@@ -16,7 +16,7 @@ from collections.abc import Callable, Iterable
 
 from rotortrim import signals as S
 from rotortrim.analysis.style import new_figure, styled
-from rotortrim.problems.rotorcraft import DEFAULT_AXES, RESIDUAL_NAMES, VARIABLE_NAMES
+from rotortrim.problems.axes import DEFAULT_AXES, RESIDUAL_NAMES, VARIABLE_NAMES
 
 from .claims import PaperResult
 from .experiments import CLAIM_EPSILON, RESIDUAL_KEYS
