@@ -31,12 +31,12 @@ for v in $variants; do
     name=$(echo "$v" | tr '=' '-')
     start=$(date +%s)
     if [ "$v" = default ]; then
-        "$py" -m pytest -q -p no:cacheprovider "$@" > "$out/$name.log" 2>&1
+        "$py" -m pytest -p no:cacheprovider "$@" > "$out/$name.log" 2>&1
     else
-        env "$v" "$py" -m pytest -q -p no:cacheprovider "$@" > "$out/$name.log" 2>&1
+        env "$v" "$py" -m pytest -p no:cacheprovider "$@" > "$out/$name.log" 2>&1
     fi
     rc=$?
-    summary=$(grep -E '(passed|failed|error)' "$out/$name.log" | tail -1)
+    summary=$(grep -E '[0-9]+ (passed|failed|error)' "$out/$name.log" | tail -1)
     if [ $rc -eq 0 ]; then verdict=PASS; else verdict=FAIL; status=1; fi
     printf '%-32s %s (exit %s, %ss): %s\n' "$v" "$verdict" "$rc" "$(( $(date +%s) - start ))" "$summary"
 done
