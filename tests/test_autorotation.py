@@ -368,3 +368,50 @@ def test_a_flight_from_an_autorotation_trim_starts_at_its_trimmed_descent_and_ro
     a = rotortrim.trim(bell, speed_m_s=30.0, autorotation=True)
     s = rotortrim.simulate(from_trim=a, revolutions=4)
     assert np.max(np.abs(s.accelerations)) < 2e-3  # at the base climb (0): wdot 5.8 m/s^2 (measured)
+
+
+# --------------------------------------------------------------- every configuration autorotates (issue 19)
+def test_the_blades_polar_inertia_is_the_closed_form_of_a_uniform_blade(rotor_aircraft):
+    """A uniform blade of mass m from the hinge at e to the tip R (the test rotor): its moment about the
+    shaft is (m / L) (R^3 - e^3) / 3 with L = R - e; the function builds it from I_h, S and M about the
+    hinge (parallel axes), times the blade count and the gear ratio squared."""
+    from conftest import BLADE_MASS_KG, RADIUS_M
+
+    from rotortrim.problems.axes import blades_polar_inertia_kgm2
+
+    for e, n in ((0.0, 2), (0.5, 3), (0.3, 5)):
+        ac = rotor_aircraft(hub="articulated" if e else "teetering", n_blades=n, hinge_offset_m=e)
+        want = n * BLADE_MASS_KG / (RADIUS_M - e) * (RADIUS_M**3 - e**3) / 3.0
+        assert blades_polar_inertia_kgm2(ac) == pytest.approx(want, rel=1e-12), (e, n)
+
+
+@pytest.mark.parametrize("name", ["bo105", "coaxial", "tandem"])
+def test_every_helicopter_autorotates_from_the_documented_guess(name):
+    """bo105, coaxial and tandem give no drivetrain inertia (their rotors are governed): the engine-off
+    drivetrain takes its blades' own, and the trim converges; at the trim the rotor-speed acceleration is
+    zero whatever the inertia, so an inertia twice as large trims to the same descent."""
+    import dataclasses
+
+    from rotortrim.problems.axes import blades_polar_inertia_kgm2
+
+    ac = rotortrim.load_aircraft(name)
+    assert ac.drivetrain.polar_inertia_kgm2 == 0.0 and autorotating(ac).drivetrain.polar_inertia_kgm2 == \
+        blades_polar_inertia_kgm2(ac) > 0.0
+    for v in (20.0, 40.0):
+        r = rotortrim.trim(ac, speed_m_s=v, autorotation=True, epsilon=1e-6)
+        assert r.success and r.nit <= 8, (name, v, r.message)  # measured 3-4 at the default epsilon
+        assert -15.0 < r.variables["climb_m_s"] < -3.0, (name, v)
+    heavy = dataclasses.replace(ac, drivetrain=dataclasses.replace(
+        ac.drivetrain, polar_inertia_kgm2=2.0 * blades_polar_inertia_kgm2(ac)))
+    a = rotortrim.trim(ac, speed_m_s=30.0, autorotation=True, epsilon=1e-8)
+    b = rotortrim.trim(heavy, speed_m_s=30.0, autorotation=True, epsilon=1e-8)
+    assert a.success and b.success
+    assert b.variables["climb_m_s"] == pytest.approx(a.variables["climb_m_s"], abs=1e-4)
+
+
+def test_an_autogyro_autorotates_in_every_trim_and_refuses_a_second_rotor_speed_balance(capsys):
+    with pytest.raises(ValueError, match=r"already balances the rotor speed \('omega_dot'.*without autorotation"):
+        rotortrim.trim("autogyro", speed_m_s=30.0, autorotation=True)
+    assert main(["trim", "--aircraft", "autogyro", "--autorotation", "--speed", "30"]) == 2
+    assert "without autorotation" in capsys.readouterr().err
+    assert main(["trim", "--aircraft", "bo105", "--autorotation", "--speed", "30"]) == 0

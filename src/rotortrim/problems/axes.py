@@ -115,13 +115,35 @@ AUTOROTATION_FORMS = ("descent", "rotor_speed")
 ROTOR_SPEED_SETTINGS = {"scale": 0.05, "perturbation": 2e-4, "max_step": 0.1, "lower": 0.5, "upper": 1.5}
 
 
+def blades_polar_inertia_kgm2(aircraft: Aircraft) -> float:
+    """The polar inertia [kg m^2] of the rotors' blades about their shafts, referred to the drivetrain's
+    reference shaft: sum over the rotors on the drivetrain of gear_ratio^2 times, per blade, its moment
+    about the shaft, I_h + 2 e S + e^2 M (the parallel-axis theorem from the flap hinge at offset e [m],
+    with the blade's second and first mass moments about the hinge I_h [kg m^2], S [kg m] and mass M [kg];
+    a slender blade's polar moment equals its flap moment). The hubs, shafts, gearboxes and engine are
+    not in a definition: this is the rotating inertia's lower bound."""
+    total = 0.0
+    for r in aircraft.rotors:
+        if r.drive != "drivetrain":
+            continue
+        e = r.hinge_offset_m
+        per_shaft = sum(b.flap_inertia_kgm2 + 2.0 * e * b.flap_moment_kgm + e * e * b.mass_kg for b in r.blades)
+        total += r.gear_ratio**2 * per_shaft
+    return total
+
+
 def autorotating(aircraft: Aircraft) -> Aircraft:
-    """``aircraft`` with its engine off: a free drivetrain (rotor speed a state; its polar inertia [kg m^2]
-    as defined) with zero engine torque [N m]."""
+    """``aircraft`` with its engine off: a free drivetrain (rotor speed a state) with zero engine torque
+    [N m]. Its polar inertia [kg m^2] is the definition's ``[drivetrain] polar_inertia_kgm2``, or, where a
+    definition gives none (a governed drivetrain needs none), the blades' own
+    (:func:`blades_polar_inertia_kgm2`). The trim does not depend on it (at the trim the rotor-speed
+    acceleration is zero whatever the inertia); a free flight's rotor-speed response does."""
     import dataclasses
 
-    return dataclasses.replace(aircraft, drivetrain=dataclasses.replace(aircraft.drivetrain, mode="free",
-                                                                        engine_torque_Nm=0.0))
+    d = aircraft.drivetrain
+    inertia = d.polar_inertia_kgm2 if d.polar_inertia_kgm2 > 0 else blades_polar_inertia_kgm2(aircraft)
+    return dataclasses.replace(aircraft, drivetrain=dataclasses.replace(d, mode="free", engine_torque_Nm=0.0,
+                                                                        polar_inertia_kgm2=inertia))
 
 VARIABLE_NAMES = tuple(a.variable for a in DEFAULT_AXES)
 RESIDUAL_NAMES = DEFAULT_RESIDUALS
@@ -234,6 +256,10 @@ def resolve_trim_set(aircraft: Aircraft, axes: Sequence[TrimAxis] | None = None,
     residuals = tuple(str(r) for r in residuals)
     if not autorotation:
         return TrimSet(aircraft, axes, residuals)
+    if AUTOROTATION_RESIDUALS[-1] in residuals:  # an autogyro: its rotor autorotates in every trim
+        raise ValueError(f"autorotation: {aircraft.name}'s trim set already balances the rotor speed "
+                         f"({AUTOROTATION_RESIDUALS[-1]!r} is one of its residuals): its rotor autorotates in "
+                         "every trim; trim it without autorotation")
     form = "rotor_speed" if autorotation == "rotor_speed" else "descent"
     seventh = (AUTOROTATION_ROTOR_SPEED_AXES if form == "rotor_speed" else AUTOROTATION_AXES)[-1]
     guess = tuple((k, float(v)) for k, v in AUTOROTATION_GUESS.items() if not (form == "rotor_speed" and k == "climb"))
@@ -263,6 +289,7 @@ __all__ = [
     "TrimSet",
     "VARIABLE_NAMES",
     "autorotating",
+    "blades_polar_inertia_kgm2",
     "check_rotor_speed_axes",
     "declared_axes",
     "resolve_trim_set",
