@@ -116,8 +116,8 @@ ROTOR_SPEED_SETTINGS = {"scale": 0.05, "perturbation": 2e-4, "max_step": 0.1, "l
 
 
 def blades_polar_inertia_kgm2(aircraft: Aircraft) -> float:
-    """The polar inertia [kg m^2] of the rotors' blades about their shafts, referred to the drivetrain's
-    reference shaft: sum over the rotors on the drivetrain of gear_ratio^2 times, per blade, its moment
+    """The polar inertia [kg m^2] of the blades of ``aircraft``'s rotors about their shafts, referred to the
+    drivetrain's reference shaft: sum over the rotors on the drivetrain of gear_ratio^2 times, per blade, its moment
     about the shaft, I_h + 2 e S + e^2 M (the parallel-axis theorem from the flap hinge at offset e [m],
     with the blade's second and first mass moments about the hinge I_h [kg m^2], S [kg m] and mass M [kg];
     a slender blade's polar moment equals its flap moment). The hubs, shafts, gearboxes and engine are
