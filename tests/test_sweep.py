@@ -112,7 +112,15 @@ def test_continuation_converges_to_the_same_trims_for_less_work(small):
     # both are trims with a residual norm below 1e-3; measured 1.5e-4 deg apart at most
     for k in VARS:
         assert np.degrees(np.abs(small[k].values - zero[k].values)).max() < 0.01, k
-    assert small["rhs_evaluations"].values[1:].sum() < 0.7 * zero["rhs_evaluations"].values[1:].sum()
+    # continuation alone needs far less work; the branch checks (sweeps.engine) add at most a zero-guess trim
+    # to a point they check, and where the two agree the point keeps its continued trim, bit for bit
+    unchecked = SW.sweep("bell206", speed=SPEEDS, altitude=[0.0, 1000.0], branch_check=False)
+    assert unchecked["rhs_evaluations"].values[1:].sum() < 0.7 * zero["rhs_evaluations"].values[1:].sum()
+    assert (small["start"].values == unchecked["start"].values).all()  # no branch switch here
+    for k in VARS:
+        np.testing.assert_array_equal(small[k].values, unchecked[k].values)
+    extra = small["rhs_evaluations"].values - unchecked["rhs_evaluations"].values
+    assert (extra >= 0).all() and (extra <= zero["rhs_evaluations"].values).all()
 
 
 def test_dataset_describes_itself(small):

@@ -40,6 +40,7 @@ class Cubic(SweepDefinition):
     predictor: str = "secant"
     carry_jacobian: bool = True
     retry_from_zero: bool = True
+    branch_check: bool = True
     threads: int | None = None
     interrupt_at: int = -1  # a flat index whose trim raises KeyboardInterrupt (Ctrl-C mid-sweep)
     keep_neighbours: bool = False  # continue after a kept point from it
@@ -109,7 +110,13 @@ def test_every_point_is_the_closed_form_and_continued_along_its_chain(serial):
     assert (zero["start"].values == "zero").all()
     np.testing.assert_allclose(zero["x_rad"].values, want, rtol=0, atol=1e-12)
     # continued (secant predictor, carried Jacobian), the sweep needs far fewer runs (measured 362 against 664)
-    assert serial["simulations"].values.sum() < 0.7 * zero["simulations"].values.sum()
+    unchecked = SW.to_dataset(SW.run_sweep(cubic(branch_check=False), "serial"))
+    assert unchecked["simulations"].values.sum() < 0.7 * zero["simulations"].values.sum()
+    # the branch checks (where the correction jumps: here at speed 1 and 2, the cubic's bend; every 8th
+    # point) cost a zero-guess trim each and keep the continued trims, which agree, bit for bit
+    np.testing.assert_array_equal(serial["x_rad"].values, unchecked["x_rad"].values)
+    extra = serial["simulations"].values - unchecked["simulations"].values
+    assert set(np.unique(extra > 0)) == {False, True} and (extra <= zero["simulations"].values).all()
 
 
 def test_every_executor_gives_the_serial_results_bit_for_bit(serial, monkeypatch):

@@ -30,7 +30,7 @@ def _fun(ds, result, j):
 def test_coaxial_and_tandem_sweeps_are_their_single_trims(name):
     speeds = [0.0, 10.0, 20.0]
     zero = SW.sweep(name, speed=speeds, continuation=False)
-    cont = SW.sweep(name, speed=speeds)
+    cont = SW.sweep(name, speed=speeds, branch_check=False)  # continuation's own saving (no checks)
     assert int(zero["converged"].sum()) == int(cont["converged"].sum()) == len(speeds)
     for j, v in enumerate(speeds):
         r = trim(name, speed_m_s=v)
@@ -160,7 +160,7 @@ def test_jsbsim_model_sweep_is_its_single_trims(tmp_path, capsys):
                                       for n, u in zip(r.variable_names, r.variable_units, strict=True)]
         np.testing.assert_array_equal([zero[k].values[j] for k in keys], r.x)
     rc = main(["sweep", "--model", "jsbsim:ah1s", "--speed", "10,20", "--out", str(tmp_path / "m.nc"),
-               "--no-progress"])
+               "--no-progress", "--no-branch-check"])
     assert rc == 0 and "pitch_deg" in capsys.readouterr().out
     from rotortrim.sweeps import read_results
 
@@ -253,3 +253,24 @@ def test_cli_model_sweep_resume_finishes_the_file_and_refuses_another_sweeps(ah1
     capsys.readouterr()
     assert main(["sweep", "--model", "jsbsim:ah1s", "--speed", "10,20", "--resume", str(builtin), "--no-progress"]) == 2
     assert "aircraft 'bell206' (this sweep: 'jsbsim:" in capsys.readouterr().err
+
+
+def test_the_autorotation_sweep_stays_on_the_branch_of_the_single_trims():
+    """Continued from hover, the bell206's autorotation sweep left its branch at 2.5 m/s (pitch -10.5 deg
+    against -4.85, descent 13.9 against 15.3 m/s) and carried it to 16 deg of roll and 15.5 deg of lateral
+    cyclic at 60 m/s in straight flight. The engine's branch check catches the jump, keeps the trim from a
+    zero guess and continues from it: every point is the single trim's within 0.1 deg."""
+    speeds = [float(v) for v in np.arange(0.0, 60.01, 2.5)]
+    ds = SW.sweep("bell206", speed=speeds, autorotation=True)
+    assert int(ds["converged"].sum()) == len(speeds)
+    starts = list(ds["start"].values)
+    assert starts[1] == "zero_branch_check" and "branch switch avoided" in str(ds["message"].values[1])
+    for j, v in enumerate(speeds):
+        r = trim("bell206", speed_m_s=v, autorotation=True)
+        assert r.success
+        assert np.degrees(np.abs(_x(ds, r, j)[:6] - r.x[:6])).max() < 0.1, v  # measured 0.006 deg at most
+        assert abs(float(ds["climb_m_s"].values[j]) - r.variables["climb_m_s"]) < 0.05, v
+    # without the check the continued chain keeps the other equilibrium
+    off = SW.sweep("bell206", speed=speeds, autorotation=True, branch_check=False)
+    assert "zero_branch_check" not in list(off["start"].values)
+    assert np.degrees(off["roll_rad"].values[-1]) < -10.0 and np.degrees(ds["roll_rad"].values[-1]) > -1.0

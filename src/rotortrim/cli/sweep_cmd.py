@@ -125,6 +125,10 @@ def add_parser(subparsers) -> None:
                    help="trim every point from a zero guess (the paper), no continuation")
     s.add_argument("--no-carry-jacobian", dest="carry_jacobian", action="store_false", default=True,
                    help="with continuation: difference a fresh Jacobian at every point")
+    s.add_argument("--no-branch-check", dest="branch_check", action="store_false", default=True,
+                   help="with continuation: do not check continued trims against trims from a zero guess "
+                   "(by default the first of each chain, any that jumped, and every 8th are checked, and a "
+                   "trim that left its branch is replaced by the zero-guess one)")
     s.add_argument("--epsilon", type=C.number("residual norm", gt=0), default=1e-3, metavar="E",
                    help="convergence: residual norm below E (default 0.001)")
     s.add_argument("--max-iterations", type=C.number("iterations", ge=1, integer=True), default=20, metavar="N",
@@ -280,7 +284,8 @@ def _definition(args: argparse.Namespace, axes, flags):
         condition = FlightCondition(density_kg_m3=args.density, temperature_K=args.temperature)
         options = {} if args.jacobian_update is None else {"jacobian_update": args.jacobian_update}
         return SW.define(aircraft, axes, condition=condition, continuation=not args.from_zero,
-                         carry_jacobian=args.carry_jacobian, chain_length=args.chain_length,
+                         carry_jacobian=args.carry_jacobian, branch_check=args.branch_check,
+                         chain_length=args.chain_length,
                          epsilon=args.epsilon, max_iterations=args.max_iterations,
                          autorotation=_autorotation(args), **options)
     except (ValueError, TypeError) as exc:
@@ -311,8 +316,8 @@ def _model_definition(args: argparse.Namespace, axes, flags):
                          "in its own atmosphere")
     try:
         return SW.define_model(what, axes, condition=FlightCondition(altitude_m=DEFAULT_ALTITUDE_M),
-                               continuation=not args.from_zero, epsilon=args.epsilon,
-                               max_iterations=args.max_iterations)
+                               continuation=not args.from_zero, branch_check=args.branch_check,
+                               epsilon=args.epsilon, max_iterations=args.max_iterations)
     except (AdapterUnavailable, MappingError, ModelError) as exc:
         raise C.CliError(f"--model {spec}: {exc}") from None
     except ValueError as exc:

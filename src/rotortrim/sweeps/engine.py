@@ -11,6 +11,16 @@ ModelSweep`); everything else is done here, once, for every definition:
   flap and inflow, ``SettledState``), and the neighbour's Jacobian (``carry_jacobian``). A continued trim
   that does not converge is repeated from a zero guess (``retry_from_zero``: start ``zero_after_failure``),
   so continuation never loses a point that a zero-guess trim finds.
+* **Staying on the branch** (``branch_check``): a continued trim may converge to another equilibrium than
+  the one a trim from a zero guess finds (measured: an autorotation sweep of the bell206 left its branch at
+  2.5 m/s and ended at 16 deg of roll in straight flight). A continued point is therefore checked against a
+  trim from a zero guess wherever its correction from the predictor is beyond :data:`BRANCH_JUMP` times
+  :data:`BRANCH_SAME` and beyond half the chain's last step (a jump: on a smooth branch the secant's
+  correction is of second order in the step), and at least every :data:`BRANCH_CHECK_EVERY` continued
+  points; when the two differ by more than :data:`BRANCH_SAME` (0.1 deg
+  for an angle), the trim from a zero guess is kept, the point's start is ``zero_branch_check``, its
+  message says where the continued trim went, and the chain continues from it. The check's runs count in
+  the point's ``simulations``.
 * **Executors** (:func:`run_sweep`): ``"serial"`` (this process), ``"processes"`` (a pool of local processes,
   threads shared out so that processes and kernel threads do not oversubscribe the cores) or any
   :class:`concurrent.futures.Executor` (a Dask ``Client.get_executor()``). Chains go out in segments of
@@ -163,7 +173,8 @@ class SweepDefinition:
     4. :meth:`runner` returns a :class:`PointRunner` for one process; :attr:`threads` (or None) is the
        kernel threads it may use.
     5. The continuation options :attr:`continuation`, :attr:`predictor` (``"secant"`` or ``"previous"``),
-       :attr:`carry_jacobian` and :attr:`retry_from_zero` are read by :func:`run_chain`.
+       :attr:`carry_jacobian`, :attr:`retry_from_zero` and :attr:`branch_check` are read by
+       :func:`run_chain`.
     6. :meth:`attrs` is the Dataset's description (it must let :meth:`resume_problems` recognise the sweep
        in a file); :meth:`resume_problems` lists what differs between a results Dataset and this sweep
        (empty: a resume may keep its points); :meth:`continue_after_kept` says what a chain continues
@@ -176,6 +187,7 @@ class SweepDefinition:
     predictor: str = "secant"
     carry_jacobian: bool = True
     retry_from_zero: bool = True
+    branch_check: bool = True
     threads: int | None = None
 
     @property
@@ -246,9 +258,10 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
     pl = definition.plan
     axis0 = pl.axes[0].name
     sizes = (len(definition.variable_signals), len(definition.residual_signals), len(definition.output_signals))
-    carry = carry or {"done": [], "sensitivity": None, "jac": None}
+    carry = carry or {"done": [], "sensitivity": None, "jac": None, "since_check": 0}
     done = list(carry["done"])  # solved points of this chain: (axis-0 value, x, settled state or None)
     sensitivity, last_jac = carry["sensitivity"], carry["jac"]
+    since = int(carry.get("since_check", 0))  # continued points since the last check of the branch
     out = []
     for flat in chain:
         values = pl.values(flat)
@@ -278,11 +291,22 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
                 state = runner.warm_state(x0.copy(), internal, sens)
             if definition.carry_jacobian and last_jac is not None:
                 jac = last_jac
+        check = None
         try:
             res = runner.trim(values, x0, state, jac)
             if not res.success and start == "continued" and definition.retry_from_zero:
                 res = runner.trim(values, None, None, None)
                 start = "zero_after_failure"
+            elif res.success and start == "continued" and definition.branch_check:
+                since += 1
+                assert x0 is not None  # a continued start has a predictor
+                last_step = np.abs(done[-1][1] - done[-2][1]) if len(done) >= 2 else np.zeros_like(x0)
+                check = _check_branch(definition, runner, values, x0, last_step, res,
+                                      due=since >= BRANCH_CHECK_EVERY)
+                if check is not None:
+                    since = 0
+                    if check[1]:  # the continued trim left the branch: the trim from zero is kept
+                        res, start, done = check[0], "zero_branch_check", []
         except Exception as exc:  # a point that cannot be trimmed never stops the others
             out.append(runner.failed(flat, f"{type(exc).__name__}: {exc}", start, time.perf_counter() - t0,
                                      *sizes))
@@ -293,8 +317,57 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
         if res.success:
             done = [*done[-1:], (values[axis0], res.x.copy(), st)]
             last_jac = None if res.jac is None else np.array(res.jac)
-        out.append(runner.point(flat, res, start, time.perf_counter() - t0))
-    return out, {"done": done, "sensitivity": sensitivity, "jac": last_jac}
+        point = runner.point(flat, res, start, time.perf_counter() - t0)
+        if check is not None:  # the check's runs are this point's cost too
+            other = runner.point(flat, check[2], start, 0.0)
+            point.simulations += max(other.simulations, 0)
+            if point.rhs_evaluations >= 0 and other.rhs_evaluations >= 0:
+                point.rhs_evaluations += other.rhs_evaluations
+            if check[1]:
+                point.message = f"{point.message}; {check[1]}"
+        out.append(point)
+    return out, {"done": done, "sensitivity": sensitivity, "jac": last_jac, "since_check": since}
+
+
+#: A continued point is checked against a trim from a zero guess at least every this many continued points
+#: (and wherever its correction from the predictor is a jump).
+BRANCH_CHECK_EVERY = 8
+#: Per unit of a variable: two trims of one point closer than this are the same trim (the solver's
+#: epsilon leaves differences far below it), and a correction from the predictor larger than
+#: :data:`BRANCH_JUMP` times it makes the engine check the point against a trim from zero.
+BRANCH_SAME = {"rad": math.radians(0.1), "deg": 0.1, "m/s": 0.05, "rad/s": 0.05, "m": 1.0}
+BRANCH_SAME_OTHER = 1e-3  # any other unit (a normalised control, say)
+BRANCH_JUMP = 10.0
+
+
+def _check_branch(definition: SweepDefinition, runner: PointRunner, values: Mapping[str, float], x0: np.ndarray,
+                  last_step: np.ndarray, res, due: bool):
+    """Whether a continued trim ``res`` (from the predictor ``x0``; ``last_step`` the change between the
+    chain's last two solutions) stayed on the branch that a trim from a zero guess finds: None when no
+    check was due (``due``: the periodic one) and the trim did not jump (a correction from the predictor
+    beyond :data:`BRANCH_JUMP` times :data:`BRANCH_SAME` and beyond half the last step: on a smooth branch
+    the secant's correction is of second order in the step); else ``(reference, why, continued)`` with ``why`` empty
+    when the two agree (``reference`` is then the continued trim itself, ``continued`` the trim from zero
+    whose runs it cost) or the text that says where the continued trim went (``reference`` the trim from
+    zero, which the point keeps, ``continued`` the trim it replaces). Values in the variables' units."""
+    sigs = definition.variable_signals
+    same = np.array([BRANCH_SAME.get(sig.unit, BRANCH_SAME_OTHER) for sig in sigs])
+    x = np.asarray(res.x, dtype=float)
+    jump = np.abs(x - x0) > np.maximum(BRANCH_JUMP * same, 0.5 * last_step)
+    if not (due or bool(np.any(jump))):
+        return None
+    ref = runner.trim(values, None, None, None)
+    if not ref.success:  # no reference to check against: the continued trim stands
+        return res, "", ref
+    diff = np.abs(np.asarray(ref.x, dtype=float) - x)
+    if not np.any(diff > same):
+        return res, "", ref
+    k = int(np.argmax(diff / same))
+    factor, unit = (180.0 / math.pi, "deg") if sigs[k].unit == "rad" else (1.0, sigs[k].unit)
+    why = (f"branch switch avoided: continued from its neighbour, the trim converged {diff[k] * factor:.3g} "
+           f"{unit} away in {sigs[k].name} ({x[k] * factor:.4g} against {float(ref.x[k]) * factor:.4g} {unit} "
+           "from a zero guess); the trim from a zero guess is kept and the chain continues from it")
+    return ref, why, res
 
 
 # --- workers (module level: picklable by reference) -------------------------------------------------------

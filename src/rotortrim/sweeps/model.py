@@ -76,6 +76,7 @@ class ModelSweep(SweepDefinition):
     retry_from_zero: bool = True
     predictor: str = "previous"
     carry_jacobian: bool = False
+    branch_check: bool = True
     threads: int | None = None
 
     @property
@@ -116,7 +117,8 @@ class ModelSweep(SweepDefinition):
             "condition": json.dumps(self.condition.to_dict()),
             "epsilon": float(self.epsilon),
             "continuation": json.dumps({"enabled": bool(self.continuation), "predictor": self.predictor,
-                                        "retry_from_zero": bool(self.retry_from_zero)}),
+                                        "retry_from_zero": bool(self.retry_from_zero),
+                                        "branch_check": bool(self.branch_check)}),
             **run_attrs(results),
             "Conventions": "units and descriptions per variable; SI, angles in rad",
         }
@@ -183,13 +185,14 @@ def define_model(
     condition: FlightCondition | None = None,
     continuation: bool = True,
     retry_from_zero: bool = True,
+    branch_check: bool = True,
     epsilon: float = 1e-3,
     max_iterations: int = 20,
 ) -> ModelSweep:
     """The :class:`ModelSweep` of ``model`` (a mapping name, file or Mapping) over ``axes`` (condition axes, SI
     values) from the base ``condition`` (SI; default hover at 304.8 m), with ``continuation`` and
     ``retry_from_zero``, ``epsilon`` (the norm of the SI residuals) and ``max_iterations`` as
-    :func:`sweep_model` takes them; checked before any work."""
+    :func:`sweep_model` takes them, and ``branch_check``; checked before any work."""
     from rotortrim.adapters.jsbsim import jsbsim_mapping
 
     if isinstance(axes, Mapping):
@@ -209,7 +212,7 @@ def define_model(
                 raise ValueError(f"sweep axis {a.name}: {exc}") from None
     return ModelSweep(mapping=jsbsim_mapping(model), condition=base, plan=pl, epsilon=epsilon,
                       max_iterations=max_iterations, continuation=bool(continuation),
-                      retry_from_zero=bool(retry_from_zero))
+                      retry_from_zero=bool(retry_from_zero), branch_check=bool(branch_check))
 
 
 def sweep_model(
@@ -219,6 +222,7 @@ def sweep_model(
     condition: FlightCondition | None = None,
     continuation: bool = True,
     retry_from_zero: bool = True,
+    branch_check: bool = True,
     epsilon: float = 1e-3,
     max_iterations: int = 20,
     executor: str | Any = "serial",
@@ -245,6 +249,9 @@ def sweep_model(
         from the mapping's initial values, as a single :func:`~rotortrim.adapters.jsbsim.trim_jsbsim`.
     retry_from_zero : bool, optional
         Repeat a continued trim that failed from the mapping's initial values (default True).
+    branch_check : bool, optional
+        Check continued trims against trims from the mapping's initial values and keep those where the
+        continued trim left its branch (default True; :mod:`rotortrim.sweeps.engine`).
     epsilon : float, optional
         Convergence threshold on the norm of the SI residuals. Default 1e-3.
     max_iterations : int, optional
@@ -278,7 +285,8 @@ def sweep_model(
     import xarray  # noqa: F401  (the result needs it: missing, it stops the sweep before any run)
 
     definition = define_model(model, axes, condition=condition, continuation=continuation,
-                              retry_from_zero=retry_from_zero, epsilon=epsilon, max_iterations=max_iterations)
+                              retry_from_zero=retry_from_zero, branch_check=branch_check, epsilon=epsilon,
+                              max_iterations=max_iterations)
     skip = None
     if resume is not None:
         check_resume(resume, definition)

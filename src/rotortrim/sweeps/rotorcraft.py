@@ -81,6 +81,7 @@ class RotorcraftSweep(SweepDefinition):
     carry_jacobian: bool = True
     predictor: str = "secant"
     retry_from_zero: bool = True
+    branch_check: bool = True
     threads: int | None = None
     #: the trim set of every point: its variables (what they drive) and residuals (names of averaged outputs)
     trim_axes: tuple[TrimAxis, ...] = DEFAULT_AXES
@@ -139,7 +140,8 @@ class RotorcraftSweep(SweepDefinition):
             "solver": json.dumps({k: v for k, v in self.solver.items()}),
             "epsilon": float(self.solver["epsilon"]),
             "continuation": json.dumps({"enabled": self.continuation, "carry_jacobian": self.carry_jacobian,
-                                        "predictor": self.predictor, "retry_from_zero": self.retry_from_zero}),
+                                        "predictor": self.predictor, "retry_from_zero": self.retry_from_zero,
+                                        "branch_check": self.branch_check}),
             **run_attrs(results),
             "Conventions": "units and descriptions per variable (rotortrim.signals); SI, angles in rad",
         }
@@ -269,6 +271,7 @@ def define(
     carry_jacobian: bool = True,
     predictor: str = "secant",
     retry_from_zero: bool = True,
+    branch_check: bool = True,
     chain_length: int | None = None,
     settings: TrimSettings | None = None,
     epsilon: float = 1e-3,
@@ -300,7 +303,7 @@ def define(
     if predictor not in ("secant", "previous"):
         raise ValueError(f"predictor = {predictor!r}: allowed: secant, previous")
     for name, flag in (("continuation", continuation), ("carry_jacobian", carry_jacobian),
-                       ("retry_from_zero", retry_from_zero)):
+                       ("retry_from_zero", retry_from_zero), ("branch_check", branch_check)):
         if not isinstance(flag, bool | np.bool_):
             raise TypeError(f"{name} = {flag!r}: must be True or False")
     solver = {**SOLVER_DEFAULTS, "epsilon": epsilon, "max_iterations": max_iterations, **options}
@@ -309,7 +312,8 @@ def define(
             raise TypeError(f"{bad}: set per point by the sweep, not allowed as an option")
     ctx = RotorcraftSweep(aircraft=ac, condition=cond, settings=settings, plan=pl, solver=solver,
                           continuation=bool(continuation), carry_jacobian=bool(carry_jacobian),
-                          predictor=predictor, retry_from_zero=bool(retry_from_zero), trim_axes=t_axes,
+                          predictor=predictor, retry_from_zero=bool(retry_from_zero),
+                          branch_check=bool(branch_check), trim_axes=t_axes,
                           trim_residuals=t_res, autorotation=autorotation, initial=initial)
     driven = {a.target: a.variable for a in t_axes if a.drives == "condition"}
     for a in pl.axes:
@@ -345,6 +349,7 @@ def sweep(
     carry_jacobian: bool = True,
     predictor: str = "secant",
     retry_from_zero: bool = True,
+    branch_check: bool = True,
     chain_length: int | None = None,
     executor: str | cf.Executor = "serial",
     workers: int | None = None,
@@ -385,6 +390,10 @@ def sweep(
         (default) or the last one's.
     retry_from_zero : bool, optional
         Repeat a continued trim that failed from a zero guess (default True).
+    branch_check : bool, optional
+        Check continued trims against trims from a zero guess (the first of each chain, after a jump, and
+        every few points) and keep the zero-guess trim where the continued one left its branch (default
+        True; :mod:`rotortrim.sweeps.engine`).
     chain_length : int, optional
         Split the chains into pieces of at most this many points (more parallel work, more zero starts).
     executor : "serial", "processes" or concurrent.futures.Executor, optional
@@ -437,6 +446,7 @@ def sweep(
         axes_arg = {**given, **kw_axes}
     ctx = define(aircraft, axes_arg, condition=condition, continuation=continuation,
                        carry_jacobian=carry_jacobian, predictor=predictor, retry_from_zero=retry_from_zero,
+                       branch_check=branch_check,
                        chain_length=chain_length, settings=settings, epsilon=epsilon,
                        max_iterations=max_iterations, trim_axes=trim_axes, trim_residuals=trim_residuals,
                        autorotation=autorotation, **axes_or_options)
