@@ -474,3 +474,25 @@ def test_mapping_errors_name_the_entry(fmus):
         parse_mapping({**base, "timing": {**base["timing"], "settle": 3}})
     with pytest.raises(MappingError, match="dt_s"):
         FMUTrimProblem(parse_mapping({**base, "timing": {k: v for k, v in base["timing"].items() if k != "dt_s"}}))
+
+
+def test_a_condition_the_mapping_does_not_apply_is_refused_before_any_run(fmus):
+    """The aeroplane's mapping applies speed and climb ([condition]); the rotor's applies the speeds, climb
+    and sideslip through the held u, w and no body rates: a sideslip, an altitude or a turn they cannot
+    apply is refused (it was echoed in the result and ignored), naming the field and the mapping entry."""
+    plane = parse_mapping(aeroplane_mapping(fmus["aeroplane"]))
+    with pytest.raises(ValueError, match=r"FlightCondition.sideslip_deg = 5: .* does not apply it .*\[hold.states\] "
+                                         r"v_m_s"):
+        FMUTrimProblem(plane, FlightCondition(speed_m_s=50.0, sideslip_deg=5.0))
+    with pytest.raises(ValueError, match=r"FlightCondition.altitude_m = 1000: .*\[condition\] altitude_m"):
+        FMUTrimProblem(plane, FlightCondition(speed_m_s=50.0, altitude_m=1000.0))
+    rotor = parse_mapping(rotor_mapping(fmus["rotor"]))  # holds u, w, q: a longitudinal model
+    with pytest.raises(ValueError, match=r"FlightCondition.bank_deg = 20: .*p_rad_s and q_rad_s and r_rad_s"):
+        FMUTrimProblem(rotor, FlightCondition(speed_m_s=30.0, bank_deg=20.0))
+    with pytest.raises(ValueError, match=r"FlightCondition.lateral_speed_m_s = 3: .*v_m_s"):
+        FMUTrimProblem(rotor, FlightCondition(speed_m_s=30.0, lateral_speed_m_s=3.0))
+    FMUTrimProblem(rotor, FlightCondition(speed_m_s=30.0, climb_m_s=-2.0)).close()  # in u and w: applied
+    # from the command line: exit 2 before any run, the flag named
+    from rotortrim.cli.main import main
+
+    assert main(["trim", "--model", f"fmu:{fmus['aeroplane']}", "--mapping", "/dev/null", "--speed", "50"]) == 2

@@ -193,6 +193,11 @@ def test_bad_mappings_and_models_are_named_errors(tmp_path):
         parse_mapping({**base, "variables": [{"name": "c", "property": "x", "upper": 1}]})
     with pytest.raises(ValueError, match="own atmosphere"):
         JSBSimTrimProblem("ah1s", FlightCondition(density_kg_m3=1.0))
+    # a turn: the runs hold the body rates at zero, so it was echoed in the result and flown level
+    for turn in ({"bank_deg": 20.0}, {"turn_rate_deg_s": 3.0}):
+        with pytest.raises(ValueError, match=r"FlightCondition\.(bank_deg|turn_rate_deg_s) = .*straight flight only"):
+            JSBSimTrimProblem("ah1s", FlightCondition(speed_m_s=30.0, altitude_m=304.8, **turn))
+    assert main(["trim", "--model", "jsbsim:ah1s", "--speed", "60kt", "--altitude", "1000ft", "--bank", "20"]) == 2
     # at sea level the AH-1S stands on its skids: a flight trim there would balance the ground reaction
     with pytest.raises(ValueError, match="altitude_m = 0: the ah1s stands on its gear"):
         JSBSimTrimProblem("ah1s", FlightCondition(speed_m_s=30.0))

@@ -6,8 +6,11 @@ The mapping (:mod:`rotortrim.adapters.mapping`, ``kind = "fmu"``) says
 * how the body states are held: the FMU's own hold switch (``[hold] switch = "hold"``, ``value = true``),
   and/or the inputs that take the held body states (``[hold.states]``: ``u_m_s``, ``v_m_s``, ``w_m_s`` -
   body velocities from the flight condition at the trial attitude -, ``p_rad_s``, ``q_rad_s``, ``r_rad_s``
-  (zero), or any flight-condition field);
-* which flight-condition fields go to which variables (``[condition]``, e.g. ``speed_m_s = "V"``);
+  - the body rates of the condition's steady turn at the trial attitude, zero in straight flight -, or any
+  flight-condition field);
+* which flight-condition fields go to which variables (``[condition]``, e.g. ``speed_m_s = "V"``). A field
+  of the condition that is not at its default and that the mapping does not apply is refused before any run
+  (``ValueError`` naming the field and the entry that would apply it), never echoed and ignored;
 * which outputs are the residuals (``[[residuals]]``, with ``factor`` to SI);
 * the revolution period for averaging (``[timing] period_s`` or ``rotor_speed``) and the communication
   step ``dt_s`` (required; choose it so that a revolution is a whole number of steps).
@@ -167,6 +170,7 @@ class FMUTrimProblem(TrimProblem):
         self.residuals = tuple(r.to_residual() for r in m.residuals)
         self._vars = {v.name: v for v in self.md.modelVariables}
         self._check_variables()
+        self._check_condition()
         self._unzipped = tempfile.mkdtemp(prefix="rotortrim-fmu-")
         # the FMU's process and its connection: [process, connection] while one runs
         self._host: list = []
@@ -206,6 +210,33 @@ class FMUTrimProblem(TrimProblem):
         if missing or wrong:
             raise ModelError(f"{m.source}: FMU {Path(self.path).name!r}: "
                              + "; ".join([f"no variable {s}" for s in missing] + wrong))
+
+    def _check_condition(self) -> None:
+        """Every field of the flight condition that is not at its default is applied by the mapping: by
+        ``[condition]`` (the field to an FMU variable), or through ``[hold.states]`` (``u_m_s``, ``v_m_s``,
+        ``w_m_s`` carry the speeds, climb or flight path and sideslip; ``p_rad_s``, ``q_rad_s``, ``r_rad_s``
+        the turn's body rates; a field by its own name). Otherwise ``ValueError`` names the field and the
+        mapping entry that would apply it: a value the FMU never sees is refused, not echoed."""
+        m, c = self.mapping, self.condition
+        states = set(m.hold.get("states", {}))
+        applied = set(m.condition) | (states & set(FlightCondition.fields()))
+        # the held body states that carry each field (all of them needed): the speed and climb are in u
+        # and w at the trial attitude, the lateral speed and sideslip in v, a turn in p, q and r
+        carriers = {"speed_m_s": ("u_m_s", "w_m_s"), "climb_m_s": ("u_m_s", "w_m_s"),
+                    "flight_path_deg": ("u_m_s", "w_m_s"), "lateral_speed_m_s": ("v_m_s",),
+                    "sideslip_deg": ("v_m_s",), "turn_rate_deg_s": ("p_rad_s", "q_rad_s", "r_rad_s"),
+                    "bank_deg": ("p_rad_s", "q_rad_s", "r_rad_s")}
+        applied |= {f for f, need in carriers.items() if states >= set(need)}
+        default = FlightCondition()
+        for name in FlightCondition.fields():
+            value = getattr(c, name)
+            if name in applied or value == getattr(default, name) or (value == 0.0 and getattr(default, name) is None):
+                continue
+            how = f"[condition] {name} = \"VARIABLE\""
+            if name in carriers:
+                how += f" or [hold.states] {' and '.join(carriers[name])}"
+            raise ValueError(f"FlightCondition.{name} = {value:g}: the mapping {m.source} does not apply it to "
+                             f"the FMU (it would be echoed and ignored); map it with {how}")
 
     # --------------------------------------------------------------------------------------- one run
     def _connection(self) -> Connection:
@@ -277,8 +308,9 @@ class FMUTrimProblem(TrimProblem):
         states = m.hold.get("states", {})
         if states:
             uvw = c.velocity_body(theta, phi)
-            held = {"u_m_s": uvw[0], "v_m_s": uvw[1], "w_m_s": uvw[2], "p_rad_s": 0.0, "q_rad_s": 0.0,
-                    "r_rad_s": 0.0, **{k: cond[k] for k in cond if cond[k] is not None}}
+            pqr = c.body_rates(theta, phi)  # a steady turn's (zeros in straight flight)
+            held = {"u_m_s": uvw[0], "v_m_s": uvw[1], "w_m_s": uvw[2], "p_rad_s": pqr[0], "q_rad_s": pqr[1],
+                    "r_rad_s": pqr[2], **{k: cond[k] for k in cond if cond[k] is not None}}
             for q, name in states.items():
                 values[name] = held[q]
         return values

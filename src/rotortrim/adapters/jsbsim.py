@@ -201,7 +201,7 @@ class JSBSimTrimProblem(TrimProblem):
     ModelError
         The aircraft does not load, or a mapped property does not exist in it.
     ValueError
-        A density / temperature override in ``condition``.
+        A density / temperature override or a turn in ``condition`` (what the runs cannot apply).
     """
 
     def __init__(self, mapping: Mapping | str, condition: FlightCondition | None = None, fdm: Any = None):
@@ -210,6 +210,11 @@ class JSBSimTrimProblem(TrimProblem):
         if self.condition.density_kg_m3 is not None or self.condition.temperature_K is not None:
             raise ValueError("FlightCondition.density_kg_m3 / temperature_K: a JSBSim model uses its own "
                              "atmosphere; give the altitude only")
+        turn = [f for f in ("turn_rate_deg_s", "bank_deg") if getattr(self.condition, f) not in (None, 0.0)]
+        if turn:  # the runs hold p = q = r = 0: a turn would be echoed and flown level
+            raise ValueError(f"FlightCondition.{turn[0]} = {getattr(self.condition, turn[0]):g}: the JSBSim "
+                             "adapter trims straight flight only (its runs hold the body rates at zero); "
+                             "allowed: speed, lateral speed, climb or flight path, sideslip, altitude")
         m = self.mapping
         self.fdm = fdm if fdm is not None else load_fdm(m.model["aircraft"], m.model.get("root"), m.timing.dt_s)
         self.variables = tuple(v.to_variable() for v in m.variables)
