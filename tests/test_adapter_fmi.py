@@ -461,7 +461,10 @@ def test_mapping_errors_name_the_entry(fmus):
     with pytest.raises(ModelError, match="no variable variables \\('collective'\\).variable = 'colective'"):
         FMUTrimProblem(parse_mapping(bad))
     bad = {**base, "residuals": [{"name": "udot", "variable": "collective"}, *base["residuals"][1:]]}
-    FMUTrimProblem(parse_mapping(bad)).close()  # an input may be read back as a residual (odd, allowed)
+    # a residual read back from an input would converge by reading back what the trim wrote: refused
+    with pytest.raises(ModelError, match=r"residuals \('udot'\).variable = 'collective' has causality 'input', "
+                                         r"needs output or local or calculatedParameter"):
+        FMUTrimProblem(parse_mapping(bad))
     bad = {**base, "hold": {"states": {"u_m_s": "udot"}}}
     with pytest.raises(ModelError, match="causality 'output'"):
         FMUTrimProblem(parse_mapping(bad))

@@ -194,7 +194,9 @@ class FMUTrimProblem(TrimProblem):
         for v in m.variables:
             need(f"variables ({v.name!r}).variable", v.target, writable)
         for r in m.residuals:
-            need(f"residuals ({r.name!r}).variable", r.source, None)
+            # an output (or local) variable: an input or parameter read back is what was written into it,
+            # and would "converge" by reading back the trim's own values
+            need(f"residuals ({r.name!r}).variable", r.source, ("output", "local", "calculatedParameter"))
         for k in m.set_values:
             need(f"set.{k!r}", k, writable)
         for k, name in m.condition.items():
