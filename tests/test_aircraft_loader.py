@@ -396,3 +396,31 @@ def test_cli_bad_file(tmp_path, capsys):
     assert "bad.toml: mass.mass_kg = -1.0: must be > 0 kg" in captured.err
     assert _cli(["aircraft", "show", str(tmp_path / "nothing.toml")]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------- outputs keyed by unique component names
+@pytest.mark.parametrize(("extra", "key", "words"), [
+    ('[[surface]]\nname = "main"\n', 'surface[0] (main).name = "main"', "the rotor 'main' already has that name"),
+    ('[[surface]]\nname = "fuselage"\n', 'surface[0] (fuselage).name = "fuselage"', "'fuselage' is the fuselage's name"),
+])
+def test_a_component_name_that_collides_is_refused(rotor_aircraft, linear_airfoil, extra, key, words):
+    """Every output is keyed by its component's name (main.fx_N, fin.fx_N, fuselage.fx_N): a surface named
+    after a rotor or the fuselage overwrote their outputs (main.fx_N -0.00024 N instead of 303 N)."""
+    from conftest import rotor_toml
+
+    from rotortrim.aircraft import DefinitionError, load_aircraft_toml
+
+    surface = extra + (f'position_m = [-3.0, 0.0, 0.0]\narea_m2 = 1.0\nspan_m = 1.0\nairfoil = "{linear_airfoil.path}"\n')
+    with pytest.raises(DefinitionError, match=words) as info:
+        load_aircraft_toml(rotor_toml(linear_airfoil.path) + surface, source="t.toml")
+    assert key in str(info.value)
+
+
+def test_a_rotor_named_fuselage_is_refused(linear_airfoil):
+    from conftest import rotor_toml
+
+    from rotortrim.aircraft import DefinitionError, load_aircraft_toml
+
+    text = rotor_toml(linear_airfoil.path).replace('name = "main"', 'name = "fuselage"')
+    with pytest.raises(DefinitionError, match="names the fuselage's outputs"):
+        load_aircraft_toml(text, source="t.toml")

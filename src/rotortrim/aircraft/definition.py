@@ -26,6 +26,10 @@ TIP_LOSS_MODELS = ("constant", "prandtl")
 FUSELAGE_MODELS = ("drag_area", "coefficients")
 
 
+#: The component name of the fuselage's outputs (``fuselage.fx_N`` ...): no rotor or surface may take it.
+FUSELAGE_COMPONENT = "fuselage"
+
+
 @dataclass(frozen=True)
 class Blade:
     """One rotor blade: rigid in flap about its hinge (or the teeter hinge).

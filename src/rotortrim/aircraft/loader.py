@@ -43,6 +43,7 @@ from .definition import (
     COLLECTIVE_CONTROLS,
     DEFAULT_TRIM,
     DRIVETRAIN_MODES,
+    FUSELAGE_COMPONENT,
     FUSELAGE_MODELS,
     HUB_TYPES,
     INFLOW_MODELS,
@@ -953,6 +954,10 @@ def _build(data: dict, ctx: _Ctx, source: str) -> Aircraft:
             if other.name == rotor.name:
                 rr.fail("name", rotor.name, "a name not used by another rotor",
                         f"duplicate rotor name: rotor[{i}] is already named {rotor.name!r}")
+        if rotor.name == FUSELAGE_COMPONENT:
+            rr.fail("name", rotor.name, f"a name other than {FUSELAGE_COMPONENT!r}",
+                    f"{FUSELAGE_COMPONENT!r} names the fuselage's outputs ({FUSELAGE_COMPONENT}.fx_N ...): a rotor "
+                    "of that name would overwrite them")
         rotors.append(rotor)
     rotor_names = tuple(r.name for r in rotors)
     for i, rr in enumerate(readers):  # a rotor in another's wake (coaxial lower rotor, tandem rear rotor)
@@ -970,6 +975,13 @@ def _build(data: dict, ctx: _Ctx, source: str) -> Aircraft:
             if other_surface.name == surface.name:
                 sr.fail("name", surface.name, "a name not used by another surface",
                         f"duplicate surface name: surface[{i}] is already named {surface.name!r}")
+        # every output is keyed by its component's name (main.fx_N, fin.fx_N, fuselage.fx_N): one name, one
+        # component, or one's outputs overwrite another's
+        if surface.name in rotor_names or surface.name == FUSELAGE_COMPONENT:
+            what = (f"{FUSELAGE_COMPONENT!r} is the fuselage's name" if surface.name == FUSELAGE_COMPONENT
+                    else f"the rotor {surface.name!r} already has that name")
+            sr.fail("name", surface.name, f"a name not used by a rotor and other than {FUSELAGE_COMPONENT!r}",
+                    f"{what}: its outputs ({surface.name}.fx_N ...) and the surface's would overwrite each other")
         surfaces.append(surface)
 
     return Aircraft(

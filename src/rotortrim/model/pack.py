@@ -17,7 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotortrim import signals as S
-from rotortrim.aircraft.definition import Aircraft, Drivetrain, Fuselage, MassProperties, Rotor, Surface
+from rotortrim.aircraft.definition import (
+    FUSELAGE_COMPONENT,
+    Aircraft,
+    Drivetrain,
+    Fuselage,
+    MassProperties,
+    Rotor,
+    Surface,
+)
 from rotortrim.airfoils import AirfoilTable, load_airfoil, pack_tables
 from rotortrim.model import layout as L
 
@@ -571,7 +579,7 @@ def signals_of(ac: Aircraft, rp: np.ndarray) -> tuple[tuple[S.Signal, ...], tupl
         states += S.rotor_states(r.name, int(rp[i, L.R_NQ]), int(rp[i, L.R_SOFF]), n_inflow=int(rp[i, L.R_NI]),
                                  quasi_static_flap=rp[i, L.R_QSF] > 0.5)
         outputs += S.rotor_outputs(r.name, int(rp[i, L.R_OOFF]))
-    components = (["fuselage"] if ac.fuselage is not None else []) + [s.name for s in ac.surfaces]
+    components = ([FUSELAGE_COMPONENT] if ac.fuselage is not None else []) + [s.name for s in ac.surfaces]
     for name in components:
         outputs += S.component_outputs(name, len(outputs))
     return tuple(states), tuple(outputs)
