@@ -504,3 +504,33 @@ def test_docs_list_every_range_as_the_table_has_it(page, table):
         cells = [c.strip() for c in row.strip("|").split("|")]
         rng = lim.allowed().removesuffix(" " + lim.unit) if lim.unit else lim.allowed()
         assert cells[1:] == [lim.unit or "-", rng, lim.why], (page, row)
+
+
+# ------------------------------------------------------------ resume files that are not what they claim
+def _damaged_csv(path: Path, drop: str) -> Path:
+    """A real sweep's CSV with one key of its metadata line removed (or its type changed)."""
+    from rotortrim import sweeps as SW
+
+    SW.write_results(SW.sweep("bell206", speed=[0.0], continuation=False), path)
+    first, rest = path.read_text(encoding="utf-8").split("\n", 1)
+    meta = json.loads(first[len("# rotortrim-sweep "):])
+    if drop == "shape-type":
+        meta["shape"] = "three"
+    else:
+        meta.pop(drop)
+    path.write_text("# rotortrim-sweep " + json.dumps(meta) + "\n" + rest, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("damage", ["not netcdf", "dims", "shape", "attrs", "columns", "shape-type"])
+def test_a_resume_file_that_is_not_a_results_file_is_exit_2_naming_it(tmp_path, capsys, damage):
+    from rotortrim.cli.main import main
+
+    if damage == "not netcdf":
+        path = tmp_path / "g.nc"
+        path.write_text("not a netcdf file")
+    else:
+        path = _damaged_csv(tmp_path / "g.csv", damage)
+    assert main(["sweep", "--speed", "0", "--executor", "serial", "--resume", str(path), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "--resume" in err and str(path) in err and "Traceback" not in err

@@ -140,9 +140,17 @@ def read_results(path: str | os.PathLike):
                 raise ValueError(f"not a rotortrim sweep (the first line does not start with {_CSV_MAGIC.strip()!r})")
             meta = json.loads(first[len(_CSV_MAGIC):])
             df = pd.read_csv(path, skiprows=1, keep_default_na=False, na_values=["nan", "NaN", ""])
-    except (OSError, ValueError, KeyError) as exc:
-        raise ValueError(f"{str(path)!r}: cannot read it as sweep results: {exc}") from None
-    return _from_table(df, meta, path)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, IndexError) as exc:
+        # a file that is not what its extension says (xarray's NetCDF-3 reader raises TypeError), damaged
+        # metadata (missing keys, wrong types): the file is named, no traceback
+        raise ValueError(f"{str(path)!r}: cannot read it as sweep results: {' '.join(str(exc).split())}") from None
+    try:
+        return _from_table(df, meta, path)
+    except ValueError:
+        raise
+    except (KeyError, TypeError, AttributeError, IndexError) as exc:
+        raise ValueError(f"{str(path)!r}: cannot read it as sweep results: damaged metadata "
+                         f"({type(exc).__name__}: {exc})") from None
 
 
 def _from_table(df, meta: dict, path: Path):
