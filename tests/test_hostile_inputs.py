@@ -486,6 +486,21 @@ def test_sigterm_while_writing_removes_the_temporary_file(tmp_path):
     assert listing(tmp_path) == []
 
 
+def test_sigterm_during_a_sweep_exits_143_with_its_points_written(tmp_path):
+    """SIGTERM is not Ctrl-C: the sweep keeps its finished points (written to --out) and exits 143 (it
+    exited 130, Ctrl-C's status, in 11 of 11 tries)."""
+    p = _cli("sweep", "--speed", "0:60:0.5", "--from-zero", "--executor", "serial", "--out", "s.csv",
+             "--no-progress", tmp_path=tmp_path)
+    time.sleep(3.0)  # some points trimmed
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=30)
+    assert p.returncode == 143 and "terminated (SIGTERM)" in err and "--resume s.csv" in err, err
+    from rotortrim.sweeps import read_results
+
+    ds = read_results(tmp_path / "s.csv")
+    assert ds.attrs["interrupted"] == "terminated" and 0 < ds.attrs["points_finished"] < ds.attrs["points"]
+
+
 # ------------------------------------------------------------------------------------------------ docs
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"

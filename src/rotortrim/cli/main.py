@@ -17,9 +17,15 @@ from rotortrim._longrun import Terminated, terminate_raises
 from rotortrim._version import __version__
 from rotortrim.aircraft import DefinitionError
 from rotortrim.airfoils import AirfoilError
-from rotortrim.cli.common import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, CliError, CliParser
-
-EXIT_TERMINATED = 143  # 128 + SIGTERM, as a shell reports a process killed by it
+from rotortrim.cli.common import (
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_TERMINATED,
+    EXIT_USAGE,
+    CliError,
+    CliParser,
+)
 
 #: Each command and the module of ``rotortrim.cli`` that defines it, in the order ``--help`` lists them.
 #: Only the command being run is imported (:func:`build_parser`): a trim does not import the flight,

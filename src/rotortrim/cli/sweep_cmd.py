@@ -4,8 +4,8 @@
 given is the continuation axis: along it each point starts from its solved neighbour (``--from-zero``: every
 point from a zero guess, as the paper). Values may carry a unit (``60kt``, ``1000ft``, ``500fpm``, ``3deg``);
 files are SI. Exit codes: 0 every point converged, 1 some did not (each is marked with its reason) or a
-worker was lost, 2 bad input (before any work), 130 interrupted (the finished points are written; finish
-them with ``--resume FILE``).
+worker was lost, 2 bad input (before any work), 130 interrupted or 143 terminated (SIGTERM): the finished
+points are written; finish them with ``--resume FILE``.
 """
 
 from __future__ import annotations
@@ -104,7 +104,7 @@ def add_parser(subparsers) -> None:
         description="Trim every point of the Cartesian product of the axes given (V, V1,V2,... or A:B:S, "
         "values with an optional unit: 60kt, 1000ft, 500fpm, 3deg; a unit on the last number applies to all: "
         "0:120:10kt). The first axis given is the continuation axis. Exit code 0: every point converged, "
-        "1: some did not, 2: bad input, 130: interrupted (finished points written; --resume FILE).",
+        "1: some did not, 2: bad input, 130: interrupted, 143: terminated (finished points written; --resume FILE).",
     )
     a = p.add_argument_group("axes (each a value, a list or a range; the first given is continued along)")
     for flag, (name, unit, text) in AXIS_FLAGS.items():
@@ -245,7 +245,7 @@ def run(args: argparse.Namespace) -> int:
         results = SW.run_sweep(definition, executor, workers=args.workers, skip=skip, progress=bar,
                                checkpoint=checkpoint, checkpoint_s=args.checkpoint)
     except SW.SweepInterrupted as exc:
-        return _interrupted(exc.dataset, out, show)
+        return _interrupted(exc.dataset, out, show, exc.terminated)
     finally:
         if client is not None:
             client.close()
@@ -324,21 +324,22 @@ def _model_definition(args: argparse.Namespace, axes, flags):
         raise C.CliError(_axis_error(exc, flags)) from None
 
 
-def _interrupted(ds, out: str | None, show: bool) -> int:
-    """After Ctrl-C or SIGTERM: write the finished points of ``ds`` to ``out`` (if given), say how to finish
-    them, and return the exit code."""
+def _interrupted(ds, out: str | None, show: bool, terminated: bool = False) -> int:
+    """After Ctrl-C or SIGTERM (``terminated``): write the finished points of ``ds`` to ``out`` (if given),
+    say how to finish them, and return the exit code (130, or 143 for SIGTERM)."""
     from rotortrim.sweeps.files import write_results
 
     if show:
         sys.stderr.write("\n")
+    what = "terminated (SIGTERM)" if terminated else "interrupted"
     n, total = int(ds.attrs["points_finished"]), int(ds.attrs["points"])
     if out is not None:
         write_results(ds, out)
-        print(f"rotortrim sweep: interrupted: {n} of {total} points finished, written to {out}; finish them "
+        print(f"rotortrim sweep: {what}: {n} of {total} points finished, written to {out}; finish them "
               f"with --resume {out}", file=sys.stderr)
     else:
-        print(f"rotortrim sweep: interrupted: {n} of {total} points finished (no --out: not kept)", file=sys.stderr)
-    return C.EXIT_INTERRUPTED
+        print(f"rotortrim sweep: {what}: {n} of {total} points finished (no --out: not kept)", file=sys.stderr)
+    return C.EXIT_TERMINATED if terminated else C.EXIT_INTERRUPTED
 
 
 def report(ds, elapsed_s: float, out: str | None, files) -> str:

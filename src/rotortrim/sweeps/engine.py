@@ -51,6 +51,7 @@ import numpy as np
 
 from rotortrim import _jit
 from rotortrim import signals as S
+from rotortrim._longrun import Terminated
 from rotortrim.sweeps.plan import SweepPlan
 
 __all__ = [
@@ -430,11 +431,13 @@ class SweepResults:
 
 class SweepInterrupted(KeyboardInterrupt):
     """Ctrl-C (or SIGTERM) during a sweep: :attr:`results` holds every point finished (:attr:`dataset` as a
-    Dataset, the others ``missing``)."""
+    Dataset, the others ``missing``); :attr:`terminated` says it was SIGTERM (the command line's exit status
+    143, Ctrl-C's 130)."""
 
-    def __init__(self, results: SweepResults):
-        super().__init__("sweep interrupted")
+    def __init__(self, results: SweepResults, terminated: bool = False):
+        super().__init__("sweep terminated" if terminated else "sweep interrupted")
         self.results = results
+        self.terminated = terminated
 
     @property
     def dataset(self):
@@ -506,10 +509,11 @@ def run_sweep(
             run.serial()
         else:
             run.pool(executor, workers)
-    except KeyboardInterrupt:
-        run.results.interrupted = "interrupted"
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM raised as Terminated (rotortrim._longrun)
+        terminated = isinstance(exc, Terminated)
+        run.results.interrupted = "terminated" if terminated else "interrupted"
         run.results.elapsed_s = time.perf_counter() - run.t0
-        raise SweepInterrupted(run.results) from None
+        raise SweepInterrupted(run.results, terminated=terminated) from None
     run.results.elapsed_s = time.perf_counter() - run.t0
     return run.results
 
