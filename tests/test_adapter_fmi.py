@@ -428,6 +428,23 @@ def test_cli_trim_of_an_fmu_that_prints_keeps_the_json_on_stdout_and_exits_clean
     assert "corrupted" not in out.stderr and "Warning" not in out.stderr
 
 
+def test_an_fmu_without_a_binary_for_this_platform_is_a_named_error_before_any_run(fmus, tmp_path):
+    import fmpy
+
+    stripped = tmp_path / "NoBinary.fmu"
+    with zipfile.ZipFile(fmus["rotor"]) as src, zipfile.ZipFile(stripped, "w") as dst:
+        for item in src.infolist():
+            if not item.filename.startswith(f"binaries/{fmpy.platform}/"):
+                dst.writestr(item, src.read(item))
+    with pytest.raises(ModelError, match=rf"no binary for this platform \(binaries/{fmpy.platform}/RotorBody"):
+        FMUTrimProblem(parse_mapping(rotor_mapping(stripped)))
+    from rotortrim.cli.main import main
+
+    mapping = tmp_path / "m.toml"
+    mapping.write_text(_toml(rotor_mapping(stripped)), encoding="utf-8")
+    assert main(["trim", "--model", f"fmu:{stripped}", "--mapping", str(mapping)]) == 2
+
+
 def _fake_fmu(path: Path, version: str, cs: bool, me: bool) -> Path:
     parts = [f'<fmiModelDescription fmiVersion="{version}" modelName="m" guid="{{0}}">']
     if cs:

@@ -96,7 +96,8 @@ def read_fmu(path: str | Path):
     Raises
     ------
     ModelError
-        No such file, not an FMU, FMI version other than 2.0, or no co-simulation interface.
+        No such file, not an FMU, FMI version other than 2.0, no co-simulation interface, or no binary for
+        this platform.
     """
     fmpy = _fmpy()
     p = Path(path)
@@ -124,6 +125,13 @@ def read_fmu(path: str | Path):
     if md.coSimulation is None:
         raise ModelError(f"FMU {str(path)!r}: model-exchange only; the adapter needs a co-simulation FMU "
                          "(export it for co-simulation, with its own solver)")
+    binary = f"binaries/{fmpy.platform}/{md.coSimulation.modelIdentifier}{fmpy.sharedLibraryExtension}"
+    with zipfile.ZipFile(p) as z:
+        names = z.namelist()
+    if binary not in names:  # found before any run, not as a failed trim
+        have = sorted({n.split("/")[1] for n in names if n.startswith("binaries/") and n.count("/") >= 2})
+        raise ModelError(f"FMU {str(path)!r}: no binary for this platform ({binary}); it has binaries for: "
+                         f"{', '.join(have) or 'none (a source-only FMU: compile it for this platform)'}")
     return md
 
 
