@@ -549,3 +549,27 @@ def test_a_resume_file_that_is_not_a_results_file_is_exit_2_naming_it(tmp_path, 
     assert main(["sweep", "--speed", "0", "--executor", "serial", "--resume", str(path), "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert "--resume" in err and str(path) in err and "Traceback" not in err
+
+
+def test_sweep_outputs_that_cannot_take_a_results_file_are_refused_before_any_work(tmp_path, capsys):
+    """A results file is written whole and renamed onto its path: a FIFO or a symlink to /dev/null was refused
+    only after the whole sweep (its results lost), and --out equal to --plot failed with Errno 17 after it."""
+    fifo = tmp_path / "f.nc"
+    os.mkfifo(fifo)
+    null = tmp_path / "n.nc"
+    null.symlink_to(os.devnull)
+    for out in (fifo, null):
+        code, _, err = run(capsys, "sweep", "--speed", "0", "--out", str(out))
+        assert code == 2 and "--out" in err and "not a regular file" in err, err
+    same = str(tmp_path / "x.nc")
+    code, _, err = run(capsys, "sweep", "--speed", "0", "--out", same, "--plot", same)
+    assert code == 2 and "--out" in err and "--plot" in err and "the same path" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.nc", "n.nc"]  # nothing written
+
+
+def test_export_with_out_and_json_the_same_file_is_refused_before_the_trim(tmp_path, capsys):
+    same = str(tmp_path / "x.xml")
+    code, _, err = run(capsys, "export", "jsbsim-ic", "--model", "jsbsim:ah1s", "--speed", "60kt",
+                       "--altitude", "1000ft", "--out", same, "--json", same)
+    assert code == 2 and "--out" in err and "--json" in err and "the same file" in err, err
+    assert list(tmp_path.iterdir()) == []

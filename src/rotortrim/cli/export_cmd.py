@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import sys
 import time
 
@@ -202,8 +203,13 @@ def add_parser(subparsers) -> None:
 
 
 def _need_model(args) -> None:
+    """A --model given, and the outputs named apart (``--out`` and ``--json`` the same file: one would
+    overwrite the other), before any trim."""
     if args.model is None:
         raise C.CliError("--model: required (e.g. --model jsbsim:ah1s)")
+    out, js = getattr(args, "out", None), getattr(args, "json", None)
+    if out is not None and js not in (None, "-") and os.path.realpath(out) == os.path.realpath(js):
+        raise C.CliError(f"--out {out} and --json {js}: the same file; the export and the JSON report must differ")
 
 
 def run_tables(args: argparse.Namespace) -> int:

@@ -71,6 +71,10 @@ def _results_path(text: str) -> str:
         file_format(path)
     except ValueError as exc:
         raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
+    real = Path(os.path.realpath(path))
+    if real.exists() and not real.is_file():  # a FIFO, a device (a symlink to /dev/null, say)
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: {str(real)!r} is not a regular file; a results "
+                                         "file is written whole to a temporary file and renamed onto its path")
     return path
 
 
@@ -228,6 +232,9 @@ def run(args: argparse.Namespace) -> int:
     axes = [SW.SweepAxis(dest.removeprefix("axis_"), getattr(args, dest)) for dest in args.axis_order]
     definition = _model_definition(args, axes, flags) if args.model is not None else _definition(args, axes, flags)
     out = args.out or args.resume
+    if out is not None and args.plot is not None and os.path.realpath(out) == os.path.realpath(args.plot):
+        raise C.CliError(f"--out {out} and --plot {args.plot}: the same path; the results file and the figures' "
+                         "folder must differ")
     skip = None
     if args.resume is not None:
         try:
