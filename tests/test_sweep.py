@@ -238,3 +238,21 @@ def test_segments_carry_the_continuation_exactly(small, monkeypatch):
     ctx = SW.define("bell206", {"speed": SPEEDS, "altitude": [0.0, 1000.0]})
     with cf.ThreadPoolExecutor(2) as ex:
         _same(SW.to_dataset(SW.run_sweep(ctx, ex)), small)
+
+
+@pytest.mark.parametrize(("options", "error", "words"), [
+    ({"epsilon": 1e9}, ValueError, "epsilon"),
+    ({"epsilon": "0.001"}, TypeError, "epsilon"),
+    ({"max_iterations": 0}, ValueError, "max_iterations"),
+    ({"max_iterations": 2.5}, TypeError, "max_iterations"),
+])
+def test_the_apis_sweep_checks_its_options_before_any_work(options, error, words):
+    """As the command line does (an epsilon of 1e9 marked every point converged after 0 iterations)."""
+    with pytest.raises(error, match=words):
+        SW.sweep("bell206", speed=[0.0, 10.0], **options)
+
+
+@pytest.mark.parametrize("workers", [0, -1, 1.5, True])
+def test_a_bad_worker_count_is_refused(workers):
+    with pytest.raises(ValueError, match="workers"):
+        SW.sweep("bell206", speed=[0.0, 10.0], altitude=[0.0, 500.0], executor="processes", workers=workers)

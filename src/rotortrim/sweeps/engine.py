@@ -41,6 +41,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import json
 import math
+import numbers
 import os
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -49,8 +50,9 @@ from typing import Any, Self
 
 import numpy as np
 
-from rotortrim import _jit
+from rotortrim import _jit, limits
 from rotortrim import signals as S
+from rotortrim._checks import as_float, is_real
 from rotortrim._longrun import Terminated
 from rotortrim.sweeps.plan import SweepPlan
 
@@ -65,6 +67,7 @@ __all__ = [
     "SweepInterrupted",
     "SweepResults",
     "axes_problems",
+    "check_options",
     "check_resume",
     "points_from_dataset",
     "run_chain",
@@ -452,6 +455,20 @@ def _local_cores() -> int:
         return os.cpu_count() or 1
 
 
+def check_options(epsilon: Any, max_iterations: Any) -> tuple[float, int]:
+    """A sweep's ``epsilon`` (a number within :data:`rotortrim.limits.INPUTS`' range, the threshold on the
+    residual norm in the residuals' SI units) and ``max_iterations`` (a whole number in range), checked
+    before any work: ``TypeError`` or ``ValueError`` naming the option, the value and what is allowed (an
+    epsilon of 1e9 marked every point converged after 0 iterations). Returns them as float and int."""
+    if not is_real(epsilon):
+        raise TypeError(f"epsilon = {epsilon!r}: must be a real number, not {type(epsilon).__name__}")
+    eps = limits.INPUTS["epsilon"].check(as_float(epsilon), "epsilon")
+    if not (is_real(max_iterations) and float(max_iterations).is_integer()):
+        raise TypeError(f"max_iterations = {max_iterations!r}: must be a whole number")
+    its = int(limits.INPUTS["max_iterations"].check(float(max_iterations), "max_iterations"))
+    return eps, its
+
+
 def run_sweep(
     definition: SweepDefinition,
     executor: str | cf.Executor = "processes",
@@ -496,6 +513,9 @@ def run_sweep(
     SweepInterrupted
         On Ctrl-C (a ``KeyboardInterrupt``), after the pool is shut, with the points finished so far.
     """
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, numbers.Integral)
+                                or workers < 1):
+        raise ValueError(f"workers = {workers!r}: must be a whole number >= 1 or None (one per core)")
     if isinstance(executor, str) and executor not in EXECUTORS:
         raise ValueError(f"executor = {executor!r}: unknown; allowed: {', '.join(EXECUTORS)} or a "
                          "concurrent.futures.Executor")

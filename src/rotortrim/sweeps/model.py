@@ -36,6 +36,7 @@ from rotortrim.sweeps.engine import (
     SweepDefinition,
     SweepResults,
     axes_problems,
+    check_options,
     check_resume,
     points_from_dataset,
     run_attrs,
@@ -202,6 +203,7 @@ def define_model(
         if a.kind != "condition":
             raise ValueError(f"sweep axis {a.name}: a JSBSim model's {a.name} is its own files'; allowed axes: "
                              "speed, climb, lateral_speed, sideslip, altitude")
+    epsilon, max_iterations = check_options(epsilon, max_iterations)
     pl = plan(axes)
     base = condition if condition is not None else FlightCondition(altitude_m=DEFAULT_ALTITUDE_M)
     for a in pl.axes:  # every point's condition is valid, before any run

@@ -43,6 +43,7 @@ from rotortrim.sweeps.engine import (
     SweepDefinition,
     SweepResults,
     axes_problems,
+    check_options,
     check_resume,
     points_from_dataset,
     run_attrs,
@@ -306,6 +307,7 @@ def define(
                        ("retry_from_zero", retry_from_zero), ("branch_check", branch_check)):
         if not isinstance(flag, bool | np.bool_):
             raise TypeError(f"{name} = {flag!r}: must be True or False")
+    epsilon, max_iterations = check_options(epsilon, max_iterations)
     solver = {**SOLVER_DEFAULTS, "epsilon": epsilon, "max_iterations": max_iterations, **options}
     for bad in ("initial_state", "initial_jacobian", "callback"):
         if bad in solver:
