@@ -9,6 +9,8 @@ from concurrent.futures.process import BrokenProcessPool
 import numpy as np
 import pytest
 
+import rotortrim
+import rotortrim.aircraft
 from rotortrim import signals as S
 from rotortrim import sweeps as SW
 from rotortrim.cli import common as C
@@ -256,3 +258,39 @@ def test_the_apis_sweep_checks_its_options_before_any_work(options, error, words
 def test_a_bad_worker_count_is_refused(workers):
     with pytest.raises(ValueError, match="workers"):
         SW.sweep("bell206", speed=[0.0, 10.0], altitude=[0.0, 500.0], executor="processes", workers=workers)
+
+
+# -------------------------------------------------------------- a resume file is checked, not trusted
+@pytest.fixture(scope="module")
+def two_points():
+    return SW.sweep("bell206", speed=[0.0, 10.0], continuation=False)
+
+
+@pytest.mark.parametrize(("change", "words"), [
+    (lambda ds: ds.attrs.update(solver=ds.attrs["solver"].replace('"epsilon": 0.001', '"epsilon": 0.5')),
+     "other solver options \\(epsilon 0.5 against 0.001\\)"),
+    (lambda ds: ds.attrs.update(continuation=ds.attrs["continuation"].replace('"enabled": false', '"enabled": true')),
+     "other continuation \\(enabled True against False\\)"),
+    (lambda ds: ds.attrs.update(aircraft_sha256="0" * 64), "another definition of the aircraft"),
+    (lambda ds: ds.__delitem__("pitch_rad"), "no column pitch_rad"),
+    (lambda ds: ds["collective_rad"].values.__setitem__(0, np.nan),
+     "collective_rad is not a finite number at 1 point\\(s\\) it calls converged"),
+])
+def test_a_resume_file_of_another_sweep_or_damaged_is_refused(two_points, change, words):
+    """Epsilon, solver options, the continuation mode and the aircraft's whole definition (an edited twist
+    kept the name, mass and centre of gravity) are part of a sweep's identity; a file without a column or
+    with NaN where it says converged resumed as 'converged' NaN."""
+    ds = two_points.copy(deep=True)
+    ds.attrs = dict(two_points.attrs)
+    change(ds)
+    with pytest.raises(ValueError, match=words):
+        check_resume(ds, SW.define("bell206", {"speed": [0.0, 10.0]}, continuation=False))
+
+
+def test_an_edited_definition_with_the_same_name_mass_and_cg_is_another_sweep(two_points, tmp_path):
+    text = rotortrim.aircraft.aircraft_to_toml(rotortrim.load_aircraft("bell206"))
+    edited = tmp_path / "bell206.toml"
+    edited.write_text(text.replace("twist_deg = -10.0", "twist_deg = -5.0", 1), encoding="utf-8")
+    assert edited.read_text(encoding="utf-8") != text
+    with pytest.raises(ValueError, match="another definition of the aircraft"):
+        check_resume(two_points, SW.define(str(edited), {"speed": [0.0, 10.0]}, continuation=False))

@@ -751,6 +751,21 @@ def check_resume(ds, definition: SweepDefinition, source: str = "resume") -> Non
     problems = definition.resume_problems(ds)
     if problems:
         raise ValueError(f"{source}: not a result of this sweep: " + "; ".join(problems))
+    # the same sweep: its finished points must be whole (a damaged file never resumes as "converged" NaN)
+    sigs = (*definition.variable_signals, *definition.residual_signals, *definition.output_signals)
+    need = [s.key for s in sigs] + ["status", "message", "start", "iterations", "simulations", "rhs_evaluations",
+                                    "residual_norm", "elapsed_s"]
+    missing = [k for k in need if k not in ds]
+    if missing:
+        raise ValueError(f"{source}: a damaged results file: no column {', '.join(missing)}")
+    status = np.asarray(ds["status"].values).reshape(-1)
+    converged = status == "converged"
+    for s in (*definition.variable_signals, *definition.residual_signals):
+        values = np.asarray(ds[s.key].values, dtype=float).reshape(-1)
+        bad = np.flatnonzero(converged & ~np.isfinite(values))
+        if bad.size:
+            raise ValueError(f"{source}: a damaged results file: {s.key} is not a finite number at {bad.size} "
+                             f"point(s) it calls converged (flat index {int(bad[0])} first)")
 
 
 def points_from_dataset(ds, definition: SweepDefinition) -> dict[int, PointResult]:

@@ -143,6 +143,11 @@ class ModelSweep(SweepDefinition):
             problems.append("another base flight condition")
         if float(a.get("epsilon", math.nan)) != float(self.epsilon):
             problems.append(f"epsilon {a.get('epsilon')} (this sweep: {self.epsilon:g})")
+        mode = {"enabled": bool(self.continuation), "predictor": self.predictor,
+                "retry_from_zero": bool(self.retry_from_zero), "branch_check": bool(self.branch_check)}
+        had = json.loads(a.get("continuation") or "{}")  # keys a file of an older version lacks are not compared
+        if any(had[k] != v for k, v in mode.items() if k in had):
+            problems.append(f"another continuation mode ({a['continuation']}; this sweep: {json.dumps(mode)})")
         return problems
 
     def continue_after_kept(self, done: list, point: PointResult, value: float) -> list:

@@ -130,6 +130,7 @@ class RotorcraftSweep(SweepDefinition):
             "aircraft_source": str(ac.source),
             "aircraft_mass_kg": float(ac.mass.mass_kg),
             "aircraft_cg_m": json.dumps(list(ac.mass.cg_m)),
+            "aircraft_sha256": definition_hash(ac),
             "axes": json.dumps([a.name for a in p.axes]),
             "trim_variables": json.dumps([s.key for s in self.variable_signals]),
             "trim_residuals": json.dumps([s.key for s in self.residual_signals]),
@@ -140,9 +141,7 @@ class RotorcraftSweep(SweepDefinition):
             "trim_settings": json.dumps(self.settings.to_dict()),
             "solver": json.dumps({k: v for k, v in self.solver.items()}),
             "epsilon": float(self.solver["epsilon"]),
-            "continuation": json.dumps({"enabled": self.continuation, "carry_jacobian": self.carry_jacobian,
-                                        "predictor": self.predictor, "retry_from_zero": self.retry_from_zero,
-                                        "branch_check": self.branch_check}),
+            "continuation": self.attrs_continuation(),
             **run_attrs(results),
             "Conventions": "units and descriptions per variable (rotortrim.signals); SI, angles in rad",
         }
@@ -172,11 +171,45 @@ class RotorcraftSweep(SweepDefinition):
             want_r = [s.key for s in self.residual_signals]
             if had_r is not None and had_r != want_r:
                 problems.append(f"trim residuals {', '.join(had_r)} (this sweep: {', '.join(want_r)})")
+        if a.get("aircraft_sha256") and a["aircraft_sha256"] != definition_hash(ac):
+            problems.append("another definition of the aircraft (its TOML differs: an edited file)")
         if a.get("condition") and json.loads(a["condition"]) != self.condition.to_dict():
             problems.append("another base flight condition")
         if a.get("trim_settings") and json.loads(a["trim_settings"]) != self.settings.to_dict():
             problems.append("other trim settings")
+        problems += _json_problems(a, "solver", json.loads(json.dumps(self.solver)), "solver options")
+        problems += _json_problems(a, "continuation", json.loads(self.attrs_continuation()), "continuation")
         return problems
+
+    def attrs_continuation(self) -> str:
+        """The ``continuation`` attribute: the continuation mode as JSON text."""
+        return json.dumps({"enabled": self.continuation, "carry_jacobian": self.carry_jacobian,
+                           "predictor": self.predictor, "retry_from_zero": self.retry_from_zero,
+                           "branch_check": self.branch_check})
+
+
+def definition_hash(aircraft: Aircraft) -> str:
+    """SHA-256 of the aircraft's definition as its TOML writes it (what a resume compares: an edited file
+    with the same name, mass and centre of gravity is another aircraft)."""
+    import hashlib
+
+    from rotortrim.aircraft import aircraft_to_toml
+
+    return hashlib.sha256(aircraft_to_toml(aircraft).encode()).hexdigest()
+
+
+def _json_problems(attrs: Mapping, key: str, want: Any, what: str) -> list[str]:
+    """``[what differs]`` between the JSON attribute ``key`` of a results file and ``want`` (none when the
+    file has no such attribute: written before it was recorded)."""
+    if not attrs.get(key):
+        return []
+    had = json.loads(attrs[key])
+    if had == want:
+        return []
+    if isinstance(had, dict) and isinstance(want, dict):
+        diff = sorted(k for k in set(had) | set(want) if had.get(k) != want.get(k))
+        return [f"other {what} ({', '.join(f'{k} {had.get(k)!r} against {want.get(k)!r}' for k in diff)})"]
+    return [f"other {what}"]
 
 
 def _signals_of(aircraft: Aircraft, settings: TrimSettings | None) -> tuple[S.Signal, ...]:
