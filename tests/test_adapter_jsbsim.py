@@ -179,7 +179,12 @@ def test_exported_initial_conditions_load_in_jsbsim(trims, tmp_path):
 
 def test_bad_mappings_and_models_are_named_errors(tmp_path):
     base = {"model": {"kind": "jsbsim", "aircraft": "ah1s"}, "timing": {"period_s": 0.185},
-            "variables": [{"name": "c", "property": "fcs/manual/collective-trim-cmd-norm", "lower": -1, "upper": 1}]}
+            "variables": [{"name": "c", "property": "fcs/manual/collective-trim-cmd-norm", "lower": -1, "upper": 1}],
+            "residuals": [{"name": "wdot", "property": "accelerations/wdot-ft_sec2", "factor": 0.3048}]}
+    # as many residuals as variables: one residual for six variables (or the six accelerations for one
+    # variable) "converged" at any of infinitely many points
+    with pytest.raises(MappingError, match=r"6 \[\[residuals\]\] for 1 \[\[variables\]\] \(c\): a trim needs as many"):
+        parse_mapping({k: v for k, v in base.items() if k != "residuals"})
     with pytest.raises(ModelError, match="no property variables \\('c'\\).property = 'fcs/no-such'"):
         JSBSimTrimProblem(parse_mapping({**base, "variables": [{**base["variables"][0], "property": "fcs/no-such"}]}))
     with pytest.raises(ModelError, match="does not load|no folder"):
@@ -216,7 +221,8 @@ def test_cli_trim_and_export(tmp_path, capsys):
     assert main(["trim", "--model", "ah1s"]) == 2
     bad = tmp_path / "bad.toml"
     bad.write_text('[model]\nkind = "jsbsim"\naircraft = "ah1s"\n[timing]\nperiod_s = 0.2\n'
-                   '[[variables]]\nname = "c"\nproperty = "fcs/nope"\nlower = 0\nupper = 1\n')
+                   '[[variables]]\nname = "c"\nproperty = "fcs/nope"\nlower = 0\nupper = 1\n'
+                   '[[residuals]]\nname = "wdot"\nproperty = "accelerations/wdot-ft_sec2"\n')
     assert main(["trim", "--model", f"jsbsim:{bad}"]) == 2
     assert "no property" in capsys.readouterr().err
     out = tmp_path / "t.xml"

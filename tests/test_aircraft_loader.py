@@ -424,3 +424,18 @@ def test_a_rotor_named_fuselage_is_refused(linear_airfoil):
     text = rotor_toml(linear_airfoil.path).replace('name = "main"', 'name = "fuselage"')
     with pytest.raises(DefinitionError, match="names the fuselage's outputs"):
         load_aircraft_toml(text, source="t.toml")
+
+
+def test_a_trim_set_that_balances_omega_dot_on_a_governed_rotor_is_refused():
+    """A governed drivetrain holds the rotor speed: omega_dot is no balance any variable moves, and a [trim]
+    set with it instead of rdot 'converged' with the pedal at -4.4 deg instead of 7.4."""
+    from importlib import resources
+
+    from rotortrim.aircraft import DefinitionError, load_aircraft_toml
+
+    text = (resources.files("rotortrim.aircraft") / "builtin" / "bell206.toml").read_text(encoding="utf-8")
+    bad = text.replace('residuals = ["udot", "vdot", "wdot", "pdot", "qdot", "rdot"]',
+                       'residuals = ["udot", "vdot", "wdot", "pdot", "qdot", "omega_dot"]', 1)
+    assert bad != text
+    with pytest.raises(DefinitionError, match=r"trim.residuals .*balances omega_dot, but drivetrain.mode = 'governed'"):
+        load_aircraft_toml(bad, source="bell206_edited.toml")

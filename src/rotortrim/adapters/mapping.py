@@ -515,6 +515,9 @@ def _variables_and_residuals(data: dict, kind: str, src: str) -> tuple[tuple[Var
     atts = [v.attitude for v in variables if v.attitude]
     if len(set(atts)) != len(atts):
         raise MappingError(f"{src}: an attitude is mapped twice")
+    if len(variables) != len(residuals):  # fewer residuals: any of infinitely many points "converges"
+        raise MappingError(f"{src}: {len(residuals)} [[residuals]] for {len(variables)} [[variables]] "
+                           f"({', '.join(v.name for v in variables)}): a trim needs as many residuals as variables")
     return variables, residuals
 
 

@@ -684,6 +684,11 @@ def _read_trim(top: _Reader, controls: tuple[str, ...], drivetrain: Drivetrain |
         r.fail("variables", list(variables), 'no rotor_speed, or drivetrain.mode = "free"',
                f"solves rotor_speed, but drivetrain.mode = {drivetrain.mode!r} holds it at drivetrain.rpm = "
                f"{_g(drivetrain.rpm)}: a rotor cannot be both governed and solved")
+    if "omega_dot" in residuals and drivetrain is not None and drivetrain.mode != "free":
+        r.fail("residuals", list(residuals), 'no omega_dot, or drivetrain.mode = "free"',
+               f"balances omega_dot, but drivetrain.mode = {drivetrain.mode!r} holds the rotor speed: a governed "
+               "rotor has no speed balance to drive to zero (the trim would 'converge' on a residual no variable "
+               "moves)")
     if len(variables) != len(residuals):
         r.fail("residuals", list(residuals), f"{len(variables)} residuals (one per trim variable)",
                f"{len(residuals)} residuals for {len(variables)} trim variables ({', '.join(variables)}): a trim "
