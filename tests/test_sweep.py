@@ -294,3 +294,15 @@ def test_an_edited_definition_with_the_same_name_mass_and_cg_is_another_sweep(tw
     assert edited.read_text(encoding="utf-8") != text
     with pytest.raises(ValueError, match="another definition of the aircraft"):
         check_resume(two_points, SW.define(str(edited), {"speed": [0.0, 10.0]}, continuation=False))
+
+
+def test_a_sweep_of_more_points_than_the_limit_is_refused_before_any_work(capsys):
+    """1e7 points started (and its Ctrl-C write failed with a MemoryError); 1e18 gave a MemoryError at once."""
+    from rotortrim import limits
+    from rotortrim.cli.main import main
+
+    with pytest.raises(ValueError, match=r"speed x altitude: 1000001 x 2 = 2,000,002 points, more than the 1,000,000"):
+        SW.plan([SW.axis("speed", [float(i) / 1e4 for i in range(1_000_001)]), SW.axis("altitude", [0.0, 1.0])])
+    assert limits.INPUTS["sweep_points"].hi == 1e6
+    code = main(["sweep", "--speed", "0:100:0.001", "--altitude", "0:1000:1", "--sideslip", "0:10:1"])
+    assert code == 2 and "points, more than the 1,000,000" in capsys.readouterr().err

@@ -239,6 +239,8 @@ INPUTS: dict[str, Limit] = _table(
     Limit("flight_duration_s", "s", 0.0, 600.0, "a flight's time history is kept in memory, about 1 MB per "
           "simulated second", open_lo=True),
     Limit("flight_hold_s", "s", 0.0, 60.0, "a rotor settles in a few revolutions; a minute is beyond any need"),
+    Limit("sweep_points", "points", 1.0, 1e6, "a million trims are about 8 hours on 2 cores, and the results "
+          "(about 2 kB a point) are kept in memory and written whole"),
 )
 
 #: Every physical range, by name.

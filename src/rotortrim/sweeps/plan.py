@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim.sim.condition import real_number
 
@@ -202,7 +203,12 @@ def plan(axes: Sequence[SweepAxis], chain_length: int | None = None) -> SweepPla
                                      or chain_length < 1):
         raise ValueError(f"chain_length = {chain_length!r}: must be a whole number >= 1 or None")
     shape = tuple(len(a.values) for a in axes)
-    flat = np.arange(int(np.prod(shape))).reshape(shape)
+    size = math.prod(shape)  # exact (Python integers): no overflow before the check
+    lim = limits.INPUTS["sweep_points"]
+    if size > lim.hi:
+        raise ValueError(f"sweep axes {' x '.join(a.name for a in axes)}: {' x '.join(map(str, shape))} = {size:,} "
+                         f"points, more than the {lim.hi:,.0f} a sweep may have ({lim.why}); split it")
+    flat = np.arange(size).reshape(shape)
     lines = flat.reshape(shape[0], -1).T  # each row: one chain along axis 0
     chains: list[tuple[int, ...]] = []
     for row in lines:
