@@ -516,3 +516,16 @@ def test_a_condition_the_mapping_does_not_apply_is_refused_before_any_run(fmus):
     from rotortrim.cli.main import main
 
     assert main(["trim", "--model", f"fmu:{fmus['aeroplane']}", "--mapping", "/dev/null", "--speed", "50"]) == 2
+
+
+def test_an_fmu_runs_where_sys_stderr_has_no_file_descriptor(fmus, capsys):
+    """In a notebook or under capsys ``sys.stderr`` has no file descriptor: the FMU's process writes to the
+    process's own standard error instead (Popen would refuse the stream)."""
+    import io
+    import sys as _sys
+
+    with pytest.raises(io.UnsupportedOperation):
+        _sys.stderr.fileno()
+    res = trim_fmu(parse_mapping(rotor_mapping(fmus["rotor"])), FlightCondition(speed_m_s=10.0))
+    assert res.success, res.message
+    res.problem.close()

@@ -260,7 +260,7 @@ class FMUTrimProblem(TrimProblem):
         try:
             # the FMU's standard output goes to our standard error: never into a result on stdout
             proc = subprocess.Popen([sys.executable, "-m", "rotortrim.adapters.fmu_host", str(theirs.fileno())],
-                                    pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, stdout=sys.stderr)
+                                    pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, stdout=_stderr_fd())
         finally:
             theirs.close()
         self._host[:] = [proc, Connection(ours.detach())]
@@ -398,6 +398,15 @@ class FMUTrimProblem(TrimProblem):
         """Terminate and free the FMU instance, end its process and remove its unpacked files (also done
         when the problem is collected, and at interpreter exit)."""
         self._finalizer()
+
+
+def _stderr_fd() -> int:
+    """The file descriptor of this process's standard error, where the FMU's output goes (a notebook's or a
+    test's ``sys.stderr`` may have none: then the process's own, 2)."""
+    try:
+        return sys.stderr.fileno()
+    except (AttributeError, OSError, ValueError):  # io.UnsupportedOperation is both
+        return 2
 
 
 def _end(host: list) -> int | None:

@@ -171,7 +171,8 @@ class RotorcraftSweep(SweepDefinition):
             want_r = [s.key for s in self.residual_signals]
             if had_r is not None and had_r != want_r:
                 problems.append(f"trim residuals {', '.join(had_r)} (this sweep: {', '.join(want_r)})")
-        if a.get("aircraft_sha256") and a["aircraft_sha256"] != definition_hash(ac):
+        mine = definition_hash(ac)
+        if a.get("aircraft_sha256") and mine and a["aircraft_sha256"] != mine:
             problems.append("another definition of the aircraft (its TOML differs: an edited file)")
         if a.get("condition") and json.loads(a["condition"]) != self.condition.to_dict():
             problems.append("another base flight condition")
@@ -195,7 +196,11 @@ def definition_hash(aircraft: Aircraft) -> str:
 
     from rotortrim.aircraft import aircraft_to_toml
 
-    return hashlib.sha256(aircraft_to_toml(aircraft).encode()).hexdigest()
+    try:
+        text = aircraft_to_toml(aircraft)
+    except Exception:  # pragma: no cover - a definition the writer cannot write: no hash, nothing compared
+        return ""
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def _json_problems(attrs: Mapping, key: str, want: Any, what: str) -> list[str]:
