@@ -475,15 +475,24 @@ def test_ctrl_c_stops_a_long_simulation(tmp_path):
 
 
 def test_sigterm_while_writing_removes_the_temporary_file(tmp_path):
-    p = _cli("simulate", "--revolutions", "3000", "--csv", "h.csv", tmp_path=tmp_path)
-    deadline = time.monotonic() + 60
-    while not any(n.endswith(".tmp") for n in listing(tmp_path)):  # the CSV is being written
-        assert p.poll() is None and time.monotonic() < deadline, p.communicate()
-        time.sleep(0.05)
-    p.send_signal(signal.SIGTERM)
-    _, err = p.communicate(timeout=20)
-    assert p.returncode == 143 and "rotortrim simulate: terminated (SIGTERM)" in err, err
-    assert listing(tmp_path) == []
+    for attempt in range(3):
+        folder = tmp_path / str(attempt)
+        folder.mkdir()
+        p = _cli("simulate", "--revolutions", "3000", "--csv", "h.csv", tmp_path=folder)
+        deadline = time.monotonic() + 60
+        while not any(n.endswith(".tmp") for n in listing(folder)):  # the CSV is being written
+            assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+            time.sleep(0.05)
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=20)
+        if p.returncode == -signal.SIGTERM and listing(folder) == ["h.csv"]:
+            # the write ended (and main() with it) between the listing and the signal: a complete file, no
+            # temporary left, the signal met the default handler; the path under test was missed, try again
+            continue
+        assert p.returncode == 143 and "rotortrim simulate: terminated (SIGTERM)" in err, err
+        assert listing(folder) == []
+        return
+    pytest.fail("the signal never arrived while the CSV was being written (3 tries)")
 
 
 def test_sigterm_during_a_sweep_exits_143_with_its_points_written(tmp_path):
