@@ -13,12 +13,12 @@ ROOT = Path(rotortrim.__file__).parent
 # its own package). The vocabulary (signals), file writing (_io), the version, what counts as a number
 # (_checks), the numba cache set-up and numba for the kernels with their threads (_jit, above the cache
 # set-up it configures) are below all, and the flight condition (condition, with the atmosphere it reads)
-# just above them. The sweep engine (sweeps) runs the trim problems of the built-in model and of the
+# just above them, with the one TOML table walker (_tables, on limits and _checks). The sweep engine (sweeps) runs the trim problems of the built-in model and of the
 # adapters. The package root (``rotortrim/__init__.py``, ROOT_PACKAGE below) is above all: its front door
 # reaches every layer, so no module imports a name from it (``from rotortrim import __version__`` was one).
 RANK = {
     "signals": 0, "_io": 0, "_numba_cache": 0, "_jit": 0.5, "limits": 0, "_longrun": 0, "_version": 0,
-    "_checks": 0, "atmosphere": 0, "condition": 0.5,
+    "_checks": 0, "atmosphere": 0, "condition": 0.5, "_tables": 0.5,
     "airfoils": 1, "aircraft": 2, "model": 3, "sim": 4, "solver": 4,
     "problems": 5, "adapters": 5, "flight": 5, "sweeps": 5.5, "analysis": 6, "api": 7, "cli": 8, "__main__": 9,
 }

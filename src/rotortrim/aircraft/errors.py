@@ -2,30 +2,11 @@
 
 from __future__ import annotations
 
-import json
-import math
-import re
 from typing import Any
 
+from rotortrim._tables import format_value, table_message
 
-def format_value(value: Any) -> str:
-    """A value as it would be written in TOML (strings quoted, booleans lower-case)."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):  # control characters escaped (json does C0; C1 and bidi overrides here)
-        return re.sub("[\x7f-\x9f\u202a-\u202e\u2066-\u2069]", lambda m: f"\\u{ord(m.group()):04x}",
-                      json.dumps(value, ensure_ascii=False))
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(format_value(v) for v in value) + "]"
-    if isinstance(value, dict):
-        return "{table}"
-    return repr(value)
+__all__ = ["DefinitionError", "format_value"]
 
 
 class DefinitionError(ValueError):
@@ -68,17 +49,7 @@ class DefinitionError(ValueError):
         super().__init__(self._message())
 
     def _message(self) -> str:
-        where = self.file
-        if self.line is not None:
-            where += f": line {self.line}"
-        if self.display_key is None:
-            return f"{where}: {self.problem}"
-        if self.value is None:
-            return f"{where}: {self.display_key}: {self.problem}"
-        shown = format_value(self.value)
-        if len(shown) > 120:  # a huge or deeply nested value: its start is enough to find it
-            shown = shown[:100] + f"... ({len(shown)} characters)"
-        return f"{where}: {self.display_key} = {shown}: {self.problem}"
+        return table_message(self.file, self.display_key, self.value, self.problem, self.line)
 
     def __str__(self) -> str:
         return self._message()

@@ -25,18 +25,18 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-import numbers
 import os
 import re
 import tomllib
 from pathlib import Path
-from typing import Any, Literal, NoReturn, overload
+from typing import Any
 
 import numpy as np
 
 from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._checks import as_float, is_real
+from rotortrim._tables import REQUIRED, TableReader, key_unit, type_name
 from rotortrim.airfoils import AirfoilError, builtin_airfoils, load_airfoil
 
 from .definition import (
@@ -87,40 +87,11 @@ __all__ = [
     "with_overrides",
 ]
 
-_REQUIRED = object()
+_REQUIRED = REQUIRED
 
 MAX_BLADES = int(limits.DEFINITION["rotor.blade_count"].hi)
-_NAME_RE = re.compile(r"^[A-Za-z0-9_\-]+$")
-# C0 and C1 control characters (ESC starts terminal escape sequences), DEL, and the bidirectional overrides
-_CONTROL_CHAR = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
-
-
-_UNITS = (
-    ("_Nm_per_rad", "N m/rad"),
-    ("_per_rad", "1/rad"),
-    ("_kgm2", "kg m^2"),
-    ("_kgm", "kg m"),
-    ("_m2", "m^2"),
-    ("_m3", "m^3"),
-    ("_Nm", "N m"),
-    ("_deg", "deg"),
-    ("_kg", "kg"),
-    ("_m", "m"),
-)
-
-
-def _unit(key: str) -> str:
-    if key == "rpm":
-        return "rpm"
-    for suffix, unit in _UNITS:
-        if key.endswith(suffix):
-            return unit
-    return ""
-
-
-def _with_unit(text: str, key: str) -> str:
-    unit = _unit(key)
-    return f"{text} {unit}" if unit else text
+_type_name = type_name
+_unit = key_unit
 
 
 def _g(x: float) -> str:
@@ -153,157 +124,29 @@ class _Ctx:
         return self._checked_airfoils[path]
 
 
-class _Reader:
-    """Typed access to one TOML table; rejects unknown keys on construction."""
+class _Reader(TableReader):
+    """One table of a definition (:class:`~rotortrim._tables.TableReader`): errors are
+    :class:`DefinitionError`, ranges the rows of :data:`rotortrim.limits.DEFINITION`, airfoils checked."""
+
+    magnitude = limits.DEFINITION_MAGNITUDE
 
     def __init__(
-        self, ctx: _Ctx, data: dict, key_path: str, display_path: str, allowed: tuple[str, ...]
+        self, ctx: _Ctx, data: dict, key_path: str, display_path: str, allowed: tuple[str, ...] | None
     ) -> None:
         self.ctx = ctx
-        self.data = data
-        self.key_path = key_path
-        self.display_path = display_path
-        self.allowed = allowed
-        for k in data:
-            if k not in allowed:
-                close = difflib.get_close_matches(k, allowed, n=1)
-                hint = f" (did you mean {close[0]!r}?)" if close else ""
-                table = f"[{display_path}]" if display_path else "the top level"
-                self.fail(k, data[k], allowed, f"unknown key{hint}; allowed keys in {table}: {', '.join(allowed)}")
+        super().__init__(ctx.file, data, key_path, display_path, allowed)
 
-    # -- errors
-    def keys(self, key: str) -> tuple[str, str]:
-        if not self.key_path:
-            return key, key
-        return f"{self.key_path}.{key}", f"{self.display_path}.{key}"
+    def child(self, data: dict, key_path: str, display_path: str, allowed: tuple[str, ...] | None) -> _Reader:
+        return _Reader(self.ctx, data, key_path, display_path, allowed)
 
-    def fail(self, key: str, value: Any, allowed: Any, problem: str) -> NoReturn:
-        k, d = self.keys(key)
-        raise DefinitionError(self.ctx.file, k, value, allowed, problem, display_key=d)
-
-    def _missing(self, key: str, expected: str) -> None:
-        self.fail(key, None, expected, f"missing required key ({expected})")
-
-    # -- typed values
-    def number(self, key: str, default: Any = _REQUIRED, *, gt: float | None = None, ge: float | None = None) -> float:
-        """A finite number, ``> gt`` or ``>= ge`` where given (a sign), within the key's physical range
-        (:meth:`physical`: every range is read from :data:`rotortrim.limits.DEFINITION`)."""
-        parts = []
-        if gt is not None:
-            parts.append(f"> {_g(gt)}")
-        if ge is not None:
-            parts.append(f">= {_g(ge)}")
-        allowed = _with_unit(" and ".join(parts) if parts else "a finite number", key)
-        if key not in self.data:
-            if default is _REQUIRED:
-                self._missing(key, f"a number, {allowed}" if parts else allowed)
-            return float(default)
-        v = self.data[key]
-        if not is_real(v):
-            self.fail(key, v, allowed, f"wrong type: expected a number ({allowed}), got {_type_name(v)}")
-        x = as_float(v)
-        if not math.isfinite(x):
-            self.fail(key, v, allowed, f"must be a finite number ({allowed})")
-        if (gt is not None and not x > gt) or (ge is not None and not x >= ge):
-            self.fail(key, v, allowed, f"must be {allowed}")
-        self.physical(key, v, x)
-        return x
+    def error(self, key: str, display_key: str, value: Any, allowed: Any, problem: str) -> DefinitionError:
+        return DefinitionError(self.file, key, value, allowed, problem, display_key=display_key)
 
     def limit(self, key: str) -> limits.Limit | None:
         """The row of ``key`` in this table in :data:`rotortrim.limits.DEFINITION` (``rotor.tilt_fwd_deg``; a
         blade override's keys are ``rotor.blade.KEY``), ``None`` where it has none."""
         table = re.sub(r"\[\d+\]", "", self.key_path).replace("blade_override", "blade")
         return limits.DEFINITION.get(f"{table}.{key}" if table else key)
-
-    def physical(self, key: str, value: Any, x: float) -> None:
-        """Fail unless ``x`` (the number or one element of ``value`` at ``key``) lies in its physical range
-        (:data:`rotortrim.limits.DEFINITION`, else within +-:data:`rotortrim.limits.DEFINITION_MAGNITUDE`)."""
-        lim = self.limit(key)
-        if lim is not None:
-            problem = lim.problem(x)
-            if problem is not None:
-                self.fail(key, value, lim.allowed(), f"must be {problem}".replace("must be outside", "is outside"))
-        elif abs(x) > limits.DEFINITION_MAGNITUDE:
-            self.fail(key, value, f"within +-{limits.DEFINITION_MAGNITUDE:g}",
-                      f"is outside +-{limits.DEFINITION_MAGNITUDE:g} (no number of a rotorcraft definition in "
-                      "SI units is larger)")
-
-    def integer(self, key: str, default: Any = _REQUIRED, *, lo: int | None = None, hi: int | None = None) -> int:
-        """A whole number from ``lo`` to ``hi``; without them, within the key's row of
-        :data:`rotortrim.limits.DEFINITION` (a bound that depends on other keys is given as ``lo``, ``hi``)."""
-        if lo is None:
-            lim = self.limit(key)
-            assert lim is not None, f"{key}: an integer key needs lo or a row in rotortrim.limits.DEFINITION"
-            lo, hi = math.ceil(lim.lo), math.floor(lim.hi)
-        allowed = f"an integer >= {lo}" if hi is None else f"an integer from {lo} to {hi}"
-        if key not in self.data:
-            if default is _REQUIRED:
-                self._missing(key, allowed)
-            return int(default)
-        v = self.data[key]
-        if isinstance(v, bool) or not isinstance(v, numbers.Integral):
-            self.fail(key, v, allowed, f"wrong type: expected {allowed}, got {_type_name(v)}")
-        n = int(v)
-        if n < lo or (hi is not None and n > hi):
-            self.fail(key, v, allowed, f"must be {allowed}")
-        return n
-
-    def string(self, key: str, default: Any = _REQUIRED, *, choices: tuple[str, ...] | None = None) -> str:
-        allowed: Any = choices if choices is not None else "a string"
-        expected = "one of " + ", ".join(f'"{c}"' for c in choices) if choices is not None else "a string"
-        if key not in self.data:
-            if default is _REQUIRED:
-                self._missing(key, expected)
-            return default
-        v = self.data[key]
-        if not isinstance(v, str):
-            self.fail(key, v, allowed, f"wrong type: expected {expected}, got {_type_name(v)}")
-        if choices is not None and v not in choices:
-            self.fail(key, v, choices, f"unknown value; allowed: {', '.join(choices)}")
-        bad = _CONTROL_CHAR.search(v)
-        if bad is not None:
-            self.fail(key, v, "text without control characters",
-                      f"contains the control character U+{ord(bad.group()):04X} (escape sequences could drive the "
-                      "terminal); allowed: printable text")
-        return v
-
-    def name(self, key: str) -> str:
-        allowed = "a non-empty name of letters, digits, '_' and '-'"
-        v = self.string(key)
-        if not _NAME_RE.match(v):
-            self.fail(key, v, allowed, f"must be {allowed}")
-        return v
-
-    def boolean(self, key: str, default: Any = _REQUIRED) -> bool:
-        if key not in self.data:
-            if default is _REQUIRED:
-                self._missing(key, "true or false")
-            return bool(default)
-        v = self.data[key]
-        if not isinstance(v, bool):
-            self.fail(key, v, "true or false", f"wrong type: expected true or false, got {_type_name(v)}")
-        return v
-
-    def vector3(self, key: str, default: Any = _REQUIRED) -> tuple[float, float, float]:
-        allowed = "a list of exactly 3 finite numbers" + (f" [{_unit(key)}]" if _unit(key) else "")
-        if key not in self.data:
-            if default is _REQUIRED:
-                self._missing(key, allowed)
-            return tuple(float(x) for x in default)  # type: ignore[return-value]
-        v = self.data[key]
-        if isinstance(v, np.ndarray):
-            v = v.tolist()
-        if not isinstance(v, (list, tuple)) or len(v) != 3:
-            got = f"{len(v)} values" if isinstance(v, (list, tuple)) else _type_name(v)
-            self.fail(key, v, allowed, f"wrong type: expected {allowed}, got {got}")
-        for x in v:
-            if not is_real(x):
-                self.fail(key, v, allowed, f"wrong type: expected {allowed}, got an element {format_value(x)}")
-            if not math.isfinite(as_float(x)):
-                self.fail(key, v, allowed, f"must be {allowed}")
-        for x in v:
-            self.physical(key, v, float(x))
-        return (float(v[0]), float(v[1]), float(v[2]))
 
     def airfoil(self, key: str, default: Any = _REQUIRED) -> str:
         names = self.ctx.airfoil_names
@@ -333,26 +176,6 @@ class _Reader:
         if problem is not None:
             self.fail(key, v, allowed, f"bad airfoil file: {problem}")
         return str(path)
-
-    def number_list(self, key: str, default: Any = _REQUIRED, *, min_len: int = 1) -> tuple[float, ...]:
-        """A list of finite numbers (at least ``min_len``) as a tuple."""
-        allowed = _with_unit(f"a list of at least {min_len} finite numbers", key)
-        if key not in self.data:
-            if default is _REQUIRED:
-                self._missing(key, allowed)
-            return tuple(default)
-        v = self.data[key]
-        if isinstance(v, np.ndarray):
-            v = v.tolist()
-        if not isinstance(v, (list, tuple)) or len(v) < min_len:
-            got = f"{len(v)} values" if isinstance(v, (list, tuple)) else _type_name(v)
-            self.fail(key, v, allowed, f"wrong type: expected {allowed}, got {got}")
-        for x in v:
-            if not is_real(x):
-                self.fail(key, v, allowed, f"wrong type: expected {allowed}, got an element {format_value(x)}")
-            if not math.isfinite(as_float(x)):
-                self.fail(key, v, allowed, f"must be {allowed}")
-        return tuple(float(x) for x in v)
 
     def number_or_table(self, key: str, default: Any, n: int, **bounds: float) -> float | tuple[float, ...]:
         """A number, or (``n`` > 0: a span table is given) a list of ``n`` numbers, each within ``bounds``."""
@@ -401,57 +224,6 @@ class _Reader:
                     self.fail(f"{key}[{j}]", a, exc.allowed, f"{exc.problem} (section {j} of the span table)")
             return tuple(out)
         return self.airfoil(key, default)
-
-    # -- sub-tables
-    @overload
-    def table(self, key: str, allowed: tuple[str, ...], *, required: Literal[True]) -> _Reader: ...
-
-    @overload
-    def table(self, key: str, allowed: tuple[str, ...], *, required: bool) -> _Reader | None: ...
-
-    def table(self, key: str, allowed: tuple[str, ...], *, required: bool) -> _Reader | None:
-        k, d = self.keys(key)
-        if key not in self.data:
-            if required:
-                self.fail(key, None, "a table", f"missing required section [{d}]")
-            return None
-        v = self.data[key]
-        if not isinstance(v, dict):
-            how = " (written [[...]], expected [...])" if isinstance(v, list) else ""
-            self.fail(key, v, "a table", f"wrong type: expected a table [{d}], got {_type_name(v)}{how}")
-        return _Reader(self.ctx, v, k, d, allowed)
-
-    def tables(self, key: str, allowed: tuple[str, ...], *, label: str | None = None) -> list[_Reader]:
-        k, d = self.keys(key)
-        if key not in self.data:
-            return []
-        v = self.data[key]
-        if not isinstance(v, list) or not all(isinstance(t, dict) for t in v):
-            how = " (written [...], expected [[...]])" if isinstance(v, dict) else ""
-            self.fail(key, v, "an array of tables", f"wrong type: expected an array of tables [[{d}]]{how}")
-        readers = []
-        for i, t in enumerate(v):
-            disp = f"{d}[{i}]"
-            if label is not None and isinstance(t.get(label), str):
-                disp += f" ({t[label]})"
-            readers.append(_Reader(self.ctx, t, f"{k}[{i}]", disp, allowed))
-        return readers
-
-
-def _type_name(v: Any) -> str:
-    if isinstance(v, bool):
-        return f"boolean {format_value(v)}"
-    if isinstance(v, str):
-        return f"string {format_value(v)}"
-    if isinstance(v, int):
-        return "an integer"
-    if isinstance(v, float):
-        return "a float"
-    if isinstance(v, dict):
-        return "a table"
-    if isinstance(v, list):
-        return "an array"
-    return type(v).__name__
 
 
 # --------------------------------------------------------------------------------------------- tables
