@@ -489,7 +489,7 @@ def test_mapping_errors_name_the_entry(fmus):
     with pytest.raises(ModelError, match="causality 'output'"):
         FMUTrimProblem(parse_mapping(bad))
     no_range = {**base, "variables": [{k: v for k, v in base["variables"][0].items() if k != "upper"}]}
-    with pytest.raises(MappingError, match="missing 'upper': every trim variable needs a range"):
+    with pytest.raises(MappingError, match=r"variables\[0\] \(collective\)\.upper: missing required key: every trim variable needs a range"):
         parse_mapping(no_range)
     with pytest.raises(MappingError, match="needs \\[hold\\]"):
         parse_mapping({k: v for k, v in base.items() if k != "hold"})

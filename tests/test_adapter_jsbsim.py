@@ -194,7 +194,7 @@ def test_bad_mappings_and_models_are_named_errors(tmp_path):
     (broken / "broken.xml").write_text("<fdm_config><metrics></fdm_config>")
     with pytest.raises(ModelError, match="'broken' does not load"):
         load_fdm("broken", str(tmp_path / "root"))
-    with pytest.raises(MappingError, match="missing 'lower'"):
+    with pytest.raises(MappingError, match=r"variables\[0\] \(c\)\.lower: missing required key"):
         parse_mapping({**base, "variables": [{"name": "c", "property": "x", "upper": 1}]})
     with pytest.raises(ValueError, match="own atmosphere"):
         JSBSimTrimProblem("ah1s", FlightCondition(density_kg_m3=1.0))

@@ -216,7 +216,7 @@ def test_one_number_check_everywhere():
     mapping files alike: a bool is none, an integer beyond the float range is a non-finite one (never an
     OverflowError), a numpy scalar is one."""
     from rotortrim._checks import is_real, real_number
-    from rotortrim.adapters.mapping import MappingError, _number
+    from rotortrim.adapters.mapping import MappingError, parse_mapping
 
     assert is_real(np.float32(1.5)) and is_real(3) and not is_real(True) and not is_real(np.bool_(True))
     assert not is_real("1")
@@ -227,9 +227,12 @@ def test_one_number_check_everywhere():
     bad = re.sub(r"^mass_kg = 1451.*$", "mass_kg = 1" + "0" * 400, BELL, count=1, flags=re.M)
     with pytest.raises(DefinitionError, match="must be a finite number"):
         load_aircraft_toml(bad, "x.toml")
-    with pytest.raises(MappingError, match="must be a finite number"):
-        _number(10**400, "m.toml", "timing.dt_s", gt=0)
-    assert _number(np.float64(0.5), "m.toml", "timing.dt_s", gt=0) == 0.5
+    mapping = {"model": {"kind": "jsbsim", "aircraft": "ah1s"},
+               "variables": [{"name": "c", "property": "fcs/c", "lower": -1, "upper": 1}],
+               "residuals": [{"name": "wdot", "property": "accelerations/wdot-ft_sec2"}]}
+    with pytest.raises(MappingError, match="timing.period_s = 1000.*: must be a finite number"):
+        parse_mapping({**mapping, "timing": {"period_s": 10**400}}, "m.toml")
+    assert parse_mapping({**mapping, "timing": {"period_s": np.float64(0.5)}}, "m.toml").timing.period_s == 0.5
 
 
 def test_a_byte_order_mark_is_accepted(tmp_path):

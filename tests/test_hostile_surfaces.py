@@ -243,7 +243,7 @@ def test_mapping_timing_out_of_range_names_key_value_and_range(key, value):
     with pytest.raises(MappingError) as info:
         parse_mapping({**_FMU_TIMING, "timing": timing}, "m.toml")
     text = str(info.value)
-    assert f"m.toml: timing.{key}" in text and f"{value:g}" in text
+    assert f"m.toml: timing.{key} = {value!r}" in text  # the value as written
     if not (key == "settle_s" and value < 0):  # a negative settling is refused as ">= 0" before the table
         assert limits.INPUTS[f"timing.{key}"].allowed() in text
 
@@ -264,7 +264,7 @@ def test_mapping_timing_refused_on_the_command_line_before_work(tmp_path, capsys
     path.write_text(text, encoding="utf-8")
     t0 = time.monotonic()
     code, _, err = run(capsys, "trim", "--model", f"jsbsim:{path}", "--speed", "60kt", "--altitude", "1000ft")
-    assert code == 2 and "timing.settle_s = 1e+09 s" in err and "0..3600 s" in err
+    assert code == 2 and "timing.settle_s = 1000000000.0: is outside" in err and "0..3600 s" in err
     assert time.monotonic() - t0 < 10.0  # not 60-120 s of runs
 
 

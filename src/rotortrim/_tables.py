@@ -149,8 +149,8 @@ class TableReader:
         self.key_path = key_path
         self.display_path = display_path
         self.allowed = allowed
-        for k in data if allowed is not None else ():
-            if k not in allowed:
+        for k in data:
+            if allowed is not None and k not in allowed:
                 close = difflib.get_close_matches(k, allowed, n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
                 table = f"[{display_path}]" if display_path else "the top level"

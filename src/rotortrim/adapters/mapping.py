@@ -46,7 +46,7 @@ from pathlib import Path
 from typing import Any
 
 from rotortrim import limits
-from rotortrim._checks import as_float, is_real
+from rotortrim._tables import REQUIRED, TableReader, table_message
 from rotortrim.signals import UNIT_SUFFIX
 from rotortrim.solver import Residual, Variable
 from rotortrim.solver.verdict import Verdict, range_verdict
@@ -255,137 +255,93 @@ class Mapping:
 
 # ----------------------------------------------------------------------------------------- parsing helpers
 
-_TOP_KEYS = {"model", "timing", "set", "variables", "residuals", "hold", "condition", "name", "outputs"}
-_MODEL_KEYS = {"jsbsim": {"kind", "aircraft", "root"}, "fmu": {"kind", "path"}}
-_VAR_KEYS = {"name", "property", "variable", "attitude", "unit", "lower", "upper", "scale", "perturbation",
-             "max_step", "initial"}
-_RES_KEYS = {"name", "property", "variable", "unit", "factor", "scale"}
-_TIMING_KEYS = {"dt_s", "settle_s", "average_revolutions", "period_s", "rotor_speed", "rotor_speed_unit",
-                "extrapolate", "extrapolate_spacing_s", "timeout_s"}
-_HOLD_KEYS = {"switch", "value", "states"}
+_TOP_KEYS = ("model", "timing", "set", "variables", "residuals", "hold", "condition", "name", "outputs")
+_MODEL_KEYS = {"jsbsim": ("kind", "aircraft", "root"), "fmu": ("kind", "path")}
+_VAR_KEYS = ("name", "property", "variable", "attitude", "unit", "lower", "upper", "scale", "perturbation",
+             "max_step", "initial")
+_RES_KEYS = ("name", "property", "variable", "unit", "factor", "scale")
+_TIMING_KEYS = ("dt_s", "settle_s", "average_revolutions", "period_s", "rotor_speed", "rotor_speed_unit",
+                "extrapolate", "extrapolate_spacing_s", "timeout_s")
+_HOLD_KEYS = ("switch", "value", "states")
 _CONDITION_FIELDS = ("speed_m_s", "lateral_speed_m_s", "climb_m_s", "sideslip_deg", "altitude_m")
 
 
-def _where(src: str, entry: str) -> str:
-    return f"{src}: {entry}"
+class _Reader(TableReader):
+    """One table of a mapping (:class:`~rotortrim._tables.TableReader`, the walker the definition loader uses
+    too): errors are :class:`MappingError`, ranges the ``timing.*`` rows of :data:`rotortrim.limits.INPUTS`."""
+
+    def error(self, key: str, display_key: str, value: Any, allowed: Any, problem: str) -> MappingError:
+        return MappingError(table_message(self.file, display_key, value, problem))
+
+    def limit(self, key: str) -> limits.Limit | None:
+        return limits.INPUTS.get(f"{self.key_path}.{key}") if self.key_path == "timing" else None
+
+    def text(self, key: str, default: Any = REQUIRED) -> str:
+        """A non-blank string, stripped (a default as given)."""
+        if key not in self.data and default is not REQUIRED:
+            return default
+        return self.string(key, nonempty=True).strip()
+
+    def sub(self, key: str, allowed: tuple[str, ...] | None) -> _Reader:
+        """The sub-table ``[key]``, empty where absent."""
+        found = self.table(key, allowed, required=False)
+        return found if found is not None else self.child({}, *self.keys(key), allowed)
 
 
-def _number(value: Any, src: str, entry: str, *, gt: float | None = None, ge: float | None = None,
-            allow_inf: bool = False) -> float:
-    if not is_real(value):
-        raise MappingError(f"{_where(src, entry)} = {value!r}: must be a number")
-    v = as_float(value)
-    if math.isnan(v) or (math.isinf(v) and not allow_inf):
-        raise MappingError(f"{_where(src, entry)} = {value!r}: must be a finite number")
-    if gt is not None and not v > gt:
-        raise MappingError(f"{_where(src, entry)} = {value!r}: must be > {gt:g}")
-    if ge is not None and not v >= ge:
-        raise MappingError(f"{_where(src, entry)} = {value!r}: must be >= {ge:g}")
-    return v
-
-
-def _string(value: Any, src: str, entry: str, *, allow_empty: bool = False) -> str:
-    if not isinstance(value, str) or (not allow_empty and not value.strip()):
-        raise MappingError(f"{_where(src, entry)} = {value!r}: must be a non-empty string")
-    return value.strip()
-
-
-def _check_keys(table: Any, allowed: set[str], src: str, entry: str) -> dict:
-    if not isinstance(table, dict):
-        raise MappingError(f"{_where(src, entry)}: must be a table, got {type(table).__name__}")
-    unknown = sorted(set(table) - allowed)
-    if unknown:
-        raise MappingError(f"{_where(src, entry)}: unknown key(s) {', '.join(map(repr, unknown))}; "
-                           f"allowed: {', '.join(sorted(allowed))}")
-    return table
-
-
-def _target(entry: dict, kind: str, src: str, where: str, *, optional: bool = False) -> str:
+def _target(entry: _Reader, kind: str, *, optional: bool = False) -> str:
+    """The model's property (jsbsim) or variable (fmu) an entry names."""
     key = "property" if kind == "jsbsim" else "variable"
     other = "variable" if kind == "jsbsim" else "property"
-    if other in entry:
-        raise MappingError(f"{_where(src, where)}: a {kind} mapping names a '{key}', not a '{other}'")
-    if key not in entry:
-        if optional:
-            return ""
-        raise MappingError(f"{_where(src, where)}: missing '{key}' (the model's {key} to use)")
-    return _string(entry[key], src, f"{where}.{key}")
+    if other in entry.data:
+        entry.fail(other, entry.data[other], f"'{key}'", f"a {kind} mapping names a '{key}', not a '{other}'")
+    if key not in entry.data and optional:
+        return ""
+    if key not in entry.data:
+        entry.fail(key, None, "a string", f"missing required key (the model's {key} to use)")
+    return entry.text(key)
 
 
-def _variable(entry: Any, i: int, kind: str, src: str) -> VariableMap:
-    where = f"variables[{i}]"
-    entry = _check_keys(entry, _VAR_KEYS, src, where)
-    if "name" not in entry:
-        raise MappingError(f"{_where(src, where)}: missing 'name'")
-    name = _string(entry["name"], src, f"{where}.name")
-    where = f"variables[{i}] ({name!r})"
-    attitude = ""
-    if "attitude" in entry:
-        attitude = _string(entry["attitude"], src, f"{where}.attitude")
-        if attitude not in ATTITUDES:
-            raise MappingError(f"{_where(src, where)}.attitude = {attitude!r}: must be one of "
-                               f"{', '.join(ATTITUDES)}")
-        if kind == "jsbsim":  # an initial condition the adapter sets
-            if "property" in entry:
-                raise MappingError(f"{_where(src, where)}: give 'attitude' or 'property', not both")
-            target = ""
-        else:  # an FMU variable, also used to resolve the body velocities held
-            target = _target(entry, kind, src, where)
-    else:
-        target = _target(entry, kind, src, where)
-    unit = entry.get("unit", "rad" if attitude else "")
-    if not isinstance(unit, str):
-        raise MappingError(f"{_where(src, where)}.unit = {unit!r}: must be a string")
+def _variable(v: _Reader, kind: str) -> VariableMap:
+    """One ``[[variables]]`` entry."""
+    name = v.text("name")
+    attitude = v.string("attitude", "", choices=ATTITUDES)
+    if attitude and kind == "jsbsim":  # an initial condition the adapter sets
+        if "property" in v.data:
+            v.fail("property", v.data["property"], "'attitude' or 'property'", "give 'attitude' or 'property', not both")
+        target = ""
+    else:  # an FMU's attitude variable is also used to resolve the body velocities held
+        target = _target(v, kind)
+    unit = v.string("unit", "rad" if attitude else "")
     if attitude and unit != "rad":
-        raise MappingError(f"{_where(src, where)}.unit = {unit!r}: an attitude is in 'rad'")
+        v.fail("unit", unit, "'rad'", "an attitude is in 'rad'")
     for key in ("lower", "upper"):
-        if key not in entry:
-            raise MappingError(f"{_where(src, where)}: missing '{key}': every trim variable needs a range "
-                               "(lower and upper, in its unit)")
-    lower = _number(entry["lower"], src, f"{where}.lower")
-    upper = _number(entry["upper"], src, f"{where}.upper")
+        if key not in v.data:
+            v.fail(key, None, "a number", "missing required key: every trim variable needs a range (lower and upper, "
+                   "in its unit)")
+    lower, upper = v.number("lower"), v.number("upper")
     if not lower < upper:
-        raise MappingError(f"{_where(src, where)}: range [{lower:g}, {upper:g}] is empty; need lower < upper")
+        v.fail("upper", upper, f"> lower = {lower:g}", f"range [{lower:g}, {upper:g}] is empty; need lower < upper")
     width = upper - lower
-    scale = _number(entry.get("scale", width / 4.0), src, f"{where}.scale", gt=0)
-    perturbation = _number(entry.get("perturbation", 1e-4 * width), src, f"{where}.perturbation", gt=0)
+    scale = v.number("scale", width / 4.0, gt=0)
+    perturbation = v.number("perturbation", 1e-4 * width, gt=0)
     if perturbation >= width / 2.0:
-        raise MappingError(f"{_where(src, where)}.perturbation = {perturbation:g}: must be below half the "
-                           f"range ({width / 2.0:g})")
-    max_step = _number(entry.get("max_step", math.inf), src, f"{where}.max_step", gt=0, allow_inf=True)
-    initial = _number(entry.get("initial", min(max(0.0, lower), upper)), src, f"{where}.initial")
+        v.fail("perturbation", perturbation, f"< {width / 2.0:g}", f"must be below half the range ({width / 2.0:g})")
+    max_step = v.number("max_step", math.inf, gt=0, allow_inf=True)
+    initial = v.number("initial", min(max(0.0, lower), upper))
     if not lower <= initial <= upper:
-        raise MappingError(f"{_where(src, where)}.initial = {initial:g}: outside the range "
-                           f"[{lower:g}, {upper:g}]")
+        v.fail("initial", initial, f"{lower:g}..{upper:g}", f"outside the range [{lower:g}, {upper:g}]")
     return VariableMap(name, target, attitude, unit, lower, upper, scale, perturbation, max_step, initial)
 
 
-def _residual(entry: Any, i: int, kind: str, src: str) -> ResidualMap:
-    where = f"residuals[{i}]"
-    entry = _check_keys(entry, _RES_KEYS, src, where)
-    if "name" not in entry:
-        raise MappingError(f"{_where(src, where)}: missing 'name'")
-    name = _string(entry["name"], src, f"{where}.name")
-    where = f"residuals[{i}] ({name!r})"
-    source = _target(entry, kind, src, where)
-    unit = entry.get("unit", "")
-    if unit not in UNIT_SUFFIX:
-        raise MappingError(f"{_where(src, where)}.unit = {unit!r}: must be an SI unit of "
-                           f"rotortrim.signals ({', '.join(repr(u) for u in UNIT_SUFFIX)})")
-    factor = _number(entry.get("factor", 1.0), src, f"{where}.factor")
+def _residual(r: _Reader, kind: str) -> ResidualMap:
+    """One ``[[residuals]]`` entry."""
+    name = r.text("name")
+    source = _target(r, kind)
+    unit = r.string("unit", "", choices=UNIT_SUFFIX)  # an SI unit of rotortrim.signals
+    factor = r.number("factor", 1.0)
     if factor == 0.0:
-        raise MappingError(f"{_where(src, where)}.factor: must not be 0")
-    scale = _number(entry.get("scale", 1.0), src, f"{where}.scale", gt=0)
-    return ResidualMap(name, source, unit, factor, scale)
-
-
-def _ranged(value: float, src: str, key: str) -> float:
-    """``value`` of ``[timing]`` key ``key`` within its row of :data:`rotortrim.limits.INPUTS`, else a
-    MappingError naming the file, the key, the value and the range."""
-    try:
-        return limits.INPUTS[key].check(value, _where(src, key))
-    except ValueError as exc:
-        raise MappingError(str(exc)) from None
+        r.fail("factor", factor, "a number other than 0", "must not be 0")
+    return ResidualMap(name, source, unit, factor, r.number("scale", 1.0, gt=0))
 
 
 def _check_steps(timing: Timing, src: str) -> None:
@@ -401,39 +357,21 @@ def _check_steps(timing: Timing, src: str) -> None:
                            f"dt_s {timing.dt_s:g} s = {steps:.4g} steps a run: {lim.problem(steps)}")
 
 
-def _timing(table: Any, src: str) -> Timing:
-    t = _check_keys(table, _TIMING_KEYS, src, "timing")
+def _timing(t: _Reader) -> Timing:
+    """The ``[timing]`` table (each range a ``timing.*`` row of :data:`rotortrim.limits.INPUTS`)."""
+    src = t.file
     kw: dict[str, Any] = {}
-    if "dt_s" in t:
-        kw["dt_s"] = _ranged(_number(t["dt_s"], src, "timing.dt_s", gt=0), src, "timing.dt_s")
-    if "settle_s" in t:
-        kw["settle_s"] = _ranged(_number(t["settle_s"], src, "timing.settle_s", ge=0), src, "timing.settle_s")
-    if "average_revolutions" in t:
-        n = t["average_revolutions"]
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise MappingError(f"{_where(src, 'timing.average_revolutions')} = {n!r}: must be an integer >= 1")
-        _ranged(n, src, "timing.average_revolutions")
-        kw["average_revolutions"] = n
-    if "period_s" in t:
-        kw["period_s"] = _ranged(_number(t["period_s"], src, "timing.period_s", gt=0), src, "timing.period_s")
-    if "rotor_speed" in t:
-        kw["rotor_speed"] = _string(t["rotor_speed"], src, "timing.rotor_speed")
-    if "rotor_speed_unit" in t:
-        u = t["rotor_speed_unit"]
-        if u not in ROTOR_SPEED_UNITS:
-            raise MappingError(f"{_where(src, 'timing.rotor_speed_unit')} = {u!r}: must be one of "
-                               f"{', '.join(ROTOR_SPEED_UNITS)}")
-        kw["rotor_speed_unit"] = u
-    if "extrapolate" in t:
-        e = t["extrapolate"]
-        if e not in EXTRAPOLATIONS:
-            raise MappingError(f"{_where(src, 'timing.extrapolate')} = {e!r}: must be one of "
-                               f"{', '.join(EXTRAPOLATIONS)}")
-        kw["extrapolate"] = e
-    if "extrapolate_spacing_s" in t:
-        kw["extrapolate_spacing_s"] = _number(t["extrapolate_spacing_s"], src, "timing.extrapolate_spacing_s", gt=0)
-    if "timeout_s" in t:
-        kw["timeout_s"] = _ranged(_number(t["timeout_s"], src, "timing.timeout_s", gt=0), src, "timing.timeout_s")
+    for key in ("dt_s", "settle_s", "period_s", "extrapolate_spacing_s", "timeout_s"):
+        if key in t.data:  # > 0, but a settling of none (>= 0)
+            kw[key] = t.number(key, ge=0.0) if key == "settle_s" else t.number(key, gt=0.0)
+    if "average_revolutions" in t.data:
+        n = kw["average_revolutions"] = t.integer("average_revolutions", lo=1)
+        t.physical("average_revolutions", n, n)
+    for key, choices in (("rotor_speed_unit", tuple(ROTOR_SPEED_UNITS)), ("extrapolate", EXTRAPOLATIONS)):
+        if key in t.data:
+            kw[key] = t.string(key, choices=choices)
+    if "rotor_speed" in t.data:
+        kw["rotor_speed"] = t.text("rotor_speed")
     timing = Timing(**kw)
     _check_steps(timing, src)
     if timing.period_s is None and not timing.rotor_speed:
@@ -448,16 +386,9 @@ def _timing(table: Any, src: str) -> Timing:
     return timing
 
 
-def _scalar_table(table: Any, src: str, entry: str) -> dict[str, float | bool]:
-    if not isinstance(table, dict):
-        raise MappingError(f"{_where(src, entry)}: must be a table of name = value")
-    out: dict[str, float | bool] = {}
-    for k, v in table.items():
-        if isinstance(v, bool):
-            out[k] = v
-        else:
-            out[k] = _number(v, src, f"{entry}.{k!r}")
-    return out
+def _scalar_table(t: _Reader) -> dict[str, float | bool]:
+    """A table of the model's own names = a number or a boolean (``[set]``)."""
+    return {k: t.boolean(k) if isinstance(v, bool) else t.number(k) for k, v in t.data.items()}
 
 
 #: Deepest nesting of tables and arrays within each other a mapping may have (its own need 3: the top level,
@@ -511,60 +442,54 @@ def parse_mapping(data: dict, source: str = "<dict>", base_dir: Path | None = No
     """
     src = source
     _check_depth(data, src)
-    data = _check_keys(data, _TOP_KEYS, src, "top level")
-    kind, model_out = _model(data, src, Path(base_dir) if base_dir is not None else Path.cwd())
-    name = data.get("name", model_out.get("aircraft") or Path(model_out.get("path", "model")).stem)
-    name = _string(name, src, "name")
-    variables, residuals = _variables_and_residuals(data, kind, src)
-    timing = _timing(data.get("timing", {}), src)
-    set_values = _scalar_table(data.get("set", {}), src, "set")
-    hold_out = _hold(data, kind, src)
-    cond = _check_keys(data.get("condition", {}), set(_CONDITION_FIELDS), src, "condition")
-    cond_out = {k: _string(v, src, f"condition.{k}") for k, v in cond.items()}
-    outputs = data.get("outputs", [])
-    if not isinstance(outputs, list):
-        raise MappingError(f"{_where(src, 'outputs')}: must be a list of names")
-    outputs = tuple(_string(o, src, f"outputs[{i}]") for i, o in enumerate(outputs))
+    if not isinstance(data, dict):
+        raise MappingError(f"{src}: a mapping is a table of tables, got {type(data).__name__}")
+    top = _Reader(src, data, "", "", _TOP_KEYS)
+    kind, model_out = _model(top, Path(base_dir) if base_dir is not None else Path.cwd())
+    name = top.text("name", model_out.get("aircraft") or Path(model_out.get("path", "model")).stem)
+    variables, residuals = _variables_and_residuals(top, kind)
+    timing = _timing(top.sub("timing", _TIMING_KEYS))
+    set_values = _scalar_table(top.sub("set", None))
+    hold_out = _hold(top, kind)
+    cond = top.sub("condition", _CONDITION_FIELDS)
+    cond_out = {k: cond.text(k) for k in cond.data}
+    outputs = top.string_list("outputs", ())
     return Mapping(kind, name, model_out, variables, residuals, timing, set_values, hold_out, cond_out,
                    outputs, src)
 
 
-def _model(data: dict, src: str, base: Path) -> tuple[str, dict[str, Any]]:
+def _model(top: _Reader, base: Path) -> tuple[str, dict[str, Any]]:
     """The ``[model]`` table: its kind and its keys, paths made absolute from ``base``."""
-    model = _check_keys(data.get("model"), set().union(*_MODEL_KEYS.values()), src, "model") \
-        if "model" in data else None
-    if model is None:
-        raise MappingError(f"{src}: missing [model] table (kind = 'jsbsim' or 'fmu')")
-    kind = model.get("kind")
-    if kind not in KINDS:
-        raise MappingError(f"{_where(src, 'model.kind')} = {kind!r}: must be one of {', '.join(KINDS)}")
-    _check_keys(model, _MODEL_KEYS[kind], src, "model")
+    if "model" not in top.data:
+        raise MappingError(f"{top.file}: missing [model] table (kind = 'jsbsim' or 'fmu')")
+    kind = top.table("model", None, required=True).string("kind", choices=KINDS)
+    model = top.table("model", _MODEL_KEYS[kind], required=True)
     model_out: dict[str, Any] = {}
     if kind == "jsbsim":
-        model_out["aircraft"] = _string(model.get("aircraft", ""), src, "model.aircraft")
-        if "root" in model:
-            model_out["root"] = str((base / _string(model["root"], src, "model.root")).resolve())
-    else:
-        if "path" in model:
-            model_out["path"] = str((base / _string(model["path"], src, "model.path")).resolve())
+        model_out["aircraft"] = model.text("aircraft")
+        if "root" in model.data:
+            model_out["root"] = str((base / model.text("root")).resolve())
+    elif "path" in model.data:
+        model_out["path"] = str((base / model.text("path")).resolve())
     return kind, model_out
 
 
-def _variables_and_residuals(data: dict, kind: str, src: str) -> tuple[tuple[VariableMap, ...], tuple[ResidualMap, ...]]:
+def _variables_and_residuals(top: _Reader, kind: str) -> tuple[tuple[VariableMap, ...], tuple[ResidualMap, ...]]:
     """The ``[[variables]]`` and ``[[residuals]]`` (a JSBSim model's default: its body accelerations), each
     name used once, no two variables writing the same target or attitude."""
-    raw_vars = data.get("variables")
-    if not isinstance(raw_vars, list) or not raw_vars:
+    src = top.file
+    raw_vars = top.tables("variables", _VAR_KEYS, label="name")
+    if not raw_vars:
         raise MappingError(f"{src}: needs at least one [[variables]] entry")
-    variables = tuple(_variable(v, i, kind, src) for i, v in enumerate(raw_vars))
-    raw_res = data.get("residuals")
+    variables = tuple(_variable(v, kind) for v in raw_vars)
     residuals: tuple[ResidualMap, ...]
-    if raw_res is None and kind == "jsbsim":
+    if "residuals" not in top.data and kind == "jsbsim":
         residuals = JSBSIM_BODY_ACCELERATIONS
     else:
-        if not isinstance(raw_res, list) or not raw_res:
+        raw_res = top.tables("residuals", _RES_KEYS, label="name")
+        if not raw_res:
             raise MappingError(f"{src}: needs at least one [[residuals]] entry")
-        residuals = tuple(_residual(r, i, kind, src) for i, r in enumerate(raw_res))
+        residuals = tuple(_residual(r, kind) for r in raw_res)
     for what, items in (("variable", variables), ("residual", residuals)):
         names = [x.name for x in items]
         dup = sorted({n for n in names if names.count(n) > 1})
@@ -584,22 +509,22 @@ def _variables_and_residuals(data: dict, kind: str, src: str) -> tuple[tuple[Var
     return variables, residuals
 
 
-def _hold(data: dict, kind: str, src: str) -> dict[str, Any]:
+def _hold(top: _Reader, kind: str) -> dict[str, Any]:
     """The ``[hold]`` table: the model's own hold switch and its value, or the inputs that hold its body
     states (an FMU needs one of them)."""
-    hold = _check_keys(data.get("hold", {}), _HOLD_KEYS, src, "hold")
+    hold = top.sub("hold", _HOLD_KEYS)
     hold_out: dict[str, Any] = {}
-    if "switch" in hold:
-        hold_out["switch"] = _string(hold["switch"], src, "hold.switch")
-        value = hold.get("value", True)
-        hold_out["value"] = value if isinstance(value, bool) else _number(value, src, "hold.value")
-    if "states" in hold:
-        states = hold["states"]
-        if not isinstance(states, dict) or not states:
-            raise MappingError(f"{_where(src, 'hold.states')}: must be a table of quantity = variable")
-        hold_out["states"] = {k: _string(v, src, f"hold.states.{k}") for k, v in states.items()}
+    if "switch" in hold.data:
+        hold_out["switch"] = hold.text("switch")
+        value = hold.data.get("value", True)
+        hold_out["value"] = value if isinstance(value, bool) else hold.number("value")
+    if "states" in hold.data:
+        states = hold.table("states", None, required=True)
+        if not states.data:
+            hold.fail("states", {}, "a table of quantity = variable", "must name at least one quantity = variable")
+        hold_out["states"] = {k: states.text(k) for k in states.data}
     if kind == "fmu" and not hold_out:
-        raise MappingError(f"{src}: an FMU mapping needs [hold]: the FMU's own hold switch (switch = 'name') "
+        raise MappingError(f"{top.file}: an FMU mapping needs [hold]: the FMU's own hold switch (switch = 'name') "
                            "or the inputs that hold its body states (states = {{...}})")
     return hold_out
 

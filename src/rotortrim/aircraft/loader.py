@@ -177,7 +177,7 @@ class _Reader(TableReader):
             self.fail(key, v, allowed, f"bad airfoil file: {problem}")
         return str(path)
 
-    def number_or_table(self, key: str, default: Any, n: int, **bounds: float) -> float | tuple[float, ...]:
+    def number_or_table(self, key: str, default: Any, n: int, **bounds: Any) -> float | tuple[float, ...]:
         """A number, or (``n`` > 0: a span table is given) a list of ``n`` numbers, each within ``bounds``."""
         if key not in self.data and isinstance(default, tuple):
             if len(default) != n:
