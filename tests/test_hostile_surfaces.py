@@ -85,6 +85,31 @@ def test_malformed_scheduler_exits_2_when_the_flag_is_read(capsys, address):
     assert time.monotonic() - t0 < 5.0
 
 
+def test_dask_and_tornado_log_lines_carry_no_traceback():
+    """A worker lost mid-sweep makes tornado log 'Exception in callback' with its traceback (seen under load);
+    the CLI's filter turns every such record into one line with the exception's type and text."""
+    import io
+    import logging
+
+    from rotortrim.cli.scheduler import OneLine
+
+    stream = io.StringIO()
+    handler = logging.StreamHandler(stream)
+    handler.addFilter(OneLine())
+    log = logging.getLogger("rotortrim-test-one-line")
+    log.addHandler(handler)
+    log.propagate = False
+    try:
+        try:
+            raise ConnectionError("worker tcp://127.0.0.1:1 lost")
+        except ConnectionError:
+            log.error("Exception in callback %r", "gather", exc_info=True)
+    finally:
+        log.removeHandler(handler)
+    text = stream.getvalue()
+    assert text == "Exception in callback 'gather' (ConnectionError: worker tcp://127.0.0.1:1 lost)\n"
+
+
 def test_malformed_scheduler_as_a_process_no_hang_no_traceback():
     t0 = time.monotonic()
     res = cli("sweep", "--speed", "0:20:10", "--scheduler", "not a url", timeout=60)

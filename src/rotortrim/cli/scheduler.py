@@ -4,13 +4,16 @@ The address is read when the flag is parsed (:func:`address`: ``[SCHEME://]HOST:
 on anything else), then :func:`connect` opens a TCP connection to it within :data:`CONNECT_TIMEOUT_S` seconds
 before handing it to Dask's ``Client`` (which gets twice that time to answer): an unreachable or silent scheduler
 is exit 2 within about three times that time (15 s), never a hang, and a ``Client`` that failed to start is not closed again
-by the garbage collector (Dask's own ``__del__`` then waits 10 s and prints a traceback).
+by the garbage collector (Dask's own ``__del__`` then waits 10 s and prints a traceback). Dask's and
+tornado's own log lines still reach standard error, as one line each (:class:`OneLine`): a worker lost in the
+middle of a sweep is reported, never as a Python traceback the user could take for a crash of rotortrim.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import logging
 import re
 import socket
 import threading
@@ -51,6 +54,31 @@ def address(text: str) -> str:
     except ValueError as exc:
         raise argparse.ArgumentTypeError(f"invalid value {text!r}: {exc}") from None
     return text.strip()
+
+
+class OneLine(logging.Filter):
+    """Log records without their traceback: the exception's type and text appended to the message instead."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        if record.exc_info:
+            exc = record.exc_info[1]
+            record.msg = f"{record.getMessage()} ({type(exc).__name__}: {exc})"
+            record.args = None
+            record.exc_info = None
+            record.exc_text = None
+        record.stack_info = None
+        return True
+
+
+#: The loggers whose handlers print Dask's and tornado's messages (distributed's own logging configuration).
+DASK_LOGGERS = ("distributed", "tornado", "tornado.application")
+
+
+def _one_line_logs() -> None:
+    for name in DASK_LOGGERS:
+        for handler in logging.getLogger(name).handlers:
+            if not any(isinstance(f, OneLine) for f in handler.filters):
+                handler.addFilter(OneLine())
 
 
 def _client_class() -> Any:
@@ -111,6 +139,7 @@ def connect(text: str) -> tuple[Any, Any]:
         client_class = _client_class()
     except ImportError:
         raise CliError("--scheduler needs Dask distributed: pip install 'rotortrim[dask]'") from None
+    _one_line_logs()
     scheme, host, port = _parts(text)
     where = f"--scheduler {text}: cannot reach the scheduler"
     if scheme != "ucx":
