@@ -296,6 +296,10 @@ FLIGHT_TIME = Signal("t", "s", "time from the release into free flight (negative
 
 # --- derived outputs of a trim or run ---------------------------------------------------------------------
 TOTAL_POWER = Signal("total_power", "W", "sum of the rotors' shaft power")
+#: A sweep's stability output (``stability=True``): the linear model's slowest-decaying eigenvalue at the trim.
+MAX_REAL_EIGENVALUE = Signal("max_real_eigenvalue", "1/s", "largest real part of the eigenvalues of the linear "
+                             "model's A at the trim (rotortrim.flight.linear, heading excluded): > 0 an unstable trim "
+                             "(amplitude doubling in ln 2 / value s)")
 
 # --- harmonic analysis of a time history (analysis/harmonics.py): the fields of each signal's n/rev row ------
 HARMONIC_FIELDS = _table([
@@ -371,6 +375,8 @@ SWEEP_POINT = _table([
     ("limits", "", "the limits of the aircraft a converged trim reaches, with their values; empty within every "
                    "limit"),
     ("message", "", "why the point's trim stopped, in words"),
+    ("diagnosis", "", "why a failed trim failed (rotortrim.solver.diagnosis): no_equilibrium, fold, limiter_cycle, "
+                      "not_settling, still_converging or stagnated; empty when it converged or its status says why"),
     ("fold", "", "JSON text of the turning point of the branch this point lies beyond (axis, value, variables, "
                  "the direction they move along the branch there, text); empty if none"),
     ("start", "", "how the point started: zero (zero guess), continued (from its solved neighbour), "

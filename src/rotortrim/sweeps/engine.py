@@ -107,7 +107,9 @@ class PointResult:
     ``message``, ``start``, ``iterations``, ``simulations``, ``rhs_evaluations`` (-1: not counted by the
     model), ``residual_norm``, ``elapsed_s`` [s] and ``limits`` (the limits of the aircraft a converged trim
     reaches, in words: :attr:`rotortrim.solver.verdict.Verdict.text`; empty within every limit) and ``fold``
-    (JSON text of the turning point of the branch this point lies beyond: :func:`fold_report`; empty if none).
+    (JSON text of the turning point of the branch this point lies beyond: :func:`fold_report`; empty if none)
+    and ``diagnosis`` (why a failed trim failed: a kind of :data:`rotortrim.solver.diagnosis.DIAGNOSES`; empty
+    when it converged or the model gives none).
     """
 
     index: int
@@ -124,6 +126,7 @@ class PointResult:
     elapsed_s: float
     limits: str = ""
     fold: str = ""
+    diagnosis: str = ""  # why a failed trim failed (rotortrim.solver.diagnosis kind); empty when converged
     carry: dict | None = None  # a resume's: the chain's carry after this point (not a column)
 
     @property
@@ -874,7 +877,7 @@ LAYOUTS = ("grid", "points")
 def to_dataset(results: SweepResults, layout: str = "grid"):
     """The :class:`xarray.Dataset` of a sweep's ``results``: dimensions the axes (SI keys), coordinates their
     values; per point the trim variables, the residuals and the averaged outputs (SI, angles in rad),
-    ``status``, ``converged``, ``within_limits``, ``limits``, ``fold``, ``message``, ``start``, ``iterations``, ``simulations``,
+    ``status``, ``converged``, ``within_limits``, ``limits``, ``fold``, ``diagnosis``, ``message``, ``start``, ``iterations``, ``simulations``,
     ``rhs_evaluations``, ``residual_norm`` and ``elapsed_s``. Points not run have ``status = "missing"`` and
     NaN values. Every variable has ``units`` and ``description`` attributes; the Dataset's attributes
     describe the sweep (:meth:`SweepDefinition.attrs`).
@@ -926,6 +929,7 @@ def to_dataset(results: SweepResults, layout: str = "grid"):
                              signal_attrs(f["within_limits"]))
     data["limits"] = (dims, column(lambda pt: pt.limits, object, ""), signal_attrs(f["limits"]))
     data["fold"] = (dims, column(lambda pt: pt.fold, object, ""), signal_attrs(f["fold"]))
+    data["diagnosis"] = (dims, column(lambda pt: pt.diagnosis, object, ""), signal_attrs(f["diagnosis"]))
     data["message"] = (dims, column(lambda pt: pt.message, object, "not run"), signal_attrs(f["message"]))
     data["start"] = (dims, column(lambda pt: pt.start, object, ""), signal_attrs(f["start"]))
     for name, get in (("iterations", lambda pt: pt.iterations), ("simulations", lambda pt: pt.simulations),
@@ -1056,6 +1060,7 @@ def points_from_dataset(ds, definition: SweepDefinition) -> dict[int, PointResul
     el = col("elapsed_s")
     lim = np.asarray(ds["limits"].values).reshape(-1) if "limits" in ds else np.full(p.size, "", dtype=object)
     folds = np.asarray(ds["fold"].values).reshape(-1) if "fold" in ds else np.full(p.size, "", dtype=object)
+    diag = np.asarray(ds["diagnosis"].values).reshape(-1) if "diagnosis" in ds else np.full(p.size, "", dtype=object)
     carries = {int(k): v for k, v in json.loads(ds.attrs.get("chain_carries") or "{}").items()}
     for i in range(p.size):
         st = str(status[i])
@@ -1066,7 +1071,8 @@ def points_from_dataset(ds, definition: SweepDefinition) -> dict[int, PointResul
                              simulations=int(ints["simulations"][i]),
                              rhs_evaluations=int(ints["rhs_evaluations"][i]), residual_norm=float(norm[i]),
                              elapsed_s=float(el[i]), limits=str(lim[i]) if isinstance(lim[i], str) else "",
-                             fold=str(folds[i]) if isinstance(folds[i], str) else "", carry=carries.get(i))
+                             fold=str(folds[i]) if isinstance(folds[i], str) else "",
+                             diagnosis=str(diag[i]) if isinstance(diag[i], str) else "", carry=carries.get(i))
     return got
 
 

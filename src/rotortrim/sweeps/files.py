@@ -38,7 +38,7 @@ __all__ = ["FORMATS", "file_format", "grid_dataset", "read_results", "write_resu
 FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".netcdf": "netcdf", ".parquet": "parquet", ".pq": "parquet",
            ".csv": "csv"}
 _CSV_MAGIC = "# rotortrim-sweep "
-_TEXT = ("status", "message", "start", "limits", "fold")
+_TEXT = ("status", "message", "start", "limits", "fold", "diagnosis")
 
 
 def file_format(path: str | os.PathLike) -> str:

@@ -10,6 +10,7 @@ may sweep is its own choice (a JSBSim aircraft: condition axes only).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -19,7 +20,7 @@ from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim.sim.condition import real_number
 
-__all__ = ["AXES", "SweepAxis", "SweepPlan", "axis", "parse_values", "plan"]
+__all__ = ["AXES", "SAMPLE", "SweepAxis", "definition_signal", "SweepPlan", "axis", "parse_values", "plan"]
 
 #: The axes a sweep may vary: name -> (what it sets, the signal). Condition axes set a field of
 #: :class:`FlightCondition`; aircraft axes override the definition's mass or centre of gravity.
@@ -27,6 +28,28 @@ AXES: dict[str, tuple[str, S.Signal]] = {
     **{s.name: ("condition", s) for s in S.CONDITION if s.name not in ("density", "temperature")},
     **{s.name: ("aircraft", s) for s in S.AIRCRAFT_PARAMETERS},
 }
+
+#: The axis of a population's samples (:mod:`rotortrim.sweeps.population`): values 0 .. N-1, each the index of
+#: a row of the sweep's sample table (a value of each sampled definition key).
+SAMPLE = "sample"
+SAMPLE_SIGNAL = S.Signal(SAMPLE, "", "the index of the sample: a row of the sweep's sample table (attribute "
+                         "samples; coordinates named by the sampled definition keys)")
+#: A definition key's name (``mass.mass_kg``, ``rotor.main.blade[1].mass_kg``; :mod:`rotortrim.aircraft.keys`).
+_DEFINITION_KEY = re.compile(r"^[A-Za-z_]\w*(\[\d+\])*(\.[A-Za-z_]\w*(\[\d+\])*)+$")
+#: Units a definition key's suffix names (the key's values are in it, as in the file).
+_KEY_UNITS = {"kg": "kg", "m": "m", "deg": "deg", "N": "N", "Nm": "N m", "s": "s"}
+
+
+def definition_signal(key: str) -> S.Signal:
+    """The :class:`~rotortrim.signals.Signal` of the definition key ``key`` (full name): its unit from the key's
+    suffix where it names one of :data:`rotortrim.signals.UNIT_SUFFIX` (``mass.mass_kg``: kg), else none (the
+    unit is then the suffix the key carries, as in the file: ``mass.ixx_kgm2``, ``drivetrain.rpm``); its
+    :attr:`~rotortrim.signals.Signal.key` is ``key`` itself."""
+    for suffix, unit in _KEY_UNITS.items():
+        if key.endswith("_" + suffix):
+            return S.Signal(key[: -len(suffix) - 1], unit, f"aircraft definition key {key} [{unit}]")
+    return S.Signal(key, "", f"aircraft definition key {key} (its unit as its suffix says)")
+
 
 # ----------------------------------------------------------------------------------------------- axes
 
@@ -38,35 +61,48 @@ class SweepAxis:
     Attributes
     ----------
     name : str
-        The quantity (a key of :data:`AXES`: ``speed``, ``climb``, ``sideslip``, ``lateral_speed``,
-        ``altitude``, ``mass``, ``cg_x``).
+        The quantity: a key of :data:`AXES` (``speed``, ``climb``, ``sideslip``, ``lateral_speed``,
+        ``altitude``, ``mass``, ``cg_x``), a definition key by its full name (``mass.ixx_kgm2``,
+        ``rotor.main.blade.twist_deg``: :mod:`rotortrim.aircraft.keys`; the sweep checks it against its
+        aircraft) or ``sample`` (a population's sample index, :data:`SAMPLE`).
     values : tuple of float
-        Its values, in the SI unit of :attr:`signal` (m/s, deg, m, kg), distinct and finite.
+        Its values, in the SI unit of :attr:`signal` (m/s, deg, m, kg; a definition key's in the file's unit),
+        distinct and finite; a sample axis's are 0, 1, ..., N-1.
     """
 
     name: str
     values: tuple[float, ...]
 
     def __post_init__(self):
-        if self.name not in AXES:
-            raise ValueError(f"sweep axis {self.name!r}: unknown; allowed: {', '.join(AXES)}")
+        if not isinstance(self.name, str) or not (self.name in AXES or self.name == SAMPLE
+                                                  or _DEFINITION_KEY.match(self.name)):
+            raise ValueError(f"sweep axis {self.name!r}: unknown; allowed: {', '.join(AXES)}, a definition key "
+                             "(mass.ixx_kgm2, rotor.main.radius_m ...) or sample")
         vals = tuple(real_number(v, f"sweep axis {self.name} value") for v in self.values)
         if not vals:
             raise ValueError(f"sweep axis {self.name}: no values")
         if len(set(vals)) != len(vals):
             dup = sorted({v for v in vals if vals.count(v) > 1})
             raise ValueError(f"sweep axis {self.name}: repeated value(s) {', '.join(f'{v:g}' for v in dup)}")
+        if self.name == SAMPLE and vals != tuple(float(k) for k in range(len(vals))):
+            raise ValueError(f"sweep axis {SAMPLE}: its values are the sample indices 0, 1, ..., N-1")
         object.__setattr__(self, "values", vals)
 
     @property
     def signal(self) -> S.Signal:
         """The axis quantity's :class:`~rotortrim.signals.Signal` (name, SI unit, description)."""
+        if self.name == SAMPLE:
+            return SAMPLE_SIGNAL
+        if self.name not in AXES:
+            return definition_signal(self.name)
         return AXES[self.name][1]
 
     @property
     def kind(self) -> str:
-        """``"condition"`` or ``"aircraft"``."""
-        return AXES[self.name][0]
+        """``"condition"``, ``"aircraft"`` (mass, cg_x), ``"definition"`` (a definition key) or ``"sample"``."""
+        if self.name == SAMPLE:
+            return SAMPLE
+        return AXES[self.name][0] if self.name in AXES else "definition"
 
     @property
     def key(self) -> str:
@@ -77,9 +113,9 @@ class SweepAxis:
 def axis(name: str, values: Iterable[float] | float | str) -> SweepAxis:
     """A :class:`SweepAxis` from a name (``speed``, or its key ``speed_m_s``) and values: numbers in the
     axis's SI unit, or a text of :func:`parse_values` (``"0:60:1"``, ``"0:120:10kt"``, ``"0,500,1000ft"``)."""
-    key = _axis_name(name)
+    key = name if isinstance(name, str) and _DEFINITION_KEY.match(name) and name not in AXES else _axis_name(name)
     if isinstance(values, str):
-        values = parse_values(values, AXES[key][1].unit)
+        values = parse_values(values, AXES[key][1].unit if key in AXES else definition_signal(key).unit)
     elif isinstance(values, int | float | np.integer | np.floating):
         values = (values,)
     return SweepAxis(key, tuple(values))
@@ -89,8 +125,13 @@ def _axis_name(name: str) -> str:
     for k, (_, sig) in AXES.items():
         if name in (k, sig.key):
             return k
-    raise ValueError(f"sweep axis {name!r}: unknown; allowed: {', '.join(AXES)} (or their keys "
-                     f"{', '.join(s.key for _, s in AXES.values())})")
+    import difflib
+
+    names = [*AXES, *(s.key for _, s in AXES.values())]
+    close = difflib.get_close_matches(str(name), names, n=3, cutoff=0.6)
+    hint = f"; did you mean {' or '.join(close)}?" if close else ""
+    raise ValueError(f"sweep axis {name!r}: unknown{hint}; allowed: {', '.join(AXES)} (or their keys "
+                     f"{', '.join(s.key for _, s in AXES.values())}), or a definition key")
 
 
 def parse_values(text: str, unit: str) -> tuple[float, ...]:

@@ -29,6 +29,7 @@ import numpy as np
 from rotortrim import signals as S
 from rotortrim._version import __version__
 from rotortrim.aircraft.definition import Aircraft
+from rotortrim.aircraft.keys import key_limit, resolve_key, with_keys
 from rotortrim.aircraft.loader import with_overrides
 from rotortrim.aircraft.toml_format import TRIM_CONDITIONS as TRIM_CONDITION_AXES
 from rotortrim.problems.axes import DEFAULT_AXES, DEFAULT_RESIDUALS, TrimAxis, resolve_trim_set
@@ -51,7 +52,8 @@ from rotortrim.sweeps.engine import (
     run_sweep,
     to_dataset,
 )
-from rotortrim.sweeps.plan import AXES, SweepAxis, SweepPlan, axis, plan
+from rotortrim.sweeps.plan import AXES, SAMPLE, SweepAxis, SweepPlan, axis, plan
+from rotortrim.sweeps.population import Distribution, Samples, draw
 
 __all__ = ["RotorcraftSweep", "define", "output_signals", "sweep"]
 
@@ -96,6 +98,10 @@ class RotorcraftSweep(SweepDefinition):
     #: the residuals' and outputs' signals (set by :func:`define` from the aircraft's outputs)
     residual_sigs: tuple[S.Signal, ...] = ()
     output_sigs: tuple[S.Signal, ...] = ()
+    #: a population's sample table (the plan's ``sample`` axis indexes its rows; :mod:`rotortrim.sweeps.population`)
+    samples: Samples | None = None
+    #: every converged point linearised: its largest real eigenvalue an output (``max_real_eigenvalue_1_s``)
+    stability: bool = False
 
     @property
     def variable_signals(self) -> tuple[S.Signal, ...]:
@@ -143,6 +149,8 @@ class RotorcraftSweep(SweepDefinition):
             "solver": json.dumps({k: v for k, v in self.solver.items()}),
             "epsilon": float(self.solver["epsilon"]),
             "continuation": self.attrs_continuation(),
+            "samples": "" if self.samples is None else self.samples.to_json(),
+            "stability": int(self.stability),
             **run_attrs(results),
             "Conventions": "units and descriptions per variable (rotortrim.signals); SI, angles in rad",
         }
@@ -179,6 +187,12 @@ class RotorcraftSweep(SweepDefinition):
             problems.append("another base flight condition")
         if a.get("trim_settings") and json.loads(a["trim_settings"]) != self.settings.to_dict():
             problems.append("other trim settings")
+        mine_s = "" if self.samples is None else self.samples.to_json()
+        if str(a.get("samples") or "") != mine_s:
+            problems.append("another sample table (other keys, distributions, design, seed or values)")
+        if int(a.get("stability") or 0) != int(self.stability):
+            problems.append(f"stability {'on' if a.get('stability') else 'off'} (this sweep: "
+                            f"{'on' if self.stability else 'off'})")
         problems += _json_problems(a, "solver", json.loads(json.dumps(self.solver)), "solver options")
         problems += _json_problems(a, "continuation", json.loads(self.attrs_continuation()), "continuation")
         return problems
@@ -239,9 +253,10 @@ class _Runner(PointRunner):
     def aircraft_for(self, values: Mapping[str, float]) -> tuple[Aircraft, Simulator]:
         mass = values.get("mass")
         cg_x = values.get("cg_x")
-        key = (mass, cg_x)
+        keys = definition_values(self.ctx, values)
+        key = (mass, cg_x, tuple(keys.items()))
         if key not in self._aircraft:
-            base = self.ctx.aircraft
+            base = with_keys(self.ctx.aircraft, keys)
             cg = None if cg_x is None else [cg_x, *base.mass.cg_m[1:]]
             ac = with_overrides(base, mass_kg=mass, cg_m=cg)
             s = self.ctx.settings
@@ -249,7 +264,7 @@ class _Runner(PointRunner):
         return self._aircraft[key]
 
     def condition_for(self, values: Mapping[str, float]) -> FlightCondition:
-        fields = {AXES[n][1].key: v for n, v in values.items() if AXES[n][0] == "condition"}
+        fields = {AXES[n][1].key: v for n, v in values.items() if n in AXES and AXES[n][0] == "condition"}
         return self.ctx.condition.replace(**fields) if fields else self.ctx.condition
 
     def trim(self, values, x0, state, jac) -> RotorcraftTrimResult:
@@ -285,6 +300,8 @@ class _Runner(PointRunner):
         quantity the trim can free (mass, centre of gravity) or one the trim already solves."""
         from rotortrim.sweeps.arclength import ArclengthProblem, trace_fold
 
+        if axis not in AXES:  # a definition key or the sample index: nothing the trim can free
+            return None
         kind, sig = AXES[axis]
         names = [a.variable for a in self.ctx.trim_axes]
         if kind != "condition" or axis not in TRIM_CONDITION_AXES or axis in names:
@@ -315,24 +332,63 @@ class _Runner(PointRunner):
                           None if last is None else last.state)
 
     def point(self, flat: int, res: RotorcraftTrimResult, start: str, elapsed: float) -> PointResult:
-        o = res.outputs
+        o = dict(res.outputs)
+        if self.ctx.stability:
+            o[S.MAX_REAL_EIGENVALUE.display_key] = max_real_eigenvalue(res) if res.success else math.nan
         y = np.array([o.get(s.display_key, math.nan) / s.display_factor for s in self.out_signals])
+        d = res.diagnosis
         return PointResult(
             index=flat, x=res.x.copy(), fun=res.fun.copy(), outputs=y, status=res.reason, message=res.message,
             start=start, iterations=res.nit, simulations=res.nfev, rhs_evaluations=res.nrhs,
             residual_norm=res.residual_norm, elapsed_s=elapsed, limits=res.verdict.text if res.success else "",
+            diagnosis="" if d is None else str(d.kind),
         )
+
+
+def max_real_eigenvalue(res: RotorcraftTrimResult) -> float:
+    """The largest real part of the eigenvalues of the linear model at the converged trim ``res``
+    (:func:`rotortrim.flight.linear.linearize`) [1/s], the heading's row and column left out (psi feeds
+    nothing back: its eigenvalue is zero whatever the aircraft)."""
+    from rotortrim.flight.linear import linearize
+
+    problem = res.problem
+    model = linearize(problem.simulator, res.state, res.controls_rad, problem.condition)
+    keep = [i for i, sig in enumerate(model.state_signals) if sig.name != "psi"]
+    a = model.a[np.ix_(keep, keep)]
+    return float(np.max(np.linalg.eigvals(a).real))
+
+
+def definition_values(ctx: RotorcraftSweep, values: Mapping[str, float]) -> dict[str, float]:
+    """The definition keys a point of ``ctx`` with axis ``values`` sets: its definition axes' values and its
+    sample's row (:attr:`RotorcraftSweep.samples`), full key names, in the file's units."""
+    out = {n: float(v) for n, v in values.items() if n not in AXES and n != SAMPLE}
+    if SAMPLE in values and ctx.samples is not None:
+        out |= ctx.samples.row(int(values[SAMPLE]))
+    return out
 
 
 # ----------------------------------------------------------------------------------------------- front door
 
 
-def _check_points(ac: Aircraft, cond: FlightCondition, pl: SweepPlan) -> None:
-    """Every point's condition and aircraft (mass [kg], centre of gravity [m]) is valid: ``ValueError``
-    naming the axis and value, before any trim."""
+def _check_points(ac: Aircraft, cond: FlightCondition, pl: SweepPlan, samples: Samples | None = None) -> None:
+    """Every point's condition and aircraft (mass [kg], centre of gravity [m], definition keys, samples) is
+    valid: ``ValueError`` naming the axis (or key) and value, before any trim."""
     for a in pl.axes:
         for v in a.values:
-            if a.kind == "condition":
+            if a.kind == SAMPLE:
+                assert samples is not None  # define() makes the sample axis from the table
+                row = samples.row(int(v))
+                try:
+                    with_keys(ac, row)
+                except Exception as exc:
+                    raise ValueError(f"sample {int(v)} ({', '.join(f'{k} = {x:g}' for k, x in row.items())}): "
+                                     f"{exc}") from None
+            elif a.kind == "definition":
+                try:
+                    with_keys(ac, {a.name: v})
+                except Exception as exc:
+                    raise ValueError(f"sweep axis {a.name} = {v:g}: {exc}") from None
+            elif a.kind == "condition":
                 try:
                     cond.replace(**{a.key: v})
                 except ValueError as exc:
@@ -344,6 +400,69 @@ def _check_points(ac: Aircraft, cond: FlightCondition, pl: SweepPlan) -> None:
                                    cg_m=[v, *base.cg_m[1:]] if a.name == "cg_x" else None)
                 except Exception as exc:
                     raise ValueError(f"sweep axis {a.name} = {v:g}: {exc}") from None
+
+
+def _population_axes(ac: Aircraft, axes, samples, n_samples, seed, design, chain_length):
+    """``define``'s axes (definition keys by their full names), the sample table drawn (or given) and the
+    chain length: a sample axis comes last; as the only axis every sample starts from a zero guess."""
+    if isinstance(axes, Mapping):
+        axes = [axis(k, v) if k in AXES or k in {s.key for _, s in AXES.values()}
+                else axis(resolve_key(ac, k), v) for k, v in axes.items()]
+    axes = [a if isinstance(a, SweepAxis) else axis(*a) for a in axes]
+    for a in axes:
+        if a.kind == SAMPLE:
+            raise ValueError("sweep axis sample: made from samples=..., not given as an axis")
+        if a.kind == "definition" and resolve_key(ac, a.name) != a.name:
+            raise ValueError(f"sweep axis {a.name}: give the key's full name {resolve_key(ac, a.name)}")
+    if samples is None:
+        if n_samples is not None:
+            raise TypeError("n_samples: given without samples (the distributions of the keys)")
+        return axes, None, chain_length
+    if isinstance(samples, Samples):
+        if n_samples is not None and n_samples != len(samples):
+            raise ValueError(f"n_samples = {n_samples}: the table given has {len(samples)} samples")
+        for k in samples.keys:
+            if resolve_key(ac, k) != k:
+                raise ValueError(f"samples: key {k}: give its full name {resolve_key(ac, k)}")
+        table = samples
+    else:
+        if not isinstance(samples, Mapping) or not samples:
+            raise TypeError(f"samples = {samples!r}: a Samples table or {{key: distribution}}")
+        dists = {}
+        for k, d in samples.items():
+            full = resolve_key(ac, k)
+            try:
+                dist = d if isinstance(d, Distribution) else _parse(d)
+            except ValueError as exc:
+                raise ValueError(f"samples {k}: {exc}") from None
+            _check_bounds(full, dist)
+            dists[full] = dist
+        table = draw(dists, 100 if n_samples is None else n_samples, seed=seed, design=design)
+    both = sorted(set(table.keys) & {a.name for a in axes})
+    if both:
+        raise ValueError(f"{', '.join(both)}: both a sweep axis and sampled; give each key once")
+    if not axes and chain_length is None:
+        chain_length = 1
+    return [*axes, SweepAxis(SAMPLE, tuple(float(i) for i in range(len(table))))], table, chain_length
+
+
+def _parse(text) -> Distribution:
+    from rotortrim.sweeps.population import parse_distribution
+
+    return parse_distribution(text)
+
+
+def _check_bounds(key: str, dist: Distribution) -> None:
+    """A distribution's bounds within the key's range (:data:`rotortrim.limits.DEFINITION`): ``ValueError``
+    naming the key, the value and the range, before any draw."""
+    lim = key_limit(key)
+    if lim is None:
+        return
+    lo, hi = dist.bounds
+    for v in (lo, hi):
+        if math.isfinite(v) and (v < lim.lo or v > lim.hi or (lim.open_lo and v == lim.lo)):
+            raise ValueError(f"samples {key}: {dist.text()} reaches {v:g} {lim.unit}, outside the key's range "
+                             f"{'(' if lim.open_lo else '['}{lim.lo:g}, {lim.hi:g}] {lim.unit} ({lim.why})")
 
 
 def define(
@@ -363,6 +482,11 @@ def define(
     trim_axes: Sequence[TrimAxis] | None = None,
     trim_residuals: Sequence[str] | None = None,
     autorotation: bool | str = False,
+    samples: Samples | Mapping[str, Distribution | str] | None = None,
+    n_samples: int | None = None,
+    seed: int = 0,
+    design: str = "random",
+    stability: bool = False,
     **options,
 ) -> RotorcraftSweep:
     """See :func:`sweep` for the parameters (SI units): the :class:`RotorcraftSweep` of them, with every
@@ -376,9 +500,9 @@ def define(
         text = str(exc).replace("axes and residuals", "trim_axes and trim_residuals")
         raise TypeError(text.replace("axes: ", "trim_axes: ", 1)) from None
     ac, t_axes, t_res, initial, autorotation = ts.aircraft, ts.axes, ts.residuals, ts.guess, ts.autorotation
-    if isinstance(axes, Mapping):
-        axes = [axis(k, v) for k, v in axes.items()]
-    axes = [a if isinstance(a, SweepAxis) else axis(*a) for a in axes]
+    axes, table, chain_length = _population_axes(ac, axes, samples, n_samples, seed, design, chain_length)
+    if not isinstance(stability, bool | np.bool_):
+        raise TypeError(f"stability = {stability!r}: must be True or False")
     pl = plan(axes, chain_length)
     cond = resolve_condition(condition, {})
     if settings is not None and not isinstance(settings, TrimSettings):
@@ -399,7 +523,8 @@ def define(
                           continuation=bool(continuation), carry_jacobian=bool(carry_jacobian),
                           predictor=predictor, retry_from_zero=bool(retry_from_zero),
                           branch_check=bool(branch_check), trim_axes=t_axes,
-                          trim_residuals=t_res, autorotation=autorotation, initial=initial)
+                          trim_residuals=t_res, autorotation=autorotation, initial=initial, samples=table,
+                          stability=bool(stability))
     driven = {a.target: a.variable for a in t_axes if a.drives == "condition"}
     for a in pl.axes:
         if a.kind == "condition" and a.key in driven:
@@ -413,8 +538,8 @@ def define(
     except ValueError as exc:
         raise ValueError(f"trim set: {exc}") from None
     ctx = ctx.replace(residual_sigs=probe.residual_signals,
-                      output_sigs=output_signals(ac, settings, t_res))
-    _check_points(ac, cond, pl)
+                      output_sigs=output_signals(ac, settings, t_res) + ((S.MAX_REAL_EIGENVALUE,) * bool(stability)))
+    _check_points(ac, cond, pl, table)
     # an unknown solver option fails here; types and ranges are checked by the solver at the first point
     import inspect
 
@@ -448,6 +573,11 @@ def sweep(
     autorotation: bool | str = False,
     checkpoint: Callable[[Any], Any] | None = None,
     checkpoint_s: float = 60.0,
+    samples: Samples | Mapping[str, Distribution | str] | None = None,
+    n_samples: int | None = None,
+    seed: int = 0,
+    design: str = "random",
+    stability: bool = False,
     **axes_or_options,
 ):
     """Trim the Cartesian product of ``axes``; returns an :class:`xarray.Dataset` (:func:`to_dataset`).
@@ -461,7 +591,9 @@ def sweep(
         An :class:`Aircraft`, a built-in name or a ``.toml`` definition.
     axes : dict or sequence of SweepAxis, optional
         ``{axis: values}`` with an axis of :data:`AXES` (``speed`` [m/s], ``lateral_speed`` [m/s], ``climb``
-        [m/s], ``sideslip`` [deg], ``altitude`` [m], ``mass`` [kg], ``cg_x`` [m]; or their SI keys) and
+        [m/s], ``sideslip`` [deg], ``altitude`` [m], ``mass`` [kg], ``cg_x`` [m]; or their SI keys) or a
+        numeric key of the aircraft's definition (``mass_kg``, ``fuselage.drag_area_x_m2``,
+        ``rotor.main.blade.twist_deg``: :mod:`rotortrim.aircraft.keys`; values in the key's unit), and
         values in SI or a text of :func:`parse_values` (``"0:120:10kt"``). Axes may also be keywords
         (``speed=[0, 10, 20]``); the order given is the order of the dimensions.
     condition : FlightCondition or dict, optional
@@ -511,6 +643,22 @@ def sweep(
         (``to_dataset``'s ``"points"`` layout; ``rotortrim.sweeps.files.grid_dataset`` gives the grid).
     checkpoint_s : float, optional
         Seconds between checkpoints. Default 60.
+    samples : dict or Samples, optional
+        A population (:mod:`rotortrim.sweeps.population`): ``{definition key: distribution}`` (``"mass_kg":
+        "uniform:1300:1600"``, ``"cg_m[0]": Distribution("truncnormal", (0, 0.05, -0.1, 0.1))``; keys as
+        :mod:`rotortrim.aircraft.keys` names them, values in the key's unit), drawn before any work, or a
+        :class:`~rotortrim.sweeps.population.Samples` table; the Dataset gets a ``sample`` dimension (last)
+        and each key's values as a coordinate on it. Every draw is checked against the key's range.
+    n_samples : int, optional
+        How many samples to draw (default 100).
+    seed : int, optional
+        The draws' seed (``numpy.random.default_rng``); the same seed gives the same samples and trims on any
+        executor. Default 0.
+    design : {"random", "lhs"}, optional
+        Independent draws or a Latin hypercube. Default ``"random"``.
+    stability : bool, optional
+        Linearise every converged trim (:func:`rotortrim.flight.linear.linearize`) and report its largest
+        real eigenvalue (``max_real_eigenvalue_1_s``, 1/s; > 0 unstable). Default False.
     **axes_or_options
         Axes by name (``speed=...``) and solver options of :func:`rotortrim.solver.solve`.
 
@@ -535,7 +683,8 @@ def sweep(
                        branch_check=branch_check,
                        chain_length=chain_length, settings=settings, epsilon=epsilon,
                        max_iterations=max_iterations, trim_axes=trim_axes, trim_residuals=trim_residuals,
-                       autorotation=autorotation, **axes_or_options)
+                       autorotation=autorotation, samples=samples, n_samples=n_samples, seed=seed,
+                       design=design, stability=stability, **axes_or_options)
     skip = None
     if resume is not None:
         from rotortrim.sweeps.files import read_results
@@ -545,4 +694,6 @@ def sweep(
         skip = points_from_dataset(ds_old, ctx)
     res = run_sweep(ctx, executor, workers=workers, skip=skip, progress=progress, checkpoint=checkpoint,
                     checkpoint_s=checkpoint_s)
-    return to_dataset(res)
+    from rotortrim.sweeps.population import with_samples
+
+    return with_samples(to_dataset(res))
