@@ -19,7 +19,7 @@ from rotortrim import signals as S
 from rotortrim.analysis.style import new_figure, save_figure, styled
 from rotortrim.sweeps.engine import trim_set
 
-__all__ = ["MAX_LINES", "draw_contour", "draw_figure1", "draw_flapping", "draw_power", "plot_sweep"]
+__all__ = ["MAX_LINES", "draw_contour", "draw_fan", "draw_figure1", "draw_flapping", "draw_power", "plot_sweep"]
 
 #: Most lines per panel (one per combination of the axes not plotted).
 MAX_LINES = 8
@@ -192,6 +192,66 @@ def draw_contour(ds, key: str = S.TOTAL_POWER.key, x: str | None = None, y: str 
     return fig
 
 
+def _fan_keys(ds) -> list[str]:
+    keys = [S.TOTAL_POWER.key] if S.TOTAL_POWER.key in ds else []
+    keys += [k for k, _, _ in trim_set(ds, "trim variable")]
+    if S.MAX_REAL_EIGENVALUE.key in ds:
+        keys.append(S.MAX_REAL_EIGENVALUE.key)
+    return keys
+
+
+def _display(ds, key: str) -> tuple[float, str, str]:
+    """(factor, unit, name) to draw the Dataset variable ``key`` in (kW for power, deg for angles)."""
+    unit = str(ds[key].attrs.get("units", ""))
+    name = str(ds[key].attrs.get("long_name", key)).replace("_", " ")
+    if unit == "W":
+        return 1e-3, "kW", name
+    return (180.0 / np.pi, "deg", name) if unit == "rad" else (1.0, unit, name)
+
+
+@styled
+def draw_fan(ds, keys: list[str] | None = None, x: str | None = None,
+             bands: tuple[tuple[float, float], ...] = ((0.05, 0.95), (0.25, 0.75))):
+    """Fan charts of a population (a sweep Dataset with a ``sample`` dimension): for each variable of ``keys``
+    (default the total power, the trim variables and, with stability, the largest real eigenvalue) its median
+    over the converged samples against ``x`` (default the first other dimension) and the quantile ``bands``
+    shaded; with no other dimension, the histogram over the samples."""
+    from rotortrim.sweeps.population import statistics
+
+    if "sample" not in ds.dims:
+        raise ValueError("draw_fan: the Dataset has no sample dimension")
+    keys = keys or _fan_keys(ds)
+    others = [d for d in ds.dims if d != "sample"]
+    x = x or (others[0] if others else None)
+    qs = sorted({q for b in bands for q in b} | {0.5})
+    stats = statistics(ds, qs)
+    ncols = min(len(keys), 3)
+    nrows = -(-len(keys) // ncols)
+    fig = new_figure(5.0 * ncols, 4.0 * nrows)
+    axes = np.atleast_1d(fig.subplots(nrows, ncols, squeeze=False)).ravel()
+    for ax, key in zip(axes, keys, strict=False):
+        f, unit, name = _display(ds, key)
+        if x is None:
+            ok = np.asarray(ds["converged"].values).astype(bool)
+            ax.hist(np.asarray(ds[key].values, dtype=float)[ok] * f, bins=20)
+            ax.set(xlabel=f"{name} [{unit}]", ylabel="samples")
+            continue
+        q = stats[key]
+        sel = {d: 0 for d in others if d != x}
+        xs = np.asarray(ds[x].values, dtype=float)
+        for k, (lo, hi) in enumerate(bands):
+            ax.fill_between(xs, q.sel(quantile=lo).isel(sel).values * f, q.sel(quantile=hi).isel(sel).values * f,
+                            alpha=0.25 + 0.2 * k, lw=0, color="C0", label=f"{lo:.0%}-{hi:.0%}")
+        ax.plot(xs, q.sel(quantile=0.5).isel(sel).values * f, "k-", lw=2, label="median")
+        ax.set(xlabel=_axis_label(x), ylabel=f"{name} [{unit}]")
+        ax.legend()
+    for ax in axes[len(keys):]:
+        ax.set_visible(False)
+    fig.suptitle(f"{ds.attrs.get('aircraft', '')}: {ds.sizes['sample']} samples, quantiles of the converged "
+                 f"trims ({int(ds['converged'].sum())}/{int(np.prod([ds.sizes[d] for d in ds.dims]))} converged)")
+    return fig
+
+
 def _save(fig, path: Path) -> str:
     save_figure(fig, path)
     return str(path)
@@ -201,9 +261,12 @@ def plot_sweep(ds, folder: str | os.PathLike) -> list[str]:
     """Write the figures of the sweep Dataset ``ds`` (SI units) into ``folder`` (created): ``fig1.png``
     (:func:`draw_figure1`), and where the Dataset has the rotors' outputs (the built-in model's sweeps; a
     JSBSim sweep reports its mapping's trims only) ``power.png``, ``flapping.png`` and, for two axes or
-    more, ``contour.png``. Returns the paths."""
+    more, ``contour.png``; a population (a ``sample`` dimension): ``fan.png`` (:func:`draw_fan`). Returns the
+    paths."""
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
+    if "sample" in ds.dims:  # a population: its fan charts
+        return [_save(draw_fan(ds), out / "fan.png")]
     files = [_save(draw_figure1(ds), out / "fig1.png")]
     if S.TOTAL_POWER.key in ds:
         files += [_save(draw_power(ds), out / "power.png"), _save(draw_flapping(ds), out / "flapping.png")]

@@ -53,6 +53,45 @@ def _values(unit: str):
     return parse
 
 
+def _key_values(text: str):
+    """argparse type of ``--vary KEY=VALUES``: ``(KEY, values)``, the values in the key's unit (its suffix)."""
+    from rotortrim.sweeps.plan import definition_signal, parse_values
+
+    key, sep, values = str(text).partition("=")
+    if not sep or not key.strip() or not values.strip():
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: expected KEY=VALUES (mass_kg=1300:1600:50)")
+    try:
+        return key.strip(), parse_values(values, definition_signal(key.strip()).unit)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: {exc}") from None
+
+
+def _key_distribution(text: str):
+    """argparse type of ``--sample KEY=DIST``: ``(KEY, Distribution)``."""
+    from rotortrim.sweeps.population import parse_distribution
+
+    key, sep, dist = str(text).partition("=")
+    if not sep or not key.strip():
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: expected KEY=DIST (mass_kg=uniform:1300:1600)")
+    try:
+        return key.strip(), parse_distribution(dist)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: {exc}") from None
+
+
+class _Vary(argparse.Action):
+    """``--vary KEY=VALUES``: a definition-key axis, in the order of the axes."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        key, vals = values
+        order = list(getattr(namespace, "axis_order", None) or [])
+        if f"vary:{key}" in order:
+            parser.error(f"{option_string} {key} given twice")
+        order.append(f"vary:{key}")
+        namespace.axis_order = order
+        namespace.vary = {**(getattr(namespace, "vary", None) or {}), key: vals}
+
+
 class _Axis(argparse.Action):
     """Store an axis's values and remember the order in which the axes were given."""
 
@@ -115,6 +154,23 @@ def add_parser(subparsers) -> None:
     a = p.add_argument_group("axes (each a value, a list or a range; the first given is continued along)")
     for flag, (name, unit, text) in AXIS_FLAGS.items():
         a.add_argument(flag, dest=f"axis_{name}", type=_values(unit), action=_Axis, metavar="VALUES", help=text)
+    a.add_argument("--vary", type=_key_values, action=_Vary, metavar="KEY=VALUES",
+                   help="a numeric key of the aircraft definition as an axis, named as its TOML writes it "
+                   "(mass_kg=1300:1600:50, fuselage.drag_area_x_m2=0.8,1,1.2, rotor.main.blade.twist_deg=-12:-8:2); "
+                   "values in the key's unit; repeatable")
+    m = p.add_argument_group("population (Monte-Carlo or designed samples of definition keys: a 'sample' axis, last)")
+    m.add_argument("--sample", type=_key_distribution, action="append", default=[], metavar="KEY=DIST",
+                   help="a sampled definition key: uniform:LOW:HIGH, normal:MEAN:SD, truncnormal:MEAN:SD:LOW:HIGH or "
+                   "list:V1,V2,... (the key's unit); repeatable")
+    m.add_argument("--samples", type=C.number("samples", ge=1, integer=True), default=None, metavar="N",
+                   help="how many samples to draw (default 100)")
+    m.add_argument("--design", choices=("random", "lhs"), default="random",
+                   help="independent draws (default) or a Latin hypercube")
+    m.add_argument("--seed", type=C.number("seed", ge=0, integer=True), default=0, metavar="S",
+                   help="seed of the draws (default 0): the same seed, the same samples and trims on any executor")
+    m.add_argument("--stability", action="store_true",
+                   help="linearise every converged trim: its largest real eigenvalue (max_real_eigenvalue_1_s, "
+                   "> 0 unstable) and, for a population, the probability of an unstable trim")
     c = p.add_argument_group("aircraft and fixed condition")
     c.add_argument("--aircraft", default=C.DEFAULT_AIRCRAFT, metavar="NAME|PATH",
                    help=f"built-in aircraft name or .toml definition (default {C.DEFAULT_AIRCRAFT})")
@@ -168,7 +224,7 @@ def add_parser(subparsers) -> None:
     o.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="show a progress bar (default: only on a terminal)")
     o.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
-    p.set_defaults(func=run, axis_order=[])
+    p.set_defaults(func=run, axis_order=[], vary={})
 
 
 class _Progress:
@@ -240,10 +296,15 @@ def run(args: argparse.Namespace) -> int:
     (:func:`rotortrim.sweeps.engine.run_sweep`); returns the exit code."""
     from rotortrim import sweeps as SW
 
-    if not args.axis_order:
+    if not args.axis_order and not args.sample:
         raise C.CliError("give at least one axis, e.g. --speed 0:60:5 (see 'rotortrim sweep --help')")
+    if args.sample == [] and (args.samples is not None or args.design != "random" or args.seed != 0):
+        used = [f for f, on in (("--samples", args.samples is not None), ("--design", args.design != "random"),
+                                ("--seed", args.seed != 0)) if on]
+        raise C.CliError(f"{', '.join(used)}: for a population only; give the sampled keys with --sample KEY=DIST")
     flags = {v[0]: k for k, v in AXIS_FLAGS.items()}
-    axes = [SW.SweepAxis(dest.removeprefix("axis_"), getattr(args, dest)) for dest in args.axis_order]
+    axes = [SW.SweepAxis(dest.removeprefix("axis_"), getattr(args, dest)) if not dest.startswith("vary:")
+            else dest for dest in args.axis_order]
     definition = _model_definition(args, axes, flags) if args.model is not None else _definition(args, axes, flags)
     out = args.out or args.resume
     if out is not None and args.plot is not None and os.path.realpath(out) == os.path.realpath(args.plot):
@@ -271,6 +332,8 @@ def run(args: argparse.Namespace) -> int:
         if client is not None:
             client.close()
     ds = SW.to_dataset(results)
+    if "sample" in ds.dims:  # each sampled key's values as a coordinate along sample (the table: attribute samples)
+        ds = SW.with_samples(ds)
     if out is not None:
         with guard.writing("--out", out):  # a full disk: the flag and the path named, the old file kept
             SW.write_results(ds, out)
@@ -293,8 +356,8 @@ def run(args: argparse.Namespace) -> int:
 def _axis_error(exc: Exception, flags: dict) -> str:
     """A definition's error with each axis named by its flag."""
     msg = str(exc)
-    for name, flag in flags.items():
-        msg = msg.replace(f"sweep axis {name}", flag)
+    for name in sorted(flags, key=len, reverse=True):  # mass.mass_kg before mass
+        msg = msg.replace(name if name.startswith("samples ") else f"sweep axis {name}", flags[name])
     return msg
 
 
@@ -304,6 +367,7 @@ def _definition(args: argparse.Namespace, axes, flags):
     from rotortrim.sim.condition import FlightCondition
 
     aircraft = C.aircraft_from_args(args)
+    axes, samples, flags = _population(aircraft, args, axes, flags)
     try:
         condition = FlightCondition(density_kg_m3=args.density, temperature_K=args.temperature)
         options = {} if args.jacobian_update is None else {"jacobian_update": args.jacobian_update}
@@ -311,9 +375,42 @@ def _definition(args: argparse.Namespace, axes, flags):
                          carry_jacobian=args.carry_jacobian, branch_check=args.branch_check,
                          chain_length=args.chain_length,
                          epsilon=args.epsilon, max_iterations=args.max_iterations,
-                         autorotation=_autorotation(args), **options)
+                         autorotation=_autorotation(args), samples=samples, n_samples=args.samples,
+                         seed=int(args.seed), design=args.design, stability=args.stability, **options)
     except (ValueError, TypeError) as exc:
         raise C.CliError(C.flagify(_axis_error(exc, flags), FLAGS)) from None
+
+
+def _population(aircraft, args: argparse.Namespace, axes: list, flags: dict):
+    """The ``--vary`` axes by their keys' full names, the ``--sample`` distributions, and the flags that name
+    them in messages (``sweep axis mass.mass_kg`` -> ``--vary mass_kg``); a bad key: exit 2 naming the flag."""
+    from rotortrim import sweeps as SW
+    from rotortrim.aircraft.keys import resolve_key
+
+    out = []
+    flags = dict(flags)
+    for a in axes:
+        if not isinstance(a, str):
+            out.append(a)
+            continue
+        key = a.removeprefix("vary:")
+        try:
+            full = resolve_key(aircraft, key)
+            out.append(SW.SweepAxis(full, args.vary[key]))
+        except ValueError as exc:
+            raise C.CliError(f"--vary {key}: {str(exc).removeprefix(f'definition key {key!r}: ')}") from None
+        flags[full] = f"--vary {key}"
+    samples = {}
+    for key, dist in args.sample:
+        try:
+            full = resolve_key(aircraft, key)
+        except ValueError as exc:
+            raise C.CliError(f"--sample {key}: {str(exc).removeprefix(f'definition key {key!r}: ')}") from None
+        if full in samples:
+            raise C.CliError(f"--sample {key}: given twice")
+        samples[full] = dist
+        flags[f"samples {full}"] = f"--sample {key}"
+    return out, samples or None, flags
 
 
 def _model_definition(args: argparse.Namespace, axes, flags):
@@ -330,6 +427,8 @@ def _model_definition(args: argparse.Namespace, axes, flags):
     if scheme != "jsbsim" or not sep or not what:
         raise C.CliError(f"--model {spec!r}: expected jsbsim:NAME or jsbsim:MAPPING.toml")
     used = [flag for flag, bad in (("--aircraft", args.aircraft != C.DEFAULT_AIRCRAFT), ("--cg", args.cg is not None),
+                                   ("--vary", bool(args.vary)), ("--sample", bool(args.sample)),
+                                   ("--stability", args.stability),
                                    ("--autorotation", args.autorotation),
                                    ("--density", args.density is not None),
                                    ("--temperature", args.temperature is not None),

@@ -379,11 +379,14 @@ def _check_points(ac: Aircraft, cond: FlightCondition, pl: SweepPlan, samples: S
                 assert samples is not None  # define() makes the sample axis from the table
                 row = samples.row(int(v))
                 try:
+                    for k, x in row.items():
+                        _check_value(k, x, f"{k} =")
                     with_keys(ac, row)
                 except Exception as exc:
                     raise ValueError(f"sample {int(v)} ({', '.join(f'{k} = {x:g}' for k, x in row.items())}): "
                                      f"{exc}") from None
             elif a.kind == "definition":
+                _check_value(a.name, v, f"sweep axis {a.name} =")
                 try:
                     with_keys(ac, {a.name: v})
                 except Exception as exc:
@@ -455,14 +458,18 @@ def _parse(text) -> Distribution:
 def _check_bounds(key: str, dist: Distribution) -> None:
     """A distribution's bounds within the key's range (:data:`rotortrim.limits.DEFINITION`): ``ValueError``
     naming the key, the value and the range, before any draw."""
+    for v in dist.bounds:
+        if math.isfinite(v):
+            _check_value(key, v, f"samples {key}: {dist.text()} reaches")
+
+
+def _check_value(key: str, v: float, what: str) -> None:
+    """``v`` within the definition ``key``'s range (:data:`rotortrim.limits.DEFINITION`), else ``ValueError``
+    ``"{what} {v} ..., outside the key's range [lo, hi] unit (why)"``."""
     lim = key_limit(key)
-    if lim is None:
-        return
-    lo, hi = dist.bounds
-    for v in (lo, hi):
-        if math.isfinite(v) and (v < lim.lo or v > lim.hi or (lim.open_lo and v == lim.lo)):
-            raise ValueError(f"samples {key}: {dist.text()} reaches {v:g} {lim.unit}, outside the key's range "
-                             f"{'(' if lim.open_lo else '['}{lim.lo:g}, {lim.hi:g}] {lim.unit} ({lim.why})")
+    if lim is not None and (v < lim.lo or v > lim.hi or (lim.open_lo and v == lim.lo)):
+        raise ValueError(f"{what} {v:g} {lim.unit}, outside the key's range {'(' if lim.open_lo else '['}"
+                         f"{lim.lo:g}, {lim.hi:g}] {lim.unit} ({lim.why})")
 
 
 def define(
