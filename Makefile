@@ -19,7 +19,7 @@ $(VENV)/.installed-test: $(VENV)/.installed-run
 	scripts/install.sh $(VENV) -e '.[$(EXTRAS)]'
 	touch $@
 
-.PHONY: setup setup-test run test test-portable test-latest constraints lint bench paper docs
+.PHONY: setup setup-test run test test-portable test-latest constraints lint bench atlas paper docs
 setup: $(VENV)/.installed-run
 setup-test: $(VENV)/.installed-test
 
@@ -56,6 +56,11 @@ lint: setup-test
 
 bench: setup-test
 	$(BIN)/python benchmarks/bench.py
+
+# the robustness atlas (issue 24): every aircraft's Monte-Carlo variants over the envelope, from zero and along
+# sweeps, on all cores; the table, the cost and out/atlas/failures.json (docs/performance.md, docs/validation.md)
+atlas: setup-test
+	$(BIN)/python benchmarks/atlas.py --out out/atlas
 
 paper: setup
 	$(BIN)/rotortrim paper --out out/paper
