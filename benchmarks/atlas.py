@@ -9,8 +9,8 @@ and along a sweep, through the one sweep engine; the outcomes counted and the co
 The population (docs/validation.md, "The robustness atlas", states the rationale of each spread): per aircraft
 ``--samples`` variants drawn as a Latin hypercube (:func:`rotortrim.sweeps.population.draw`) of its gross mass
 (uniform, 80-100 % of the definition's mass), longitudinal and lateral CG (uniform, +-2 % and +-0.5 % of the
-first rotor's radius about the definition's), roll, pitch and yaw inertias (normal, sd 10 %, truncated at
-+-25 %), fuselage drag areas (uniform, +-20 %; a coefficient fuselage: its tables are kept), each lifting
+first rotor's radius about the definition's), the inertias through the second moments of the mass distribution
+along x, y and z (each a factor, normal, sd 10 %, truncated at +-25 %: :data:`MOMENTS`), fuselage drag areas (uniform, +-20 %; a coefficient fuselage: its tables are kept), each lifting
 surface's area (uniform, +-15 %) and the rotor speed (uniform, +-3 %). The same variants fly every family of
 conditions (:data:`FAMILIES`): level flight over speed, climbs and descents, sideslip, a 20 deg banked turn,
 altitude and autorotation (where the aircraft has a free drivetrain to autorotate with).
@@ -92,9 +92,6 @@ def spreads(ac) -> dict[str, Distribution]:
     out = {"mass.mass_kg": Distribution("uniform", (0.8 * m.mass_kg, m.mass_kg)),
            "mass.cg_m[0]": Distribution("uniform", (m.cg_m[0] - 0.02 * radius, m.cg_m[0] + 0.02 * radius)),
            "mass.cg_m[1]": Distribution("uniform", (m.cg_m[1] - 0.005 * radius, m.cg_m[1] + 0.005 * radius))}
-    for k in ("ixx_kgm2", "iyy_kgm2", "izz_kgm2"):
-        v = getattr(m, k)
-        out[f"mass.{k}"] = Distribution("truncnormal", (v, 0.1 * v, 0.75 * v, 1.25 * v))
     for k in ("drag_area_x_m2", "drag_area_y_m2", "drag_area_z_m2"):
         v = keys.get(f"fuselage.{k}", 0.0)
         if v > 0:
@@ -104,6 +101,29 @@ def spreads(ac) -> dict[str, Distribution]:
     rpm = ac.drivetrain.rpm
     out["drivetrain.rpm"] = Distribution("uniform", (0.97 * rpm, 1.03 * rpm))
     return out
+
+
+#: The inertias vary through the second moments of the mass distribution, S_x = int x^2 dm, S_y, S_z (Ixx =
+#: S_y + S_z, Iyy = S_x + S_z, Izz = S_x + S_y): each a factor drawn alone, so that every drawn tensor is a mass
+#: distribution's (the principal moments keep I1 + I2 >= I3, which inertias varied one by one would break:
+#: the autogyro's Iyy is within 6 % of Ixx + Izz).
+MOMENTS = {f"second_moment_{a}": Distribution("truncnormal", (1.0, 0.1, 0.75, 1.25)) for a in "xyz"}
+
+
+def population(ac, n: int, seed: int) -> SW.Samples:
+    """``n`` variants of ``ac`` (module docstring): a Latin hypercube of :func:`spreads` and of the second
+    moments' factors (:data:`MOMENTS`), the latter turned into the three inertias."""
+    keys = spreads(ac)
+    drawn = SW.draw({**keys, **MOMENTS}, n, seed=seed, design="lhs")
+    m = ac.mass
+    sx, sy, sz = ((m.iyy_kgm2 + m.izz_kgm2 - m.ixx_kgm2) / 2, (m.ixx_kgm2 + m.izz_kgm2 - m.iyy_kgm2) / 2,
+                  (m.ixx_kgm2 + m.iyy_kgm2 - m.izz_kgm2) / 2)
+    rows = []
+    for row in drawn.values:
+        fx, fy, fz = row[len(keys):]
+        rows.append((*row[: len(keys)], sy * fy + sz * fz, sx * fx + sz * fz, sx * fx + sy * fy))
+    return SW.Samples(keys=(*keys, "mass.ixx_kgm2", "mass.iyy_kgm2", "mass.izz_kgm2"), values=tuple(rows),
+                      spec=drawn.spec)
 
 
 def families(ac) -> dict:
@@ -167,7 +187,7 @@ def run(samples: int, seed: int, workers: int, names: list[str] | None = None, l
     pool = ProcessPoolExecutor(workers) if workers > 1 else None
     try:
         for k, ac in enumerate(aircraft):
-            table = SW.draw(spreads(ac), samples, seed=seed + k, design="lhs")
+            table = population(ac, samples, seed + k)
             for fam, spec in families(ac).items():
                 if only and fam not in only:
                     continue
