@@ -141,6 +141,23 @@ def _plot_dir(text: str) -> str:
     return str(p)
 
 
+def _add_population(p) -> None:
+    """The population flags of ``sweep``: --sample, --samples, --design, --seed, --stability."""
+    m = p.add_argument_group("population (Monte-Carlo or designed samples of definition keys: a 'sample' axis, last)")
+    m.add_argument("--sample", type=_key_distribution, action="append", default=[], metavar="KEY=DIST",
+                   help="a sampled definition key: uniform:LOW:HIGH, normal:MEAN:SD, truncnormal:MEAN:SD:LOW:HIGH or "
+                   "list:V1,V2,... (the key's unit); repeatable")
+    m.add_argument("--samples", type=C.number("samples", ge=1, integer=True), default=None, metavar="N",
+                   help="how many samples to draw (default 100)")
+    m.add_argument("--design", choices=("random", "lhs"), default="random",
+                   help="independent draws (default) or a Latin hypercube")
+    m.add_argument("--seed", type=C.number("seed", ge=0, integer=True), default=0, metavar="S",
+                   help="seed of the draws (default 0): the same seed, the same samples and trims on any executor")
+    m.add_argument("--stability", action="store_true",
+                   help="linearise every converged trim: its largest real eigenvalue (max_real_eigenvalue_1_s, "
+                   "> 0 unstable) and, for a population, the probability of an unstable trim")
+
+
 def add_parser(subparsers) -> None:
     """Add ``sweep`` to the subcommands."""
     p = subparsers.add_parser(
@@ -158,19 +175,7 @@ def add_parser(subparsers) -> None:
                    help="a numeric key of the aircraft definition as an axis, named as its TOML writes it "
                    "(mass_kg=1300:1600:50, fuselage.drag_area_x_m2=0.8,1,1.2, rotor.main.blade.twist_deg=-12:-8:2); "
                    "values in the key's unit; repeatable")
-    m = p.add_argument_group("population (Monte-Carlo or designed samples of definition keys: a 'sample' axis, last)")
-    m.add_argument("--sample", type=_key_distribution, action="append", default=[], metavar="KEY=DIST",
-                   help="a sampled definition key: uniform:LOW:HIGH, normal:MEAN:SD, truncnormal:MEAN:SD:LOW:HIGH or "
-                   "list:V1,V2,... (the key's unit); repeatable")
-    m.add_argument("--samples", type=C.number("samples", ge=1, integer=True), default=None, metavar="N",
-                   help="how many samples to draw (default 100)")
-    m.add_argument("--design", choices=("random", "lhs"), default="random",
-                   help="independent draws (default) or a Latin hypercube")
-    m.add_argument("--seed", type=C.number("seed", ge=0, integer=True), default=0, metavar="S",
-                   help="seed of the draws (default 0): the same seed, the same samples and trims on any executor")
-    m.add_argument("--stability", action="store_true",
-                   help="linearise every converged trim: its largest real eigenvalue (max_real_eigenvalue_1_s, "
-                   "> 0 unstable) and, for a population, the probability of an unstable trim")
+    _add_population(p)
     c = p.add_argument_group("aircraft and fixed condition")
     c.add_argument("--aircraft", default=C.DEFAULT_AIRCRAFT, metavar="NAME|PATH",
                    help=f"built-in aircraft name or .toml definition (default {C.DEFAULT_AIRCRAFT})")

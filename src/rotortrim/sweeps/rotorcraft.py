@@ -405,7 +405,8 @@ def _check_points(ac: Aircraft, cond: FlightCondition, pl: SweepPlan, samples: S
                     raise ValueError(f"sweep axis {a.name} = {v:g}: {exc}") from None
 
 
-def _population_axes(ac: Aircraft, axes, samples, n_samples, seed, design, chain_length):
+def _population_axes(ac: Aircraft, axes, samples, n_samples, seed, design,
+                     chain_length) -> tuple[list[SweepAxis], Samples | None, int | None]:
     """``define``'s axes (definition keys by their full names), the sample table drawn (or given) and the
     chain length: a sample axis comes last; as the only axis every sample starts from a zero guess."""
     if isinstance(axes, Mapping):
@@ -447,6 +448,17 @@ def _population_axes(ac: Aircraft, axes, samples, n_samples, seed, design, chain
     if not axes and chain_length is None:
         chain_length = 1
     return [*axes, SweepAxis(SAMPLE, tuple(float(i) for i in range(len(table))))], table, chain_length
+
+
+def _check_driven(pl: SweepPlan, t_axes: Sequence[TrimAxis], autorotation) -> None:
+    """No condition axis sets what a trim variable solves (``ValueError`` naming both)."""
+    driven = {a.target: a.variable for a in t_axes if a.drives == "condition"}
+    for a in pl.axes:
+        if a.kind == "condition" and a.key in driven:
+            hint = (" (autorotation with the descent given: autorotation='rotor_speed' solves the rotor speed)"
+                    if autorotation == "descent" else "")
+            raise ValueError(f"sweep axis {a.name}: the trim variable {driven[a.key]!r} solves {a.key} at every "
+                             f"point; drop the axis{hint}")
 
 
 def _parse(text) -> Distribution:
@@ -532,13 +544,7 @@ def define(
                           branch_check=bool(branch_check), trim_axes=t_axes,
                           trim_residuals=t_res, autorotation=autorotation, initial=initial, samples=table,
                           stability=bool(stability))
-    driven = {a.target: a.variable for a in t_axes if a.drives == "condition"}
-    for a in pl.axes:
-        if a.kind == "condition" and a.key in driven:
-            hint = (" (autorotation with the descent given: autorotation='rotor_speed' solves the rotor speed)"
-                    if autorotation == "descent" else "")
-            raise ValueError(f"sweep axis {a.name}: the trim variable {driven[a.key]!r} solves {a.key} at every "
-                             f"point; drop the axis{hint}")
+    _check_driven(pl, t_axes, autorotation)
     # the trim set is valid for this aircraft (names of its outputs, a free rotor for a rotor-speed axis)
     try:
         probe = RotorcraftTrim(ac, cond, settings=settings, axes=t_axes, residuals=t_res)
