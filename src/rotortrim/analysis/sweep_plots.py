@@ -225,7 +225,7 @@ def draw_fan(ds, keys: list[str] | None = None, x: str | None = None,
     x = x or (others[0] if others else None)
     qs = sorted({q for b in bands for q in b} | {0.5})
     stats = statistics(ds, qs)
-    ncols = min(len(keys), 3)
+    ncols = 2 if len(keys) == 4 else min(len(keys), 3)
     nrows = -(-len(keys) // ncols)
     fig = new_figure(5.0 * ncols, 4.0 * nrows)
     axes = np.atleast_1d(fig.subplots(nrows, ncols, squeeze=False)).ravel()
