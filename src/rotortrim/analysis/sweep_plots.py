@@ -212,10 +212,11 @@ def _display(ds, key: str) -> tuple[float, str, str]:
 @styled
 def draw_fan(ds, keys: list[str] | None = None, x: str | None = None,
              bands: tuple[tuple[float, float], ...] = ((0.05, 0.95), (0.25, 0.75))):
-    """Fan charts of a population (a sweep Dataset with a ``sample`` dimension): for each variable of ``keys``
+    """Fan charts of a population ``ds`` (a sweep Dataset with a ``sample`` dimension): for each variable of ``keys``
     (default the total power, the trim variables and, with stability, the largest real eigenvalue) its median
     over the converged samples against ``x`` (default the first other dimension) and the quantile ``bands``
-    shaded; with no other dimension, the histogram over the samples."""
+    shaded, in the units people read (kW, deg, SI otherwise); with no other dimension, the histogram over
+    the samples."""
     from rotortrim.sweeps.population import statistics
 
     if "sample" not in ds.dims:

@@ -85,7 +85,7 @@ class Distribution:
         return -math.inf, math.inf
 
     def value(self, u: float) -> float:
-        """The value at cumulative probability ``u`` in [0, 1) (the inverse CDF)."""
+        """The value (in the key's units) at cumulative probability ``u`` in [0, 1) (the inverse CDF)."""
         p = self.params
         if self.kind == "uniform":
             return p[0] + (p[1] - p[0]) * u
@@ -105,7 +105,7 @@ class Distribution:
 
 
 def parse_distribution(text: str) -> Distribution:
-    """A :class:`Distribution` from ``uniform:LOW:HIGH``, ``normal:MEAN:SD``, ``truncnormal:MEAN:SD:LOW:HIGH``
+    """A :class:`Distribution` from ``text``: ``uniform:LOW:HIGH``, ``normal:MEAN:SD``, ``truncnormal:MEAN:SD:LOW:HIGH``
     or ``list:V1,V2,...`` (numbers in the key's unit); ``ValueError`` naming what is allowed."""
     kind, sep, rest = str(text).strip().partition(":")
     if kind not in DISTRIBUTIONS or not sep:
@@ -132,7 +132,7 @@ class Samples:
         return len(self.values)
 
     def row(self, index: int) -> dict[str, float]:
-        """``{key: value}`` of sample ``index``."""
+        """``{key: value}`` of sample ``index`` (each value in its key's units, as in the file)."""
         return dict(zip(self.keys, self.values[index], strict=True))
 
     def to_json(self) -> str:
