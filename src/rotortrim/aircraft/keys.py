@@ -128,7 +128,7 @@ def resolve_key(ac: Aircraft, name: str) -> str:
         raise ValueError(f"definition key {name!r}: not a number (a name or a choice); only real-valued keys "
                          f"may vary{hint}")
     raise ValueError(f"definition key {name!r}: no such real-valued key in {ac.name}{hint} (the keys: "
-                     "'rotortrim aircraft show' or rotortrim.aircraft.keys.definition_keys)")
+                     "'rotortrim aircraft show NAME --json' or rotortrim.aircraft.keys.definition_keys)")
 
 
 def _text_keys(ac: Aircraft) -> set[str]:

@@ -411,7 +411,7 @@ def _population_axes(ac: Aircraft, axes, samples, n_samples, seed, design,
     chain length: a sample axis comes last; as the only axis every sample starts from a zero guess."""
     if isinstance(axes, Mapping):
         axes = [axis(k, v) if k in AXES or k in {s.key for _, s in AXES.values()}
-                else axis(resolve_key(ac, k), v) for k, v in axes.items()]
+                else axis(_definition_axis(ac, k), v) for k, v in axes.items()]
     axes = [a if isinstance(a, SweepAxis) else axis(*a) for a in axes]
     for a in axes:
         if a.kind == SAMPLE:
@@ -448,6 +448,15 @@ def _population_axes(ac: Aircraft, axes, samples, n_samples, seed, design,
     if not axes and chain_length is None:
         chain_length = 1
     return [*axes, SweepAxis(SAMPLE, tuple(float(i) for i in range(len(table))))], table, chain_length
+
+
+def _definition_axis(ac: Aircraft, name: str) -> str:
+    """The full key of the axis ``name`` that is not a condition or aircraft axis: a definition key of ``ac``,
+    else ``ValueError`` naming the axes allowed and what the key may mean."""
+    try:
+        return resolve_key(ac, name)
+    except ValueError as exc:
+        raise ValueError(f"sweep axis {name!r}: unknown; allowed: {', '.join(AXES)} or a definition key ({exc})") from None
 
 
 def _check_driven(pl: SweepPlan, t_axes: Sequence[TrimAxis], autorotation) -> None:
