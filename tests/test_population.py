@@ -189,6 +189,7 @@ def test_cli_population_writes_its_samples_and_fan_chart(tmp_path, capsys):
     assert main(argv) == 0
     text = capsys.readouterr().out
     assert "sample 0..1 (2)" in text and (tmp_path / "fig" / "fan.png").is_file()
+    assert "population: 2 samples (random, seed 5)" in text and "median" in text
     ds = SW.with_samples(SW.read_results(out))
     assert list(ds.dims) == ["speed_m_s", "surface.horizontal_stabilizer.area_m2", "sample"]
     assert ds["mass.mass_kg"].dims == ("sample",)

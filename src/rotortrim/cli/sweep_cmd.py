@@ -523,11 +523,47 @@ def report(ds, elapsed_s: float, out: str | None, files) -> str:
                          *([C.fmt(float(ds[S.TOTAL_POWER.key].values[j]) / 1e3, ".1f")] if power else []),
                          str(status[j])])
         lines.append(C.table(head, rows))
+    if "sample" in ds.dims and S.TOTAL_POWER.key in ds:
+        lines += _population_lines(ds)
     if out:
         lines.append(f"results: {out}")
     for f in files:
         lines.append(f"plot: {f}")
     return "\n".join(lines)
+
+
+def _population_lines(ds) -> list[str]:
+    """A population's statistics (:func:`rotortrim.sweeps.statistics`): the total power's 5, 50 and 95 %
+    quantiles over the converged samples [kW] and, with --stability, the probability of an unstable trim, at
+    each value of the first other axis (at most 12 rows; the other axes at their first value)."""
+    import json
+
+    import numpy as np
+
+    from rotortrim.sweeps.population import statistics
+
+    st = statistics(ds, (0.05, 0.5, 0.95))
+    spec = json.loads(ds.attrs.get("samples") or "{}").get("spec", {})
+    lines = [f"  population: {ds.sizes['sample']} samples ({spec.get('design', '?')}, seed {spec.get('seed', '?')}); "
+             "total power over the converged samples [kW]:"]
+    others = [d for d in ds.dims if d != "sample"]
+    x = others[0] if others else None
+    sel = {d: 0 for d in others[1:]}
+    p = st[S.TOTAL_POWER.key].isel(sel) / 1e3
+    head = [x or "", "5 %", "median", "95 %", "converged"] + (["P(unstable)"] if "unstable_probability" in st else [])
+    rows = []
+    for j in range(min(ds.sizes[x], 12) if x else 1):
+        at = {x: j} if x else {}
+        q = p.isel(at)
+        row = [f"{float(ds[x].values[j]):g}" if x else "all",
+               *(C.fmt(float(q.sel(quantile=v)), ".1f") for v in (0.05, 0.5, 0.95)),
+               f"{float(st['converged_fraction'].isel(sel).isel(at)):.0%}"]
+        if "unstable_probability" in st:
+            u = float(st["unstable_probability"].isel(sel).isel(at))
+            row.append("-" if np.isnan(u) else f"{u:.2f}")
+        rows.append(row)
+    lines.append(C.table(head, rows))
+    return lines
 
 
 __all__ = ["add_parser", "report", "run"]
