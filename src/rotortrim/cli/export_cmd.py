@@ -246,6 +246,10 @@ def add_parser(subparsers) -> None:
     _solver_args(i)
     i.add_argument("--out", type=C.output_path(), required=True, metavar="FILE.xml", help="the <initialize> file")
     i.add_argument("--json", type=C.output_path(allow_stdout=True), metavar="PATH|-", help="the trim as JSON")
+    i.add_argument("--script", type=C.output_path(), metavar="FILE.xml",
+                   help="also write a JSBSim script that starts the trim flying: loads the --out file, sets the "
+                   "controls, holds the aircraft while the rotor spins up from JSBSim's 1 rpm, releases it "
+                   "(JSBSim --script=FILE.xml)")
     i.set_defaults(func=run_ic)
 
 
@@ -309,6 +313,13 @@ def run_ic(args: argparse.Namespace) -> int:
     from rotortrim.adapters.export_jsbsim import initial_conditions_xml, write
 
     _need_model(args)
+    script = getattr(args, "script", None)
+    if script is not None and not str(args.model).startswith("jsbsim:"):
+        raise C.CliError(f"--script {script}: a JSBSim script needs a JSBSim model (--model jsbsim:...), not "
+                         f"--model {args.model}")
+    if script is not None and os.path.realpath(script) in {os.path.realpath(p) for p in (args.out, args.json)
+                                                           if p not in (None, "-")}:
+        raise C.CliError(f"--script {script}: the same file as --out or --json; give it a name of its own")
     condition = C.condition_from_args(args)
     problem = load_problem(args, condition)
     res = _solve(problem, args)
@@ -322,7 +333,13 @@ def run_ic(args: argparse.Namespace) -> int:
         write(args.out, initial_conditions_xml(problem.mapping, condition, res.x,
                                                note=f"residual norm {res.residual_norm:.3e} after {res.nit} "
                                                "iterations"))
+    if script is not None:
+        from rotortrim.adapters.export_jsbsim import start_script_xml
+
+        with guard.writing("--script", script):  # the IC by its absolute path (a relative one is read in the aircraft's folder)
+            write(script, start_script_xml(problem.mapping, condition, res.x, os.path.abspath(args.out),
+                                           dt_s=problem.dt))
     if args.json != "-":
         print(_report(d))
-        print(f"written: {args.out}")
+        print(f"written: {args.out}" + (f", {script}" if script is not None else ""))
     return C.EXIT_OK
