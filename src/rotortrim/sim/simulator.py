@@ -419,6 +419,44 @@ class Simulator:
             meta={"finite": n >= 0, "controls_rad": u, "condition": condition.to_dict()},
         )
 
+    def advance(
+        self,
+        x0: np.ndarray,
+        controls: dict[str, float] | np.ndarray | None,
+        condition: FlightCondition,
+        steps: int,
+        hold: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray, bool]:
+        """``steps`` whole time steps from ``x0`` (copied), for a caller that steps the model itself (a
+        co-simulation FMU): unlike :meth:`run`, any number of steps, not whole revolutions; 0 steps give the
+        outputs at ``x0``.
+
+        Returns
+        -------
+        state : ndarray, shape (n_x,)
+            The state after the last step (SI, rad).
+        outputs : ndarray, shape (n_y,)
+            The outputs at that state (:attr:`output_signals`).
+        finite : bool
+            Whether the state stayed finite (if not, the run stopped where it went non-finite).
+        """
+        if isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or not 0 <= steps <= 10**7:
+            raise ValueError(f"steps = {steps!r}: must be a whole number of time steps, 0..1e7")
+        n = int(steps)
+        x = np.array(x0, dtype=float)
+        self._check_states(x)
+        dt = self.dt_for(x[L.X_OMEGA])
+        u = controls_array(controls)
+        en = np.array(condition.environment(), dtype=float)
+        nx, ny = self.n_states, self.n_outputs
+        rec = np.zeros((n + 1, nx + ny))
+        s = np.zeros((N_STAGES_MAX + 1, nx))
+        y_avg, y, work = np.zeros(ny), np.zeros(ny), np.zeros(self.n_work)
+        done = entries.run_chunk(x, u, en, hold, METHODS[self.method], dt, n, 1, 0, n, self.model, y_avg, rec,
+                                 s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work)
+        finite = done >= 0 and bool(np.all(np.isfinite(rec[-1])))
+        return x, rec[-1, nx:].copy(), finite
+
     def run_batch(
         self,
         x0: np.ndarray,
