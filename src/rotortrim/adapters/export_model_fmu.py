@@ -199,7 +199,7 @@ def model_fmu(path: str | os.PathLike, sim: Simulator, condition: FlightConditio
             description=description or f"rotortrim built-in model of {sim.aircraft.name} at a trim",
             variables=variables, cosimulation_attrs=cs,
             default_experiment={"startTime": 0.0, "stopTime": 10.0, "stepSize": step}).encode("utf-8")
-        written = write_fmu(path, members)  # type: ignore[arg-type]
+        written = write_fmu(path, members)
     return {"path": str(written), "guid": root.get("guid"), "model_identifier": identifier, "step_size_s": step,
             "variables": len(variables)}
 

@@ -218,11 +218,12 @@ def _solver_args(p: argparse.ArgumentParser) -> None:
 
 
 def add_parser(subparsers) -> None:
-    """Wire ``rotortrim export jsbsim`` and ``rotortrim export jsbsim-ic``."""
-    p = subparsers.add_parser("export", help="write trims as files a simulator loads (JSBSim tables, initial conditions)",
+    """Wire ``rotortrim export jsbsim``, ``rotortrim export jsbsim-ic`` and ``rotortrim export fmu``."""
+    p = subparsers.add_parser("export", help="write trims as files a simulator loads (JSBSim tables, initial "
+                              "conditions and a start script, FMUs)",
                               description="Trim a model (--model) and write the trims for a simulator. Exit code 0: "
                               "written, 1: a trim did not converge (nothing written), 2: bad input.")
-    sub = p.add_subparsers(dest="format", metavar="{jsbsim,jsbsim-ic}")
+    sub = p.add_subparsers(dest="format", metavar="{jsbsim,jsbsim-ic,fmu}")
     sub.required = True
     t = sub.add_parser("jsbsim", help="a sweep as a JSBSim <system> of trim tables against speed and altitude",
                        description="Trim at every speed and altitude and write the trim variables as JSBSim "
@@ -251,6 +252,9 @@ def add_parser(subparsers) -> None:
                    "controls, holds the aircraft while the rotor spins up from JSBSim's 1 rpm, releases it "
                    "(JSBSim --script=FILE.xml)")
     i.set_defaults(func=run_ic)
+    from rotortrim.cli import export_fmu_cmd
+
+    export_fmu_cmd.add_parser(sub)  # rotortrim export fmu: the built-in model (or its linear model) as an FMU
 
 
 def _need_model(args) -> None:

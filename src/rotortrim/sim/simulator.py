@@ -233,7 +233,7 @@ class Simulator:
         gear0 = p.rp[0, L.R_GEAR] if p.rp.shape[0] else 1.0
         self.gear_main: float = float(gear0)
         self.omega_main_rad_s = p.omega_ref_rad_s * gear0
-        self.dt_s = 2.0 * math.pi / (self.omega_main_rad_s * steps_per_rev)
+        self.dt_s: float = 2.0 * math.pi / (self.omega_main_rad_s * steps_per_rev)
         self.state_signals: tuple[S.Signal, ...] = p.state_signals
         self.output_signals: tuple[S.Signal, ...] = p.output_signals
         self.model: tuple[np.ndarray, ...] = (p.rp, p.bp, p.st, p.sp, p.fp, p.mp, p.dp, p.af_data, p.af_grid)
