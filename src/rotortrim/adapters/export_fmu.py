@@ -17,6 +17,7 @@ starting at the trim's, range ``limits.INPUTS["control_deg"]``; outputs the line
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -98,6 +99,7 @@ def _source(model: Any, guid: str, header: str) -> str:
     lim = limits.INPUTS["control_deg"]
     fill = {"HEADER": header.replace("*/", "* /"), "NX": str(n), "NU": str(m), "GUID": guid,
             "A": c_array(a), "B": c_array(b), "X0": c_array(x0), "U0": c_array(u0),
+            "UNAMES": "{" + ", ".join(json.dumps(sig.name) for sig in model.input_signals) + "}",
             "UMIN": c_array(np.full(m, math.radians(lim.lo))), "UMAX": c_array(np.full(m, math.radians(lim.hi)))}
     text = _TEMPLATE.read_text(encoding="utf-8")
     for k, v in fill.items():

@@ -59,6 +59,7 @@ static const double X_TRIM[NX] = @X0@;
 static const double U_TRIM[NU] = @U0@;
 static const double U_MIN[NU] = @UMIN@;
 static const double U_MAX[NU] = @UMAX@;
+static const char *const U_NAME[NU] = @UNAMES@;
 
 typedef struct {
     fmi2CallbackLogger logger;
@@ -205,8 +206,8 @@ FMI2_Export fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[
     for (size_t i = 0; i < n; i++) {
         if (vr[i] >= NU) return fail(m, "fmi2SetReal: value reference %u is not an input (inputs: 0..%d)", vr[i], NU - 1);
         if (!isfinite(value[i]) || value[i] < U_MIN[vr[i]] || value[i] > U_MAX[vr[i]])
-            return fail(m, "input %u = %g rad: outside its range %g .. %g rad", vr[i], value[i], U_MIN[vr[i]],
-                        U_MAX[vr[i]]);
+            return fail(m, "input %s = %g rad: outside its range %g .. %g rad", U_NAME[vr[i]], value[i],
+                        U_MIN[vr[i]], U_MAX[vr[i]]);
         m->u[vr[i]] = value[i];
     }
     return fmi2OK;
