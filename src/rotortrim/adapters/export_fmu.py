@@ -43,15 +43,15 @@ _TEMPLATE = Path(__file__).with_name("data") / "linear_fmu.c"
 
 
 def model_identifier(path: str | os.PathLike) -> str:
-    """The FMU's model identifier from its file name: the stem with every character that is not a C
+    """The FMU's model identifier from its file name ``path``: the stem with every character that is not a C
     identifier's replaced by ``_`` (and a leading ``_`` before a digit)."""
     stem = re.sub(r"\W", "_", Path(path).stem, flags=re.ASCII) or "model"
     return f"_{stem}" if stem[0].isdigit() else stem
 
 
 def c_array(values: np.ndarray) -> str:
-    """A C initialiser of a 1-D or 2-D float64 array, every number exact (``repr``); ``ValueError`` for a
-    non-finite value."""
+    """A C initialiser of ``values``, a 1-D or 2-D float64 array (any unit, kept: SI in the FMUs), every number
+    exact (``repr``); ``ValueError`` for a non-finite value."""
     a = np.asarray(values, dtype=float)
     if not np.all(np.isfinite(a)):
         raise ValueError("c_array: a value is not finite")

@@ -135,8 +135,9 @@ SPIN_UP_S = 300.0
 
 
 def calibrated_airspeed_m_s(true_airspeed_m_s: float, altitude_m: float) -> float:
-    """Calibrated airspeed [m/s] of a true airspeed [m/s] at an ISA altitude [m] (subsonic compressible pitot
-    relation: the impact pressure ``qc = p ((1 + 0.2 M^2)^3.5 - 1)`` read at sea level)."""
+    """Calibrated airspeed [m/s] of the true airspeed ``true_airspeed_m_s`` [m/s] at the ISA altitude
+    ``altitude_m`` [m] (subsonic compressible pitot relation: the impact pressure
+    ``qc = p ((1 + 0.2 M^2)^3.5 - 1)`` read at sea level)."""
     _, p, _, a = isa(altitude_m)
     _, p0, _, a0 = isa(0.0)
     mach = true_airspeed_m_s / a

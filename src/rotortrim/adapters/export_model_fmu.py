@@ -43,7 +43,6 @@ from rotortrim.aircraft.toml_format import toml_string
 from rotortrim.aircraft.toml_writer import dump_aircraft_toml
 from rotortrim.condition import FlightCondition
 from rotortrim.model import layout as L
-from rotortrim.sim.simulator import Simulator
 
 __all__ = ["BUILD_TIMEOUT_S", "ROTOR_LOADS", "model_fmu", "model_fmu_spec", "trim_mapping_toml"]
 
@@ -66,7 +65,7 @@ def _start_range(sig: S.Signal) -> tuple[float | None, float | None]:
     return None, None
 
 
-def _variables(sim: Simulator, condition: FlightCondition, state: np.ndarray, controls: np.ndarray) -> list[FmuVariable]:
+def _variables(sim: Any, condition: FlightCondition, state: np.ndarray, controls: np.ndarray) -> list[FmuVariable]:
     """Parameters, inputs, outputs in value-reference order."""
     alt = limits.CONDITION["altitude_m"]
     ctl = limits.INPUTS["control_deg"]
@@ -87,15 +86,25 @@ def _variables(sim: Simulator, condition: FlightCondition, state: np.ndarray, co
     return out
 
 
-def _output_signals(sim: Simulator) -> list[S.Signal]:
+def _output_signals(sim: Any) -> list[S.Signal]:
     names = [s.name for s in (*S.ACCELERATIONS, *S.DRIVETRAIN_OUTPUTS)]
     names += [f"{r.name}.{k}" for r in sim.aircraft.rotors for k in ROTOR_LOADS]
     by_name = {s.name: s for s in sim.output_signals}
     return [by_name[n] for n in names]
 
 
-def model_fmu_spec(sim: Simulator, condition: FlightCondition, state, controls) -> dict[str, Any]:
-    """The content of ``resources/rotortrim_fmu.json``: what the slave reads (module docstring)."""
+def model_fmu_spec(sim: Any, condition: FlightCondition, state, controls) -> dict[str, Any]:
+    """The content of ``resources/rotortrim_fmu.json``: what the slave reads (module docstring).
+
+    Parameters
+    ----------
+    sim : rotortrim.sim.simulator.Simulator
+        The aircraft, integrator and steps per revolution.
+    condition : FlightCondition
+        The trim's flight condition (SI).
+    state, controls : array
+        The trim's settled state (SI, rad) and controls [rad].
+    """
     state = np.asarray(state, dtype=float)
     controls = np.asarray(controls, dtype=float)
     if state.shape != (sim.n_states,) or controls.shape != (len(S.CONTROLS),):
@@ -116,7 +125,7 @@ def model_fmu_spec(sim: Simulator, condition: FlightCondition, state, controls) 
     }
 
 
-def _aircraft_files(sim: Simulator, folder: Path) -> list[Path]:
+def _aircraft_files(sim: Any, folder: Path) -> list[Path]:
     """``aircraft.toml`` (and ``airfoils/``, the airfoil files that are not built in, the TOML pointing at
     them relative to itself) in ``folder``."""
     from rotortrim.airfoils import builtin_airfoils
@@ -152,7 +161,7 @@ def _pythonfmu_build(folder: Path, project: Sequence[Path]) -> Path:
     return built
 
 
-def model_fmu(path: str | os.PathLike, sim: Simulator, condition: FlightCondition, state, controls, *,
+def model_fmu(path: str | os.PathLike, sim: Any, condition: FlightCondition, state, controls, *,
               name: str = "", description: str = "") -> dict:
     """Write the FMU of ``sim``'s aircraft starting at the trim ``state`` / ``controls`` [SI, rad].
 
@@ -160,7 +169,7 @@ def model_fmu(path: str | os.PathLike, sim: Simulator, condition: FlightConditio
     ----------
     path : str or path-like
         The ``.fmu`` file (written to a temporary file beside it and renamed: complete or absent).
-    sim : Simulator
+    sim : rotortrim.sim.simulator.Simulator
         The aircraft, integrator and steps per revolution of the trim.
     condition : FlightCondition
         The trim's flight condition (the FMU's air; its altitude is a parameter).
@@ -204,7 +213,7 @@ def model_fmu(path: str | os.PathLike, sim: Simulator, condition: FlightConditio
             "variables": len(variables)}
 
 
-def trim_mapping_toml(fmu_path: str | os.PathLike, mapping_path: str | os.PathLike, sim: Simulator,
+def trim_mapping_toml(fmu_path: str | os.PathLike, mapping_path: str | os.PathLike, sim: Any,
                       variables: Sequence[Any], *, settle_revolutions: int = 4, average_revolutions: int = 1,
                       timeout_s: float = 300.0) -> str:
     """The mapping that trims the FMU at ``fmu_path`` in hold mode as the built-in trim does.
@@ -213,7 +222,7 @@ def trim_mapping_toml(fmu_path: str | os.PathLike, mapping_path: str | os.PathLi
     ----------
     fmu_path, mapping_path : path
         The FMU and the mapping file (``model.path`` is written relative to the mapping where it can be).
-    sim : Simulator
+    sim : rotortrim.sim.simulator.Simulator
         The FMU's aircraft (its model step is the communication step, a revolution its period).
     variables : sequence of rotortrim.solver.Variable
         The built-in trim's variables (their names, ranges, scales, perturbations and limiters); each must be

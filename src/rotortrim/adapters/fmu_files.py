@@ -27,7 +27,7 @@ from rotortrim import signals as S
 from rotortrim._io import atomic_write
 from rotortrim._version import __version__
 
-__all__ = ["FmuVariable", "model_variables_xml", "new_guid", "platform_folder", "unit_definitions", "write_fmu"]
+__all__ = ["FmuVariable", "model_description", "model_variables_xml", "new_guid", "platform_folder", "unit_definitions", "write_fmu"]
 
 #: SI base-unit exponents (kg, m, s, rad) of every unit an exported variable may carry (signals.UNIT_SUFFIX
 #: units; "" is dimensionless and gets no unit).
@@ -132,8 +132,8 @@ def _variable_xml(v: FmuVariable, ref: int) -> str:
 
 
 def model_variables_xml(variables: Sequence[FmuVariable], first_reference: int = 0) -> tuple[str, str]:
-    """``<ModelVariables>`` (value references from ``first_reference`` in order) and ``<ModelStructure>``
-    (every output calculated from the states alone: no direct feed-through of an input)."""
+    """``<ModelVariables>`` of ``variables`` (value references from ``first_reference`` in order) and
+    ``<ModelStructure>`` (every output calculated from the states alone: no direct feed-through of an input)."""
     rows = [_variable_xml(v, first_reference + i) for i, v in enumerate(variables)]
     outputs = [i + 1 for i, v in enumerate(variables) if v.causality == "output"]
     unknowns = "\n".join(f'      <Unknown index="{i}" dependencies=""/>' for i in outputs)
@@ -149,7 +149,23 @@ def model_description(*, model_name: str, model_identifier: str, guid: str, desc
                       variables: Sequence[FmuVariable], cosimulation_attrs: Mapping[str, str],
                       source_files: Sequence[str] = (), default_experiment: Mapping[str, float] | None = None,
                       first_reference: int = 0) -> str:
-    """The whole FMI 2.0 co-simulation ``modelDescription.xml``."""
+    """The whole FMI 2.0 co-simulation ``modelDescription.xml``.
+
+    Parameters
+    ----------
+    model_name, model_identifier, guid, description : str
+        The model's attributes (the identifier names the binary and the sources).
+    variables : sequence of FmuVariable
+        In value-reference order from ``first_reference``.
+    cosimulation_attrs : mapping
+        The ``<CoSimulation>`` element's other attributes (capability flags).
+    source_files : sequence of str, optional
+        Files under ``sources/`` (a source FMU).
+    default_experiment : mapping, optional
+        ``startTime``, ``stopTime``, ``stepSize`` [s].
+    first_reference : int, optional
+        The first value reference.
+    """
     mv, ms = model_variables_xml(variables, first_reference)
     cs = " ".join(f'{k}="{v}"' for k, v in {"modelIdentifier": model_identifier, **cosimulation_attrs}.items())
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',

@@ -431,6 +431,19 @@ class Simulator:
         co-simulation FMU): unlike :meth:`run`, any number of steps, not whole revolutions; 0 steps give the
         outputs at ``x0``.
 
+        Parameters
+        ----------
+        x0 : ndarray, shape (n_x,)
+            Initial state (SI, angles in rad), copied.
+        controls : dict, ndarray or None
+            Pilot controls, as :meth:`run` takes them (an array in rad).
+        condition : FlightCondition
+            The air (density [kg/m^3], speed of sound [m/s], gravity [m/s^2]).
+        steps : int
+            Time steps of :meth:`dt_for` the initial rotor speed [s] each.
+        hold : bool, optional
+            Hold mode (default True) or free flight.
+
         Returns
         -------
         state : ndarray, shape (n_x,)
