@@ -20,6 +20,7 @@ nav:
   - Command line: cli.md
   - Aircraft definitions: aircraft.md
   - Models we did not write (JSBSim, FMI): adapters.md
+  - Exporting the trimmed model (FMU, JSBSim start): export.md
   - Validation: validation.md
   - Gallery: gallery.md
   - Performance: performance.md

@@ -158,7 +158,9 @@ def linear_fmu(path: str | os.PathLike, model: Any, *, name: str = "rotortrim li
         default_experiment={"startTime": 0.0, "stopTime": stop_time_s, "stepSize": step_size_s})
     files: dict[str, bytes | str | Path] = {"modelDescription.xml": md, f"sources/{identifier}.c": source}
     cc = find_compiler() if compiler is None else (compiler or None)
-    binary, build = None, "no binary: source-only FMU (no C compiler found; compile sources/*.c for the target)"
+    binary, build = None, ("no binary: source-only FMU, as asked (compile sources/*.c for the target)"
+                           if compiler is False else
+                           "no binary: source-only FMU (no C compiler found; compile sources/*.c for the target)")
     if cc:
         lib, build = _compile(source, identifier, str(cc))
         where = platform_folder()

@@ -44,7 +44,7 @@ from rotortrim.aircraft.toml_writer import dump_aircraft_toml
 from rotortrim.condition import FlightCondition
 from rotortrim.model import layout as L
 
-__all__ = ["BUILD_TIMEOUT_S", "ROTOR_LOADS", "model_fmu", "model_fmu_spec", "trim_mapping_toml"]
+__all__ = ["BUILD_TIMEOUT_S", "ROTOR_LOADS", "check_trim_variables", "model_fmu", "model_fmu_spec", "trim_mapping_toml"]
 
 #: Longest the pythonfmu build may take [s].
 BUILD_TIMEOUT_S = 300.0
@@ -213,6 +213,16 @@ def model_fmu(path: str | os.PathLike, sim: Any, condition: FlightCondition, sta
             "variables": len(variables)}
 
 
+def check_trim_variables(names: Sequence[str]) -> None:
+    """``ValueError`` unless every trim variable of ``names`` is one the FMU takes: a control (its input) or
+    the attitude ``pitch`` / ``roll`` (its start parameters ``start.theta`` / ``start.phi``)."""
+    allowed = [*(s.name for s in S.CONTROLS), "pitch", "roll"]
+    bad = [n for n in names if n not in allowed]
+    if bad:
+        raise ValueError(f"trim variable {bad[0]!r}: the exported FMU takes the controls and the attitudes "
+                         f"(pitch, roll) as trim variables; allowed: {', '.join(allowed)}")
+
+
 def trim_mapping_toml(fmu_path: str | os.PathLike, mapping_path: str | os.PathLike, sim: Any,
                       variables: Sequence[Any], *, settle_revolutions: int = 4, average_revolutions: int = 1,
                       timeout_s: float = 300.0) -> str:
@@ -237,12 +247,8 @@ def trim_mapping_toml(fmu_path: str | os.PathLike, mapping_path: str | os.PathLi
     ValueError
         A variable that the FMU does not take (a trim of the rotor speed or of a flight-condition field).
     """
-    controls = {s.name for s in S.CONTROLS}
+    check_trim_variables([v.name for v in variables])
     attitude = {"pitch": ("theta", "start.theta"), "roll": ("phi", "start.phi")}
-    bad = [v.name for v in variables if v.name not in controls and v.name not in attitude]
-    if bad:
-        raise ValueError(f"trim variable {bad[0]!r}: the exported FMU takes the controls and the attitudes "
-                         f"(pitch, roll) as trim variables; allowed: {', '.join([*sorted(controls), *attitude])}")
     dt = float(sim.dt_s)
     period = sim.steps_per_rev * dt
     fmu, mp = Path(fmu_path).resolve(), Path(mapping_path).resolve()

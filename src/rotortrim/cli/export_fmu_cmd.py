@@ -96,6 +96,18 @@ def _check(args: argparse.Namespace) -> str | None:
     return mapping
 
 
+def _mapping_problem(aircraft) -> str | None:
+    """Why no mapping can trim the FMU of ``aircraft`` again (its [trim] table's variables), or None."""
+    from rotortrim.adapters.export_model_fmu import check_trim_variables
+    from rotortrim.problems.configuration import axis_specs
+
+    try:
+        check_trim_variables([spec[0] for spec in axis_specs(aircraft)[0]])
+    except ValueError as exc:
+        return f"{exc} (its [trim] table)"
+    return None
+
+
 def _write(args: argparse.Namespace, trimmed, condition, mapping: str | None) -> dict:
     p = trimmed.problem
     note = f"trim at {condition.describe()}, residual norm {trimmed.residual_norm:.3e}"
@@ -111,19 +123,16 @@ def _write(args: argparse.Namespace, trimmed, condition, mapping: str | None) ->
     from rotortrim._io import atomic_write_text
     from rotortrim.adapters.export_model_fmu import model_fmu, trim_mapping_toml
 
-    assert mapping is not None
-    try:
-        text = trim_mapping_toml(args.out, mapping, p.simulator, p.variables)
-    except ValueError as exc:
-        raise C.CliError(f"--aircraft {args.aircraft}: {exc}") from None
+    text = None if mapping is None else trim_mapping_toml(args.out, mapping, p.simulator, p.variables)
     try:
         with guard.writing("--out", args.out):
             info = model_fmu(args.out, p.simulator, condition, trimmed.state, trimmed.controls_rad,
                              description=f"rotortrim built-in model of {p.simulator.aircraft.name}: {note}")
     except RuntimeError as exc:
         raise C.CliError(f"--out {args.out}: {exc}; nothing was written") from None
-    with guard.writing("--mapping-out", mapping):
-        atomic_write_text(mapping, text)
+    if mapping is not None and text is not None:
+        with guard.writing("--mapping-out", mapping):
+            atomic_write_text(mapping, text)
     return {**info, "mapping": mapping}
 
 
@@ -135,6 +144,11 @@ def run(args: argparse.Namespace) -> int:
     mapping = _check(args)
     aircraft = C.aircraft_from_args(args)
     condition = C.condition_from_args(args)
+    no_mapping = None if args.linear else _mapping_problem(aircraft)
+    if no_mapping is not None:  # the FMU is written, its mapping cannot be: refused if asked for by name
+        if args.mapping_out is not None:
+            raise C.CliError(f"--mapping-out {args.mapping_out}: --aircraft {args.aircraft}: {no_mapping}")
+        mapping = None
     try:
         trimmed = trim(aircraft, condition, epsilon=args.epsilon, max_iterations=args.max_iterations,
                        settings=TrimSettings(integrator=args.integrator, steps_per_rev=args.steps_per_rev))
@@ -145,6 +159,8 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return C.EXIT_FAILED
     info = _write(args, trimmed, condition, mapping)
+    if no_mapping is not None:
+        print(f"rotortrim export: note: no mapping written: {no_mapping}", file=sys.stderr)
     data = {"rotortrim_version": __version__, "kind": "linear" if args.linear else "nonlinear", **info,
             "aircraft": {"name": aircraft.name, "source": aircraft.source}, "condition": condition.describe(),
             "trim": trimmed.to_dict(include_history=False)}
