@@ -257,3 +257,16 @@ def test_export_fmu_bad_flags_exit_2_before_the_trim(tmp_path, capsys):
         assert main(["export", "fmu", *flags]) == 2, flags
         assert needle in capsys.readouterr().err, flags
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_definition_with_other_trim_variables_gets_its_fmu_but_no_mapping(tmp_path, capsys):
+    """The autogyro trims its rotor speed: the FMU is written (any definition), the mapping cannot express
+    that variable - a note, and exit 2 before the trim where --mapping-out asks for it by name."""
+    pytest.importorskip("pythonfmu", reason="the nonlinear FMU is built with pythonfmu")
+    fmu = tmp_path / "autogyro.fmu"
+    assert main(["export", "fmu", "--aircraft", "autogyro", "--speed", "30", "--out", str(fmu),
+                 "--mapping-out", str(tmp_path / "a.toml")]) == 2
+    assert "'rotor_speed'" in capsys.readouterr().err and not fmu.exists()
+    assert main(["export", "fmu", "--aircraft", "autogyro", "--speed", "30", "--out", str(fmu)]) == 0
+    assert "no mapping written" in capsys.readouterr().err
+    assert validate_fmu(str(fmu)) == [] and sorted(p.name for p in tmp_path.iterdir()) == ["autogyro.fmu"]
