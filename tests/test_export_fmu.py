@@ -270,3 +270,22 @@ def test_a_definition_with_other_trim_variables_gets_its_fmu_but_no_mapping(tmp_
     assert main(["export", "fmu", "--aircraft", "autogyro", "--speed", "30", "--out", str(fmu)]) == 0
     assert "no mapping written" in capsys.readouterr().err
     assert validate_fmu(str(fmu)) == [] and sorted(p.name for p in tmp_path.iterdir()) == ["autogyro.fmu"]
+
+
+def test_model_fmu_refuses_a_start_value_outside_its_range(exported):
+    """start.theta = 3 rad (beyond 90 deg): the FMU's setter refuses it (an FMI error status, not a silent
+    flight from an impossible attitude); a value within the range runs."""
+    fmu, _, info = exported
+    script = textwrap.dedent(f'''
+        import fmpy
+        run = lambda v: fmpy.simulate_fmu({str(fmu)!r}, stop_time={2 * info["step_size_s"]!r},
+                                          step_size={info["step_size_s"]!r}, start_values={{"start.theta": v}})
+        try:
+            run(3.0)
+        except Exception as exc:
+            print("refused:", exc)
+        print("ran:", len(run(0.01)))
+    ''')
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "refused: fmi2SetReal failed" in proc.stdout and "ran: 3" in proc.stdout, proc.stdout

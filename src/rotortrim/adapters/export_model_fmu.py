@@ -120,8 +120,9 @@ def model_fmu_spec(sim: Any, condition: FlightCondition, state, controls) -> dic
         "state_outputs": {s.name: s.index for s in (*S.BODY_STATES, S.DRIVETRAIN_STATES[1])},
         "outputs": {s.name: s.index for s in outs}, "omega_index": L.X_OMEGA,
         "power_outputs": [s.index for s in outs if s.name.endswith(".power")],
-        "variables": [{"name": v.name, "causality": v.causality, "kind": v.kind,
-                       **({"start": v.start} if v.start is not None else {})} for v in variables],
+        "variables": [{"name": v.name, "causality": v.causality, "kind": v.kind, "unit": v.unit,
+                       **{k: getattr(v, k) for k in ("start", "min", "max") if getattr(v, k) is not None}}
+                      for v in variables],
     }
 
 

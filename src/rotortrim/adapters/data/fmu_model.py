@@ -65,7 +65,11 @@ class RotortrimModel(Fmi2Slave):
         def get(name=name):
             return self.values[name]
 
+        lo, hi, unit = v.get("min", -math.inf), v.get("max", math.inf), v.get("unit", "")
+
         def set_(value, name=name):
+            if kind is Real and not (math.isfinite(value) and lo <= value <= hi):
+                raise ValueError(f"{name} = {value!r} {unit}: outside its range {lo:g} .. {hi:g} {unit}")
             self.values[name] = value
 
         setter = None if v["causality"] == "output" else set_
