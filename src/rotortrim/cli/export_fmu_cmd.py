@@ -158,7 +158,13 @@ def run(args: argparse.Namespace) -> int:
         print(f"rotortrim export: the trim did not converge: {trimmed.message}; {args.out} not written",
               file=sys.stderr)
         return C.EXIT_FAILED
-    info = _write(args, trimmed, condition, mapping)
+    try:
+        info = _write(args, trimmed, condition, mapping)
+    except C.CliError:
+        raise
+    except ValueError as exc:  # the model at the trim: a linearisation that went non-finite
+        print(f"rotortrim export: {exc}; {args.out} not written", file=sys.stderr)
+        return C.EXIT_FAILED
     if no_mapping is not None:
         print(f"rotortrim export: note: no mapping written: {no_mapping}", file=sys.stderr)
     data = {"rotortrim_version": __version__, "kind": "linear" if args.linear else "nonlinear", **info,
