@@ -80,9 +80,32 @@ def test_linear_fmu_is_valid_self_contained_and_carries_units(linear):
             assert b"Py_" not in z.read(info["binary"])  # no Python in it
 
 
+@pytest.fixture(scope="module")
+def linear3(linear, tmp_path_factory):
+    model = linear[0]
+    path = tmp_path_factory.mktemp("linear3") / "bell206_linear3.fmu"
+    return model, path, linear_fmu(path, model, description="bell206 at 30 m/s, 500 m", fmi_version="3.0")
+
+
+def test_linear_fmi3_fmu_is_valid(linear3):
+    model, path, info = linear3
+    assert validate_fmu(str(path)) == []
+    md = fmpy.read_model_description(str(path))
+    assert md.fmiVersion == "3.0" and md.coSimulation is not None
+    by_name = {v.name: v for v in md.modelVariables}
+    assert by_name["time"].causality == "independent"
+    assert all(by_name[s.name].unit == s.unit for s in (*model.state_signals, *model.input_signals))
+    with zipfile.ZipFile(path) as z:
+        names = set(z.namelist())
+    assert {"sources/buildDescription.xml", f"sources/{info['model_identifier']}.c"} <= names
+    if info["binary"]:
+        assert info["binary"].startswith("binaries/") and "-" in info["binary"].split("/")[1]  # x86_64-linux
+
+
 @needs_cc
-def test_linear_step_response_equals_python_control(linear):
-    model, path, info = linear
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_linear_step_response_equals_python_control(linear, linear3, version):
+    model, path, info = linear if version == "2.0" else linear3
     assert info["binary"] is not None, info["build"]
     t = np.arange(round(T_END / H) + 1) * H
     ss = model.to_statespace()
@@ -252,6 +275,8 @@ def test_export_fmu_bad_flags_exit_2_before_the_trim(tmp_path, capsys):
         (["--no-compile", "--out", str(out)], "--no-compile"),
         (["--out", str(out), "--mapping-out", str(out)], "the same file"),
         (["--speed", "400", "--out", str(out)], "--speed"),
+        (["--fmi-version", "3.0", "--out", str(out)], "--fmi-version"),
+        (["--linear", "--fmi-version", "1.0", "--out", str(out)], "--fmi-version"),
     ]
     for flags, needle in cases:
         assert main(["export", "fmu", *flags]) == 2, flags

@@ -1,8 +1,10 @@
-"""The linear model at a trim as a self-contained FMI 2.0 co-simulation FMU (C source, no Python on the target).
+"""The linear model at a trim as a self-contained FMI 2.0 or 3.0 co-simulation FMU (C source, no Python on the
+target).
 
 :func:`linear_fmu` writes ``modelDescription.xml``, ``sources/<id>.c`` (always) and, where a C compiler
 is found, ``binaries/<platform>/<id>.<so|dylib>`` compiled at export. The C file is
-``rotortrim/adapters/data/linear_fmu.c`` with the model's numbers filled in (every float64 written with
+``rotortrim/adapters/data/linear_core.c`` (the model) and ``linear_fmi2.c`` or ``linear_fmi3.c`` (the FMI
+functions) with the model's numbers filled in (every float64 written with
 ``repr``, so exactly): the FMU integrates ``dx' = A dx + B du`` exactly for inputs held over each
 communication step (zero-order hold), by the matrix exponential of ``[A B; 0 0] h`` computed inside the FMU
 for the step size ``h`` it is given (once per step size). That is also what python-control's
@@ -33,13 +35,44 @@ import numpy as np
 from rotortrim import limits
 from rotortrim import signals as S
 from rotortrim._version import __version__
-from rotortrim.adapters.fmu_files import FmuVariable, model_description, new_guid, platform_folder, write_fmu
+from rotortrim.adapters.fmu_files import (
+    FmuVariable,
+    build_description3,
+    model_description,
+    model_description3,
+    new_guid,
+    platform_folder,
+    platform_tuple3,
+    write_fmu,
+)
 
-__all__ = ["COMPILE_TIMEOUT_S", "c_array", "find_compiler", "linear_fmu", "model_identifier"]
+__all__ = ["COMPILE_TIMEOUT_S", "FMI_VERSIONS", "c_array", "find_compiler", "linear_fmu", "model_identifier"]
 
 #: Longest a compilation at export may take [s] before it is abandoned (the FMU is then written source-only).
 COMPILE_TIMEOUT_S = 120.0
-_TEMPLATE = Path(__file__).with_name("data") / "linear_fmu.c"
+_DATA = Path(__file__).with_name("data")
+#: The FMI versions :func:`linear_fmu` writes.
+FMI_VERSIONS = ("2.0", "3.0")
+#: The FMI 3.0 API functions the linear FMU implements; the others of the standard it exports as stubs that
+#: report an error (an importer such as FMPy loads every one).
+_FMI3_IMPLEMENTED = {"GetVersion", "SetDebugLogging", "InstantiateCoSimulation", "InstantiateModelExchange",
+                     "InstantiateScheduledExecution", "FreeInstance", "EnterInitializationMode",
+                     "ExitInitializationMode", "EnterStepMode", "Terminate", "Reset", "GetFloat64", "SetFloat64",
+                     "DoStep"}
+_FMI3_API = (
+    "GetVersion SetDebugLogging InstantiateModelExchange InstantiateCoSimulation InstantiateScheduledExecution "
+    "FreeInstance EnterInitializationMode ExitInitializationMode EnterEventMode Terminate Reset GetFloat32 "
+    "GetFloat64 GetInt8 GetUInt8 GetInt16 GetUInt16 GetInt32 GetUInt32 GetInt64 GetUInt64 GetBoolean GetString "
+    "GetBinary GetClock SetFloat32 SetFloat64 SetInt8 SetUInt8 SetInt16 SetUInt16 SetInt32 SetUInt32 SetInt64 "
+    "SetUInt64 SetBoolean SetString SetBinary SetClock GetNumberOfVariableDependencies GetVariableDependencies "
+    "GetFMUState SetFMUState FreeFMUState SerializedFMUStateSize SerializeFMUState DeserializeFMUState "
+    "GetDirectionalDerivative GetAdjointDerivative EnterConfigurationMode ExitConfigurationMode "
+    "GetIntervalDecimal GetIntervalFraction GetShiftDecimal GetShiftFraction SetIntervalDecimal "
+    "SetIntervalFraction SetShiftDecimal SetShiftFraction EvaluateDiscreteStates UpdateDiscreteStates "
+    "EnterContinuousTimeMode CompletedIntegratorStep SetTime SetContinuousStates GetContinuousStateDerivatives "
+    "GetEventIndicators GetContinuousStates GetNominalsOfContinuousStates GetNumberOfEventIndicators "
+    "GetNumberOfContinuousStates EnterStepMode GetOutputDerivatives DoStep ActivateModelPartition"
+).split()
 
 
 def model_identifier(path: str | os.PathLike) -> str:
@@ -87,10 +120,10 @@ def _compile(source: str, identifier: str, compiler: str) -> tuple[bytes | None,
             return None, f"no binary: {' '.join(cmd[:1])} failed ({exc})"
         if proc.returncode or not lib.is_file():
             return None, f"no binary: {compiler} exit status {proc.returncode}: {proc.stderr.strip()[-400:]}"
-        return lib.read_bytes(), f"compiled with {compiler} for {where[0]}"
+        return lib.read_bytes(), f"compiled with {compiler}"
 
 
-def _source(model: Any, guid: str, header: str) -> str:
+def _source(model: Any, guid: str, header: str, fmi_version: str = "2.0") -> str:
     a, b = np.asarray(model.a, dtype=float), np.asarray(model.b, dtype=float)
     x0, u0 = np.asarray(model.x0, dtype=float), np.asarray(model.u0, dtype=float)
     n, m = a.shape[0], b.shape[1]
@@ -101,7 +134,10 @@ def _source(model: Any, guid: str, header: str) -> str:
             "A": c_array(a), "B": c_array(b), "X0": c_array(x0), "U0": c_array(u0),
             "UNAMES": "{" + ", ".join(json.dumps(sig.name) for sig in model.input_signals) + "}",
             "UMIN": c_array(np.full(m, math.radians(lim.lo))), "UMAX": c_array(np.full(m, math.radians(lim.hi)))}
-    text = _TEMPLATE.read_text(encoding="utf-8")
+    fill["FMI"] = fmi_version
+    api = "linear_fmi2.c" if fmi_version == "2.0" else "linear_fmi3.c"
+    text = (_DATA / "linear_core.c").read_text(encoding="utf-8") + (_DATA / api).read_text(encoding="utf-8")
+    fill["UNSUPPORTED"] = "\n".join(f"UNSUPPORTED(fmi3{n})" for n in _FMI3_API if n not in _FMI3_IMPLEMENTED)
     for k, v in fill.items():
         text = text.replace(f"@{k}@", v)
     return text
@@ -116,10 +152,27 @@ def _variables(model: Any) -> list[FmuVariable]:
     return out + [FmuVariable.of(s, "output") for s in states]
 
 
+def _description(fmi_version: str, model: Any, identifier: str, guid: str, name: str, description: str,
+                 experiment: dict[str, float]) -> dict[str, str]:
+    """``modelDescription.xml`` (and, for FMI 3.0, ``sources/buildDescription.xml``) of the linear FMU."""
+    if fmi_version == "3.0":
+        return {"modelDescription.xml": model_description3(
+                    model_name=name, model_identifier=identifier, token=guid, description=description or name,
+                    variables=_variables(model), default_experiment=experiment, time_reference=1000),
+                "sources/buildDescription.xml": build_description3(identifier, f"{identifier}.c")}
+    return {"modelDescription.xml": model_description(
+        model_name=name, model_identifier=identifier, guid=guid, description=description or name,
+        variables=_variables(model), source_files=[f"{identifier}.c"],
+        cosimulation_attrs={"canHandleVariableCommunicationStepSize": "true", "canNotUseMemoryManagementFunctions":
+                            "true", "canGetAndSetFMUstate": "false", "canSerializeFMUstate": "false",
+                            "providesDirectionalDerivative": "false"},
+        default_experiment=experiment)}
+
+
 def linear_fmu(path: str | os.PathLike, model: Any, *, name: str = "rotortrim linear model",
                description: str = "", compiler: str | None | bool = None,
-               step_size_s: float = 0.01, stop_time_s: float = 10.0) -> dict:
-    """Write the linear model ``model`` as an FMI 2.0 co-simulation FMU at ``path``.
+               step_size_s: float = 0.01, stop_time_s: float = 10.0, fmi_version: str = "2.0") -> dict:
+    """Write the linear model ``model`` as an FMI 2.0 (or 3.0) co-simulation FMU at ``path``.
 
     Parameters
     ----------
@@ -133,30 +186,29 @@ def linear_fmu(path: str | os.PathLike, model: Any, *, name: str = "rotortrim li
         The C compiler (default :func:`find_compiler`); ``False``: write a source-only FMU.
     step_size_s, stop_time_s : float, optional
         The ``DefaultExperiment`` a tool starts with [s] (any step size works).
+    fmi_version : str, optional
+        ``"2.0"`` (default) or ``"3.0"`` (:data:`FMI_VERSIONS`).
 
     Returns
     -------
     dict
         ``path``, ``model_identifier``, ``guid``, ``binary`` (the archive member or ``None``), ``build`` (what
-        the compilation did).
+        the compilation did), ``fmi_version``.
 
     Raises
     ------
     ValueError
-        Shapes that do not fit together, or a non-finite number.
+        Shapes that do not fit together, a non-finite number, or an FMI version not in :data:`FMI_VERSIONS`.
     """
+    if fmi_version not in FMI_VERSIONS:
+        raise ValueError(f"fmi_version = {fmi_version!r}: allowed {', '.join(FMI_VERSIONS)}")
     identifier = model_identifier(path)
     guid = new_guid()
     header = f"{name}: written by rotortrim {__version__}. {description}".strip()
-    source = _source(model, guid, header)
-    md = model_description(
-        model_name=name, model_identifier=identifier, guid=guid, description=description or name,
-        variables=_variables(model), source_files=[f"{identifier}.c"],
-        cosimulation_attrs={"canHandleVariableCommunicationStepSize": "true", "canNotUseMemoryManagementFunctions":
-                            "true", "canGetAndSetFMUstate": "false", "canSerializeFMUstate": "false",
-                            "providesDirectionalDerivative": "false"},
-        default_experiment={"startTime": 0.0, "stopTime": stop_time_s, "stepSize": step_size_s})
-    files: dict[str, bytes | str | Path] = {"modelDescription.xml": md, f"sources/{identifier}.c": source}
+    source = _source(model, guid, header, fmi_version)
+    experiment = {"startTime": 0.0, "stopTime": stop_time_s, "stepSize": step_size_s}
+    files: dict[str, bytes | str | Path] = {**_description(fmi_version, model, identifier, guid, name, description,
+                                                           experiment), f"sources/{identifier}.c": source}
     cc = find_compiler() if compiler is None else (compiler or None)
     binary, build = None, ("no binary: source-only FMU, as asked (compile sources/*.c for the target)"
                            if compiler is False else
@@ -164,8 +216,11 @@ def linear_fmu(path: str | os.PathLike, model: Any, *, name: str = "rotortrim li
     if cc:
         lib, build = _compile(source, identifier, str(cc))
         where = platform_folder()
-        if lib is not None and where is not None:
-            binary = f"binaries/{where[0]}/{identifier}{where[1]}"
+        folder = None if where is None else where[0] if fmi_version == "2.0" else platform_tuple3()
+        if lib is not None and where is not None and folder is not None:
+            binary = f"binaries/{folder}/{identifier}{where[1]}"
             files[binary] = lib
+            build += f" for {folder}"
     written = write_fmu(path, files)
-    return {"path": str(written), "model_identifier": identifier, "guid": guid, "binary": binary, "build": build}
+    return {"path": str(written), "model_identifier": identifier, "guid": guid, "binary": binary, "build": build,
+            "fmi_version": fmi_version}

@@ -27,7 +27,8 @@ from rotortrim import signals as S
 from rotortrim._io import atomic_write
 from rotortrim._version import __version__
 
-__all__ = ["FmuVariable", "model_description", "model_variables_xml", "new_guid", "platform_folder", "unit_definitions", "write_fmu"]
+__all__ = ["FmuVariable", "build_description3", "model_description", "model_description3", "model_variables_xml",
+           "new_guid", "platform_folder", "platform_tuple3", "unit_definitions", "write_fmu"]
 
 #: SI base-unit exponents (kg, m, s, rad) of every unit an exported variable may carry (signals.UNIT_SUFFIX
 #: units; "" is dimensionless and gets no unit).
@@ -185,6 +186,84 @@ def model_description(*, model_name: str, model_identifier: str, guid: str, desc
         lines.append("  <DefaultExperiment " + " ".join(f'{k}="{_num(v)}"' for k, v in default_experiment.items()) + "/>")
     lines += [mv, ms, "</fmiModelDescription>", ""]
     return "\n".join(lines)
+
+
+def _variable3_xml(v: FmuVariable, ref: int) -> str:
+    kind = {"Real": "Float64", "Boolean": "Boolean"}[v.kind]
+    attrs = [f"name={quoteattr(v.name)}", f'valueReference="{ref}"', f'causality="{v.causality}"',
+             f'variability="{"fixed" if v.causality == "parameter" else "continuous"}"']
+    if v.causality == "output":
+        attrs.append('initial="calculated"')
+    if v.description:
+        attrs.append(f"description={quoteattr(v.description)}")
+    if v.unit:
+        attrs.append(f"unit={quoteattr(v.unit)}")
+    for key in ("min", "max", "start"):
+        value = getattr(v, key)
+        if value is not None:
+            attrs.append(f'{key}="{_num(float(value))}"')
+    return f"    <{kind} {' '.join(attrs)}/>"
+
+
+def model_description3(*, model_name: str, model_identifier: str, token: str, description: str,
+                       variables: Sequence[FmuVariable], default_experiment: Mapping[str, float],
+                       time_reference: int) -> str:
+    """An FMI 3.0 co-simulation ``modelDescription.xml`` of ``variables`` (value references from 0 in order,
+    the independent variable ``time`` [s] at ``time_reference``; every output calculated from the states
+    alone).
+
+    Parameters
+    ----------
+    model_name, model_identifier, token, description : str
+        The model's attributes (``token``: the ``instantiationToken``).
+    variables : sequence of FmuVariable
+        In value-reference order from 0.
+    default_experiment : mapping
+        ``startTime``, ``stopTime``, ``stepSize`` [s].
+    time_reference : int
+        The value reference of ``time``.
+    """
+    rows = [f'    <Float64 name="time" valueReference="{time_reference}" causality="independent" '
+            'variability="continuous" unit="s" description="simulation time"/>']
+    rows += [_variable3_xml(v, i) for i, v in enumerate(variables)]
+    outputs = [i for i, v in enumerate(variables) if v.causality == "output"]
+    units = unit_definitions(["s", *(v.unit for v in variables if v.kind == "Real")])
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<fmiModelDescription fmiVersion="3.0" modelName={quoteattr(model_name)} instantiationToken="{token}"',
+             f"  description={quoteattr(description)}", f'  generationTool="rotortrim {escape(__version__)}"',
+             f'  generationDateAndTime="{datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")}"',
+             '  variableNamingConvention="structured">',
+             f'  <CoSimulation modelIdentifier="{model_identifier}" canHandleVariableCommunicationStepSize="true" '
+             'canGetAndSetFMUState="false" canSerializeFMUState="false" providesDirectionalDerivatives="false" '
+             'providesAdjointDerivatives="false" hasEventMode="false"/>',
+             units,
+             "  <DefaultExperiment " + " ".join(f'{k}="{_num(v)}"' for k, v in default_experiment.items()) + "/>",
+             "  <ModelVariables>", *rows, "  </ModelVariables>", "  <ModelStructure>",
+             *[f'    <Output valueReference="{i}" dependencies=""/>' for i in outputs],
+             *[f'    <InitialUnknown valueReference="{i}" dependencies=""/>' for i in outputs],
+             "  </ModelStructure>", "</fmiModelDescription>", ""]
+    return "\n".join(lines)
+
+
+def build_description3(model_identifier: str, source: str) -> str:
+    """``sources/buildDescription.xml`` of an FMI 3.0 source FMU: one source file ``source``, built as
+    ``model_identifier``."""
+    return "\n".join(['<?xml version="1.0" encoding="UTF-8"?>', '<fmiBuildDescription fmiVersion="3.0">',
+                      f'  <BuildConfiguration modelIdentifier="{model_identifier}">',
+                      f'    <SourceFileSet language="C99"><SourceFile name={quoteattr(source)}/></SourceFileSet>',
+                      "  </BuildConfiguration>", "</fmiBuildDescription>", ""])
+
+
+def platform_tuple3() -> str | None:
+    """FMI 3.0's ``binaries/`` folder of this machine (``x86_64-linux``, ``aarch64-darwin`` ...) or None."""
+    import platform
+    import sys
+
+    arch = {"x86_64": "x86_64", "amd64": "x86_64", "aarch64": "aarch64", "arm64": "aarch64"}.get(
+        platform.machine().lower())
+    system = {"linux": "linux", "darwin": "darwin", "win32": "windows"}.get(
+        "linux" if sys.platform.startswith("linux") else sys.platform)
+    return f"{arch}-{system}" if arch and system else None
 
 
 def platform_folder() -> tuple[str, str] | None:

@@ -54,6 +54,8 @@ def add_parser(sub) -> None:
     o.add_argument("--linear", action="store_true",
                    help="the linear model at the trim (A, B of u v w p q r phi theta psi and the controls) as a "
                    "self-contained FMU (C, no Python on the target)")
+    o.add_argument("--fmi-version", choices=("2.0", "3.0"), default="2.0",
+                   help="--linear: the FMI version of the FMU (default 2.0; the nonlinear FMU is FMI 2.0)")
     o.add_argument("--no-compile", dest="compile", action="store_false", default=True,
                    help="--linear: write the C source only (no binaries/), even where a compiler is found")
     o.add_argument("--out", type=C.output_path(), required=True, metavar="FILE.fmu", help="the FMU to write")
@@ -76,6 +78,9 @@ def _check(args: argparse.Namespace) -> str | None:
     else:
         if not args.compile:
             raise C.CliError("--no-compile: for --linear only (the nonlinear FMU's binary is pythonfmu's)")
+        if args.fmi_version != "2.0":
+            raise C.CliError(f"--fmi-version {args.fmi_version}: for --linear only (pythonfmu builds FMI 2.0 FMUs; "
+                             "allowed without --linear: 2.0)")
         if importlib.util.find_spec("pythonfmu") is None:
             raise C.CliError("--out: the nonlinear FMU is built with pythonfmu, which is not installed "
                              "(pip install 'rotortrim[fmi]'); --linear needs no Python package")
@@ -119,7 +124,7 @@ def _write(args: argparse.Namespace, trimmed, condition, mapping: str | None) ->
         with guard.writing("--out", args.out):
             return linear_fmu(args.out, model, name=f"rotortrim {p.simulator.aircraft.name} linear",
                               description=f"linear model of {p.simulator.aircraft.name}: {note}",
-                              compiler=None if args.compile else False)
+                              compiler=None if args.compile else False, fmi_version=args.fmi_version)
     from rotortrim._io import atomic_write_text
     from rotortrim.adapters.export_model_fmu import model_fmu, trim_mapping_toml
 
@@ -167,7 +172,8 @@ def run(args: argparse.Namespace) -> int:
         return C.EXIT_FAILED
     if no_mapping is not None:
         print(f"rotortrim export: note: no mapping written: {no_mapping}", file=sys.stderr)
-    data = {"rotortrim_version": __version__, "kind": "linear" if args.linear else "nonlinear", **info,
+    data = {"rotortrim_version": __version__, "kind": "linear" if args.linear else "nonlinear",
+            "fmi_version": args.fmi_version, **info,
             "aircraft": {"name": aircraft.name, "source": aircraft.source}, "condition": condition.describe(),
             "trim": trimmed.to_dict(include_history=False)}
     if args.json is not None:

@@ -1,27 +1,5 @@
-/* @HEADER@
- *
- * An FMI 2.0 co-simulation FMU of the linear model x' = A dx + B du about a trim (rotortrim.flight.linear):
- * dx = x - x_trim, du = u - u_trim. Inputs: the controls u [rad]; outputs: the states x = x_trim + dx (SI).
- * Self-contained: C99 and the C library only, no Python, no other file.
- *
- * Integration: exact for inputs held constant over each communication step (zero-order hold). For a step
- * of h seconds dx(t + h) = Phi dx(t) + Gamma du(t), with [Phi Gamma; 0 I] = expm([A B; 0 0] h), the matrix
- * exponential computed here (scaling and squaring of the Taylor series, ||M / 2^s||_1 <= 1/2, summed until
- * a term is below 1e-18 of the sum) once per step size and kept while the step size does not change.
- * Any step size is allowed; what an input does between two communication points is not seen (held).
- */
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
-#if defined(_WIN32)
-#define FMI2_Export __declspec(dllexport)
-#else
-#define FMI2_Export __attribute__((visibility("default")))
-#endif
-
+/* ------------------------------------------------------------------------------ the FMI 2.0 API */
 /* FMI 2.0 types (fmi2TypesPlatform.h, fmi2FunctionTypes.h: the standard's "default" platform) */
 typedef void *fmi2Component;
 typedef void *fmi2ComponentEnvironment;
@@ -48,99 +26,13 @@ typedef struct {
     const fmi2ComponentEnvironment componentEnvironment;
 } fmi2CallbackFunctions;
 
-#define NX @NX@
-#define NU @NU@
-#define NM (NX + NU)
-static const char GUID[] = "@GUID@";
-/* value references: inputs 0 .. NU-1 (the controls), outputs NU .. NU+NX-1 (the states) */
-static const double A[NX][NX] = @A@;
-static const double B[NX][NU] = @B@;
-static const double X_TRIM[NX] = @X0@;
-static const double U_TRIM[NU] = @U0@;
-static const double U_MIN[NU] = @UMIN@;
-static const double U_MAX[NU] = @UMAX@;
-static const char *const U_NAME[NU] = @UNAMES@;
+#define FMI2_Export FMI_EXPORT
 
-typedef struct {
-    fmi2CallbackLogger logger;
-    fmi2ComponentEnvironment env;
-    char name[256];
-    double dx[NX], u[NU], t;
-    int have_step;
-    double h, phi[NX][NX], gam[NX][NU];
-} Model;
-
-static fmi2Status fail(Model *m, const char *fmt, ...) {
-    char buf[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    if (m && m->logger) m->logger(m->env, m->name, fmi2Error, "error", "%s", buf);
-    return fmi2Error;
+static void report2(Model *m, const char *message) {
+    ((fmi2CallbackLogger)m->logger)(m->env, m->name, fmi2Error, "error", "%s", message);
 }
 
-static double norm1(const double *a) { /* largest column sum of an NM x NM matrix */
-    double best = 0.0;
-    for (int j = 0; j < NM; j++) {
-        double s = 0.0;
-        for (int i = 0; i < NM; i++) s += fabs(a[i * NM + j]);
-        if (s > best) best = s;
-    }
-    return best;
-}
-
-static void mul(const double *a, const double *b, double *c) { /* c = a b, NM x NM, c apart from a, b */
-    for (int i = 0; i < NM; i++)
-        for (int j = 0; j < NM; j++) {
-            double s = 0.0;
-            for (int k = 0; k < NM; k++) s += a[i * NM + k] * b[k * NM + j];
-            c[i * NM + j] = s;
-        }
-}
-
-static void expm(double *m, double *e) { /* e = exp(m); m is scaled in place */
-    double term[NM * NM], next[NM * NM];
-    int s = 0;
-    double n = norm1(m);
-    while (n > 0.5 && s < 1000) { n *= 0.5; s++; }
-    double scale = ldexp(1.0, -s);
-    for (int i = 0; i < NM * NM; i++) m[i] *= scale;
-    memset(e, 0, sizeof(double) * NM * NM);
-    for (int i = 0; i < NM; i++) e[i * NM + i] = 1.0;
-    memcpy(term, e, sizeof term);
-    for (int k = 1; k <= 60; k++) {
-        mul(term, m, next);
-        for (int i = 0; i < NM * NM; i++) { term[i] = next[i] / k; e[i] += term[i]; }
-        if (norm1(term) <= 1e-18 * norm1(e)) break;
-    }
-    for (int q = 0; q < s; q++) {
-        mul(e, e, next);
-        memcpy(e, next, sizeof next);
-    }
-}
-
-static void discretise(Model *m, double h) {
-    double big[NM * NM], e[NM * NM];
-    memset(big, 0, sizeof big);
-    for (int i = 0; i < NX; i++) {
-        for (int j = 0; j < NX; j++) big[i * NM + j] = A[i][j] * h;
-        for (int j = 0; j < NU; j++) big[i * NM + NX + j] = B[i][j] * h;
-    }
-    expm(big, e);
-    for (int i = 0; i < NX; i++) {
-        for (int j = 0; j < NX; j++) m->phi[i][j] = e[i * NM + j];
-        for (int j = 0; j < NU; j++) m->gam[i][j] = e[i * NM + NX + j];
-    }
-    m->h = h;
-    m->have_step = 1;
-}
-
-static void to_trim(Model *m) {
-    memset(m->dx, 0, sizeof m->dx);
-    memcpy(m->u, U_TRIM, sizeof m->u);
-    m->t = 0.0;
-}
+static fmi2Status fail2(Model *m, const char *what) { fail(m, "%s", what); return fmi2Error; }
 
 FMI2_Export const char *fmi2GetTypesPlatform(void) { return "default"; }
 FMI2_Export const char *fmi2GetVersion(void) { return "2.0"; }
@@ -156,17 +48,17 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     (void)location; (void)visible; (void)logging;
     Model probe;
     memset(&probe, 0, sizeof probe);
-    if (cb) { probe.logger = cb->logger; probe.env = cb->componentEnvironment; }
+    probe.report = report2;
+    if (cb) { probe.logger = (AnyFunction)cb->logger; probe.env = cb->componentEnvironment; }
     snprintf(probe.name, sizeof probe.name, "%s", name ? name : "");
     if (type != fmi2CoSimulation) { fail(&probe, "this FMU is co-simulation only"); return NULL; }
     if (!guid || strcmp(guid, GUID) != 0) {
         fail(&probe, "GUID %s does not match this FMU's %s", guid ? guid : "(none)", GUID);
         return NULL;
     }
-    Model *m = (Model *)calloc(1, sizeof(Model));
+    Model *m = new_model(name);
     if (!m) { fail(&probe, "out of memory"); return NULL; }
-    *m = probe;
-    to_trim(m);
+    m->report = probe.report; m->logger = probe.logger; m->env = probe.env;
     return m;
 }
 
@@ -176,7 +68,7 @@ FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_defi
                                            fmi2Boolean stop_defined, fmi2Real stop) {
     (void)tol_defined; (void)tol; (void)stop_defined; (void)stop;
     Model *m = (Model *)c;
-    if (!isfinite(start)) return fail(m, "startTime %g: not finite", start);
+    if (!isfinite(start)) return fail(m, "startTime %g: not finite", start) ? fmi2Error : fmi2OK;
     m->t = start;
     return fmi2OK;
 }
@@ -191,51 +83,28 @@ FMI2_Export fmi2Status fmi2Reset(fmi2Component c) {
 }
 
 FMI2_Export fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real value[]) {
-    Model *m = (Model *)c;
-    for (size_t i = 0; i < n; i++) {
-        if (vr[i] < NU) value[i] = m->u[vr[i]];
-        else if (vr[i] < NU + NX) value[i] = X_TRIM[vr[i] - NU] + m->dx[vr[i] - NU];
-        else return fail(m, "fmi2GetReal: no variable with value reference %u", vr[i]);
-    }
+    for (size_t i = 0; i < n; i++)
+        if (get_value((Model *)c, vr[i], &value[i])) return fmi2Error;
     return fmi2OK;
 }
 
 FMI2_Export fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                    const fmi2Real value[]) {
-    Model *m = (Model *)c;
-    for (size_t i = 0; i < n; i++) {
-        if (vr[i] >= NU) return fail(m, "fmi2SetReal: value reference %u is not an input (inputs: 0..%d)", vr[i], NU - 1);
-        if (!isfinite(value[i]) || value[i] < U_MIN[vr[i]] || value[i] > U_MAX[vr[i]])
-            return fail(m, "input %s = %g rad: outside its range %g .. %g rad", U_NAME[vr[i]], value[i],
-                        U_MIN[vr[i]], U_MAX[vr[i]]);
-        m->u[vr[i]] = value[i];
-    }
+    for (size_t i = 0; i < n; i++)
+        if (set_input((Model *)c, vr[i], value[i])) return fmi2Error;
     return fmi2OK;
 }
 
 FMI2_Export fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior) {
     (void)no_prior;
-    Model *m = (Model *)c;
-    if (!(h > 0.0) || !isfinite(h)) return fail(m, "fmi2DoStep: communicationStepSize %g: must be positive", h);
-    if (!m->have_step || h != m->h) discretise(m, h);
-    double du[NU], next[NX];
-    for (int j = 0; j < NU; j++) du[j] = m->u[j] - U_TRIM[j];
-    for (int i = 0; i < NX; i++) {
-        double s = 0.0;
-        for (int j = 0; j < NX; j++) s += m->phi[i][j] * m->dx[j];
-        for (int j = 0; j < NU; j++) s += m->gam[i][j] * du[j];
-        if (!isfinite(s)) return fail(m, "fmi2DoStep at t = %g s: state %d is no longer finite", t, i);
-        next[i] = s;
-    }
-    memcpy(m->dx, next, sizeof next);
-    m->t = t + h;
-    return fmi2OK;
+    return step((Model *)c, t, h) ? fmi2Error : fmi2OK;
 }
 
-FMI2_Export fmi2Status fmi2CancelStep(fmi2Component c) { return fail((Model *)c, "fmi2CancelStep: no asynchronous steps"); }
+FMI2_Export fmi2Status fmi2CancelStep(fmi2Component c) { return fail2((Model *)c, "fmi2CancelStep: no asynchronous steps"); }
 
 static fmi2Status unsupported(fmi2Component c, const char *what) {
-    return fail((Model *)c, "%s: not supported by this FMU", what);
+    fail((Model *)c, "%s: not supported by this FMU", what);
+    return fmi2Error;
 }
 
 FMI2_Export fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
