@@ -38,6 +38,7 @@ import numpy as np
 
 from rotortrim import limits
 from rotortrim import signals as S
+from rotortrim._version import __version__
 from rotortrim.adapters.fmu_files import FmuVariable, model_description, write_fmu
 from rotortrim.aircraft.toml_format import toml_string
 from rotortrim.aircraft.toml_writer import dump_aircraft_toml
@@ -115,6 +116,7 @@ def model_fmu_spec(sim: Any, condition: FlightCondition, state, controls) -> dic
     outs = _output_signals(sim)
     variables = _variables(sim, condition, state, controls)
     return {
+        "rotortrim_version": __version__,
         "method": sim.method, "steps_per_rev": sim.steps_per_rev, "condition": condition.to_dict(),
         "state": state.tolist(), "controls": [s.name for s in S.CONTROLS], "body_states": [s.name for s in _BODY],
         "state_outputs": {s.name: s.index for s in (*S.BODY_STATES, S.DRIVETRAIN_STATES[1])},

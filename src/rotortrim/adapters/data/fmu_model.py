@@ -46,6 +46,13 @@ class RotortrimModel(Fmi2Slave):
 
         res = Path(self.resources)
         self.spec = json.loads((res / SPEC_FILE).read_text(encoding="utf-8"))
+        from rotortrim._version import __version__
+
+        if len(self.spec["state"]) and self.spec.get("rotortrim_version") != __version__:
+            import warnings
+
+            warnings.warn(f"this FMU was exported by rotortrim {self.spec.get('rotortrim_version')} and runs on "
+                          f"rotortrim {__version__}", RuntimeWarning, stacklevel=2)
         self.sim = Simulator(load_aircraft(res / "aircraft.toml"), method=self.spec["method"],
                              steps_per_rev=int(self.spec["steps_per_rev"]))
         self.condition0 = FlightCondition(**self.spec["condition"])
