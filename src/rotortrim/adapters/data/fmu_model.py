@@ -48,7 +48,7 @@ class RotortrimModel(Fmi2Slave):
         self.spec = json.loads((res / SPEC_FILE).read_text(encoding="utf-8"))
         from rotortrim._version import __version__
 
-        if len(self.spec["state"]) and self.spec.get("rotortrim_version") != __version__:
+        if self.spec.get("rotortrim_version") != __version__:
             import warnings
 
             warnings.warn(f"this FMU was exported by rotortrim {self.spec.get('rotortrim_version')} and runs on "
