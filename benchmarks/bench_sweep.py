@@ -8,7 +8,8 @@ against the best. Targets:
 * 61 speeds 0..60 m/s with continuation: <= 2,500 rhs evaluations per point on average, every point
   converged, <= 0.6 s wall (serial, in one process);
 * the same from zero guesses: <= 8,000 rhs evaluations per point on average;
-* 61 speeds x 9 altitudes x 3 masses (1,647 points) on the local cores: <= 30 s;
+* 61 speeds with continuation: <= 3 main-rotor revolutions per point on average (issue 21);
+* 61 speeds x 9 altitudes x 3 masses (1,647 points) on the local cores: <= 3 s (issue 21; issue 10's was 30 s);
 * ``rotortrim trim --speed 30`` as a whole process: <= 0.5 s (median; needs ``rotortrim compile``, which
   ``make setup`` runs: without the compiled-ahead kernels a process loads numba, about 1 s).
 """
@@ -29,11 +30,14 @@ from rotortrim.sweeps import sweep
 SPEEDS = np.arange(0.0, 61.0)
 ALTITUDES = np.arange(0.0, 2001.0, 250.0)  # 9
 MASSES = (1200.0, 1350.0, 1451.0)  # kg, up to bell206's gross mass
+TARGET_SWEEP_REVS = 3.0  # revolutions per point with continuation (issue 21)
+TARGET_ENVELOPE_S = 3.0  # the 1,647-point envelope on 2 cores (issue 21; issue 10 asked for 30 s)
 
 
 def _summary(ds) -> dict:
     return {"points": int(ds["converged"].size), "converged": int(ds["converged"].sum()),
-            "rhs_per_point": float(ds["rhs_evaluations"].mean()), "iterations_per_point": float(ds["iterations"].mean())}
+            "rhs_per_point": float(ds["rhs_evaluations"].mean()), "iterations_per_point": float(ds["iterations"].mean()),
+            "revolutions_per_point": float(ds["revolutions"].mean())}
 
 
 def bench_speed_sweep(repeat: int = 5, **kw) -> dict:
@@ -81,11 +85,15 @@ def main(quick: bool = False) -> dict:
     z = out["from_zero"] = bench_speed_sweep(repeat=1 if quick else 3, continuation=False)
     t = out["trim_process"] = bench_trim_process()
     print(f"load average at start {out['load_average'][0]:.2f} (2 cores; above ~1 the figures are distorted)")
-    print(f"61 speeds, continuation: {c['converged']}/{c['points']} converged, {c['rhs_per_point']:.0f} rhs/point "
+    print(f"61 speeds, continuation: {c['converged']}/{c['points']} converged, "
+          f"{c['revolutions_per_point']:.2f} revolutions/point "
+          f"(<= {TARGET_SWEEP_REVS:g}: {'PASS' if c['revolutions_per_point'] <= TARGET_SWEEP_REVS else 'FAIL'}), "
+          f"{c['rhs_per_point']:.0f} rhs/point "
           f"(<= 2,500: {'PASS' if c['rhs_per_point'] <= 2500 else 'FAIL'}), {c['iterations_per_point']:.2f} it/point, "
           f"wall best {c['wall_s_best']:.3f} s, median {c['wall_s_median']:.3f} s "
           f"(<= 0.6 s: {'PASS' if c['wall_s_best'] <= 0.6 else 'FAIL'})")
-    print(f"61 speeds, zero guesses: {z['converged']}/{z['points']} converged, {z['rhs_per_point']:.0f} rhs/point "
+    print(f"61 speeds, zero guesses: {z['converged']}/{z['points']} converged, "
+          f"{z['revolutions_per_point']:.1f} revolutions/point, {z['rhs_per_point']:.0f} rhs/point "
           f"(<= 8,000: {'PASS' if z['rhs_per_point'] <= 8000 else 'FAIL'}), {z['iterations_per_point']:.2f} it/point, "
           f"wall best {z['wall_s_best']:.3f} s")
     print(f"rotortrim trim --speed 30 (whole process): best {t['wall_s_best']:.3f} s, median {t['wall_s_median']:.3f} s "
@@ -95,8 +103,9 @@ def main(quick: bool = False) -> dict:
     if not quick:
         e = out["envelope"] = bench_envelope()
         print(f"envelope 61 x 9 x 3 = {e['points']} points, {e['executor']}: {e['converged']} converged, "
-              f"{e['rhs_per_point']:.0f} rhs/point, wall {e['wall_s']:.1f} s "
-              f"(<= 30 s: {'PASS' if e['wall_s'] <= 30 else 'FAIL'})")
+              f"{e['revolutions_per_point']:.2f} revolutions/point, {e['rhs_per_point']:.0f} rhs/point, "
+              f"wall {e['wall_s']:.1f} s (<= {TARGET_ENVELOPE_S:g} s: "
+              f"{'PASS' if e['wall_s'] <= TARGET_ENVELOPE_S else 'FAIL'})")
     return out
 
 

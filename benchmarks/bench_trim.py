@@ -38,6 +38,7 @@ def bench_case(aircraft, condition: FlightCondition, repeat: int = 9) -> dict:
         "residual_norm": d["residual_norm"],
         "simulations": d["simulations"],
         "rhs_evaluations": d["rhs_evaluations"],
+        "revolutions": d["revolutions"],
         "rhs_per_simulation": d["rhs_evaluations"] / max(d["simulations"], 1),
         "wall_s_best": best,
         "wall_s_median": statistics.median(times),
@@ -68,10 +69,11 @@ def main(repeat: int = 9, aircraft: str = "bell206") -> dict:
         finally:
             numba.set_num_threads(threads)
     print(f"{aircraft}:")
-    print(f"{'case':<8} {'conv':>4} {'iter':>4} {'runs':>5} {'rhs evals':>9} {'best s':>8} {'median s':>8}  "
+    print(f"{'case':<8} {'conv':>4} {'iter':>4} {'runs':>5} {'revs':>5} {'rhs evals':>9} {'best s':>8} {'median s':>8}  "
           f"targets: <= {TARGET_WALL_S:g} s, <= {TARGET_RHS:,} rhs")
     for name, r in out["cases"].items():
         print(f"{name:<8} {'yes' if r['converged'] else 'NO':>4} {r['iterations']:>4} {r['simulations']:>5} "
+              f"{r['revolutions']:>5} "
               f"{r['rhs_evaluations']:>9} {r['wall_s_best']:>8.4f} {r['wall_s_median']:>8.4f}  "
               f"time {'PASS' if r['wall_pass'] else 'FAIL'}, rhs {'PASS' if r['rhs_pass'] else 'FAIL'}")
     if out["single_thread_s"]:

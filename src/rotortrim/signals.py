@@ -380,6 +380,7 @@ SWEEP_POINT = _table([
     ("iterations", "", "Newton iterations"),
     ("simulations", "", "hold-mode runs"),
     ("rhs_evaluations", "", "right-hand-side evaluations of the model"),
+    ("revolutions", "", "main-rotor revolutions simulated, all hold-mode runs of the point together"),
     ("residual_norm", "", "Euclidean norm of the six residual accelerations (mixed m/s^2 and rad/s^2, as in "
                           "the paper)"),
     ("elapsed", "s", "wall time of the point's trim"),

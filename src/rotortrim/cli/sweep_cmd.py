@@ -385,8 +385,11 @@ def report(ds, elapsed_s: float, out: str | None, files) -> str:
     if not ran.any() and (its >= 0).any():  # a model that does not count its evaluations
         lines.append(f"  per point: {its[its >= 0].mean():.2f} iterations (averages)")
     if ran.any():
-        lines.append(f"  per point: {its[ran].mean():.2f} iterations, {rhs[ran].mean():.0f} rhs evaluations "
-                     "(averages)")
+        revs = ds["revolutions"].values.reshape(-1) if "revolutions" in ds else np.full(n, -1)
+        counted = ran & (revs >= 0)
+        rev_text = f"{revs[counted].mean():.1f} revolutions, " if counted.any() else ""
+        lines.append(f"  per point: {its[ran].mean():.2f} iterations, {rev_text}{rhs[ran].mean():.0f} rhs "
+                     "evaluations (averages)")
     import json
 
     for f in json.loads(ds.attrs.get("folds") or "[]"):

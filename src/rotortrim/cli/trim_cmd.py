@@ -288,7 +288,8 @@ def report(d: dict, args: argparse.Namespace | None = None) -> str:
         + f" epsilon {C.fmt(eps, 'g')}"
     )
     lines.append(
-        f"  iterations {d['iterations']}, simulations {d['simulations']}, rhs evaluations {d['rhs_evaluations']}, "
+        f"  iterations {d['iterations']}, simulations {d['simulations']} ({d['revolutions']} revolutions), "
+        f"rhs evaluations {d['rhs_evaluations']}, "
         f"elapsed {d['elapsed_s']:.2f} s"
     )
     if d.get("outputs"):

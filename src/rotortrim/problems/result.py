@@ -192,6 +192,11 @@ class RotorcraftTrimResult:
         """Right-hand-side evaluations of the model, all runs together."""
         return int(self.result.nrhs)
 
+    @property
+    def revolutions(self) -> int:
+        """Main-rotor revolutions simulated, all runs together (the method's cost in the model's own time)."""
+        return int(self.result.nrev)
+
     # -- named ------------------------------------------------------------------------------------------
     @property
     def variable_signals(self) -> tuple[S.Signal, ...]:
@@ -287,7 +292,7 @@ class RotorcraftTrimResult:
         and speed of sound actually used), ``converged``, ``status``, ``status_code``, ``message``,
         ``iterations``, ``residual_norm``, ``epsilon``, ``variables``, ``residuals``, ``outputs``,
         ``settled_state``, ``operating_point``, ``solver``, ``integrator``, ``simulations``,
-        ``rhs_evaluations``, ``elapsed_s``, ``warnings``, ``within_limits``, ``limits_reached``,
+        ``rhs_evaluations``, ``revolutions``, ``elapsed_s``, ``warnings``, ``within_limits``, ``limits_reached``,
         ``limits_checked`` (the physical verdict), ``units`` (the unit of every key that carries one) and
         ``history``. See docs/cli.md.
         """
@@ -319,6 +324,7 @@ class RotorcraftTrimResult:
                            "rotor_speed_rad_s": p.rotor_speed(self.x) * sim.gear_main},
             "simulations": self.nfev,
             "rhs_evaluations": self.nrhs,
+            "revolutions": self.revolutions,
             "elapsed_s": float(r.elapsed_s),
             "warnings": self.warnings,
             **self.verdict.to_dict(),

@@ -336,6 +336,7 @@ class RotorcraftTrim(TrimProblem):
             outputs=[self.outputs(y) for y in out.averages],
             rhs_evaluations=int(out.rhs_evaluations.sum()),
             simulations=X.shape[0],
+            revolutions=revs * X.shape[0],
         )
 
     def outputs(self, y: np.ndarray) -> dict[str, float]:

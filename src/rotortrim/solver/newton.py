@@ -600,7 +600,7 @@ class _Solver:
         self.globalization: Globalization = GLOBALIZATIONS[opts["globalization"]](**opts)
         self.update: JacobianUpdate = JACOBIAN_UPDATES[opts["jacobian_update"]](**opts)
         # counters and state
-        self.nsim = self.nrhs = self.ncalls = 0
+        self.nsim = self.nrhs = self.nrev = self.ncalls = 0
         self.t0 = time.perf_counter()
         self.history: list[TrimIteration] = []
         self.last_jac: np.ndarray | None = None
@@ -851,6 +851,7 @@ class _Solver:
                 )
         self.nsim += int(n_runs if ev.simulations is None else ev.simulations)
         self.nrhs += int(ev.rhs_evaluations or 0)
+        self.nrev += int(ev.revolutions or 0)
         return R, ev.states, ev.outputs
 
     def evaluate(self, x: np.ndarray, stencil: bool):
@@ -925,6 +926,7 @@ class _Solver:
             nsim=self.nsim,
             nrhs=self.nrhs,
             elapsed_s=time.perf_counter() - self.t0,
+            nrev=self.nrev,
         )
         if self.jac.J is not None:
             self._describe_jacobian(rec, newton_step(self.jac.J, pt.r, self.xs, self.rs, self.o["rcond"]))
@@ -1009,6 +1011,7 @@ class _Solver:
             nit=k,
             nsim=self.nsim,
             nrhs=self.nrhs,
+            nrev=self.nrev,
             ncalls=self.ncalls,
             elapsed_s=time.perf_counter() - self.t0,
             history=self.history,

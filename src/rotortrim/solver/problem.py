@@ -127,6 +127,8 @@ class Evaluation:
         Total right-hand-side evaluations spent by this batch (all runs).
     simulations : int, optional
         Number of simulations run; ``None`` (default) means ``n_runs``.
+    revolutions : int, optional
+        Main-rotor revolutions simulated by this batch (all runs together); 0 (default): not counted.
     """
 
     residuals: np.ndarray
@@ -134,6 +136,7 @@ class Evaluation:
     outputs: list[dict] | None = None
     rhs_evaluations: int = 0
     simulations: int | None = None
+    revolutions: int = 0
 
 
 class TrimProblem(ABC):

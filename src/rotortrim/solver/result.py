@@ -123,9 +123,9 @@ class TrimIteration:
         Per variable: a bound clipped its change.
     trials : list of dict
         Rejected or backtracking trial points of this step: ``{"alpha", "norm"}``.
-    nsim, nrhs : int
-        Cumulative simulations and right-hand-side evaluations when this iterate was
-        recorded.
+    nsim, nrhs, nrev : int
+        Cumulative simulations, right-hand-side evaluations and main-rotor revolutions simulated when
+        this iterate was recorded.
     elapsed_s : float
         Wall time since the start of the solve.
     """
@@ -147,6 +147,7 @@ class TrimIteration:
     nsim: int = 0
     nrhs: int = 0
     elapsed_s: float = 0.0
+    nrev: int = 0
 
     def to_dict(self) -> dict:
         """JSON-serialisable dict of the record."""
@@ -181,6 +182,9 @@ class TrimResult:
         Simulations run (all evaluate calls together).
     nrhs : int
         Right-hand-side evaluations reported by the problem.
+    nrev : int
+        Main-rotor revolutions simulated, all runs together, as reported by the problem
+        (:attr:`Evaluation.revolutions`; 0 where the problem does not count them).
     ncalls : int
         Calls of ``problem.evaluate``.
     elapsed_s : float
@@ -230,6 +234,7 @@ class TrimResult:
     options: dict = field(default_factory=dict)
     exception: BaseException | None = None
     diagnosis: Any = None
+    nrev: int = 0
 
     @property
     def reason(self) -> str:

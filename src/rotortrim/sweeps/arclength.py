@@ -62,7 +62,8 @@ class ArclengthProblem(TrimProblem):
         R = np.asarray(ev.residuals, dtype=float).reshape(X.shape[0], -1)
         arc = ((X - self.z0[None, :]) / self.scale[None, :]) @ self.tangent - self.ds
         return Evaluation(np.column_stack([R, arc]), states=ev.states, outputs=ev.outputs,
-                          rhs_evaluations=ev.rhs_evaluations, simulations=ev.simulations)
+                          rhs_evaluations=ev.rhs_evaluations, simulations=ev.simulations,
+                          revolutions=ev.revolutions)
 
 
 @dataclass

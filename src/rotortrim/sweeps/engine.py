@@ -104,8 +104,8 @@ class PointResult:
 
     ``x`` (variables, their units: rad for angles), ``fun`` (residuals, SI), ``outputs`` (the averaged
     outputs in the order of the definition's :attr:`~SweepDefinition.output_signals`, SI), ``status``,
-    ``message``, ``start``, ``iterations``, ``simulations``, ``rhs_evaluations`` (-1: not counted by the
-    model), ``residual_norm``, ``elapsed_s`` [s] and ``limits`` (the limits of the aircraft a converged trim
+    ``message``, ``start``, ``iterations``, ``simulations``, ``rhs_evaluations`` and ``revolutions`` (main-rotor
+    revolutions simulated; both -1: not counted by the model), ``residual_norm``, ``elapsed_s`` [s] and ``limits`` (the limits of the aircraft a converged trim
     reaches, in words: :attr:`rotortrim.solver.verdict.Verdict.text`; empty within every limit) and ``fold``
     (JSON text of the turning point of the branch this point lies beyond: :func:`fold_report`; empty if none).
     """
@@ -124,6 +124,7 @@ class PointResult:
     elapsed_s: float
     limits: str = ""
     fold: str = ""
+    revolutions: int = -1
     carry: dict | None = None  # a resume's: the chain's carry after this point (not a column)
 
     @property
@@ -164,6 +165,7 @@ class PointRunner:
             index=flat, x=np.full(n_variables, math.nan), fun=np.full(n_residuals, math.nan),
             outputs=np.full(n_outputs, math.nan), status="error", message=message, start=start,
             iterations=0, simulations=0, rhs_evaluations=0, residual_norm=math.nan, elapsed_s=elapsed_s,
+            revolutions=0,
         )
 
     def settled(self, result) -> Any:
@@ -305,7 +307,7 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
         assert runner is not None  # made above: this point is not kept
         t0 = time.perf_counter()
         start, x0, state, jac = _predict(definition, runner, done, values[axis0], sensitivity, last_jac)
-        check, walk = None, (0, 0)
+        check, walk = None, (0, 0, 0)
         try:
             res = runner.trim(values, x0, state, jac)
             if not res.success and start == "continued" and definition.retry_from_zero:
@@ -339,6 +341,8 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
         point.simulations += walk[0]  # the arclength walk's runs are this point's cost too
         if point.rhs_evaluations >= 0:
             point.rhs_evaluations += walk[1]
+        if point.revolutions >= 0:
+            point.revolutions += walk[2]
         if fold is not None and not res.success:
             point.fold = fold
             point.message = f"{point.message}; {json.loads(fold)['text']}"
@@ -347,6 +351,8 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
             point.simulations += max(other.simulations, 0)
             if point.rhs_evaluations >= 0 and other.rhs_evaluations >= 0:
                 point.rhs_evaluations += other.rhs_evaluations
+            if point.revolutions >= 0 and other.revolutions >= 0:
+                point.revolutions += other.revolutions
             if check[1]:
                 point.message = f"{point.message}; {check[1]}"
         out.append(point)
@@ -458,11 +464,11 @@ def _past_the_failure(runner: PointRunner, values: Mapping[str, float], axis: st
     """After a chain's trim failed at ``values``: walk its branch by arclength from its last two solutions
     (:meth:`PointRunner.trace_fold`). Returns ``(fold, passed, walk)``: the turning point as JSON text
     (:func:`fold_report`) if the branch turns back before this point, the point's trim from the branch if
-    the walk passed it instead (else None), and the walk's cost ``(simulations, rhs evaluations)``."""
+    the walk passed it instead (else None), and the walk's cost ``(simulations, rhs evaluations, revolutions)``."""
     found = runner.trace_fold(values, axis, done)
     if found is None:
-        return None, None, (0, 0)
-    walk = (sum(int(getattr(r, "nsim", 0)) for r in found.runs), sum(int(getattr(r, "nrhs", 0)) for r in found.runs))
+        return None, None, (0, 0, 0)
+    walk = tuple(sum(int(getattr(r, k, 0)) for r in found.runs) for k in ("nsim", "nrhs", "nrev"))
     if found.found or found.end is not None:
         return fold_report(axis, found, getattr(runner, "variable_signals", None)), None, walk
     if found.passed is not None:
@@ -929,7 +935,8 @@ def to_dataset(results: SweepResults, layout: str = "grid"):
     data["message"] = (dims, column(lambda pt: pt.message, object, "not run"), signal_attrs(f["message"]))
     data["start"] = (dims, column(lambda pt: pt.start, object, ""), signal_attrs(f["start"]))
     for name, get in (("iterations", lambda pt: pt.iterations), ("simulations", lambda pt: pt.simulations),
-                      ("rhs_evaluations", lambda pt: pt.rhs_evaluations)):
+                      ("rhs_evaluations", lambda pt: pt.rhs_evaluations),
+                      ("revolutions", lambda pt: pt.revolutions)):
         data[name] = (dims, column(get, np.int32, -1),
                       signal_attrs(f[name], **{"missing_value_note": "-1: not run", **d.column_attrs(name)}))
     data["residual_norm"] = (dims, column(lambda pt: pt.residual_norm), signal_attrs(f["residual_norm"]))
@@ -1050,6 +1057,9 @@ def points_from_dataset(ds, definition: SweepDefinition) -> dict[int, PointResul
     F = stack(definition.residual_signals)
     Y = stack(definition.output_signals)
     ints = {k: np.asarray(ds[k].values).reshape(-1) for k in ("iterations", "simulations", "rhs_evaluations")}
+    # a file from before the revolutions were counted has no such column: -1, not counted
+    ints["revolutions"] = (np.asarray(ds["revolutions"].values).reshape(-1) if "revolutions" in ds
+                           else np.full(p.size, -1))
     msg = np.asarray(ds["message"].values).reshape(-1)
     start = np.asarray(ds["start"].values).reshape(-1)
     norm = col("residual_norm")
@@ -1065,6 +1075,7 @@ def points_from_dataset(ds, definition: SweepDefinition) -> dict[int, PointResul
                              message=str(msg[i]), start=str(start[i]), iterations=int(ints["iterations"][i]),
                              simulations=int(ints["simulations"][i]),
                              rhs_evaluations=int(ints["rhs_evaluations"][i]), residual_norm=float(norm[i]),
+                             revolutions=int(ints["revolutions"][i]),
                              elapsed_s=float(el[i]), limits=str(lim[i]) if isinstance(lim[i], str) else "",
                              fold=str(folds[i]) if isinstance(folds[i], str) else "", carry=carries.get(i))
     return got

@@ -83,7 +83,7 @@ def _grid_dims(ds) -> list[str]:
 
 #: What a point not run holds, by variable (the rest: NaN, or -1 for an integer count; see to_dataset).
 _FLAGS = ("converged", "within_limits")  # 0/1 columns (int8), 0 at a point not run
-_COUNTS = ("iterations", "simulations", "rhs_evaluations")  # int32, -1 at a point not run
+_COUNTS = ("iterations", "simulations", "rhs_evaluations", "revolutions")  # int32, -1 at a point not run
 _NOT_RUN = {"status": "missing", "message": "not run", **{k: 0 for k in _FLAGS}}
 
 
@@ -287,7 +287,7 @@ def _typed(ds, meta: dict, path: Path):
     for k in _TEXT:
         if k in ds:
             ds[k] = ds[k].astype(object).where(ds[k].notnull(), "")
-    for k in ("iterations", "simulations", "rhs_evaluations"):
+    for k in _COUNTS:
         if k in ds:
             ds[k] = ds[k].fillna(-1).astype(np.int32)
     for k in ("converged", "within_limits"):

@@ -100,7 +100,8 @@ class ModelSweep(SweepDefinition):
         return _ModelRunner(self)
 
     def column_attrs(self, name: str) -> dict:
-        return {"missing_value_note": "-1: not counted by the model"} if name == "rhs_evaluations" else {}
+        counted = ("rhs_evaluations", "revolutions")
+        return {"missing_value_note": "-1: not counted by the model"} if name in counted else {}
 
     def attrs(self, results: SweepResults) -> dict:
         m, pl = self.mapping, self.plan

@@ -321,6 +321,7 @@ class _Runner(PointRunner):
             index=flat, x=res.x.copy(), fun=res.fun.copy(), outputs=y, status=res.reason, message=res.message,
             start=start, iterations=res.nit, simulations=res.nfev, rhs_evaluations=res.nrhs,
             residual_norm=res.residual_norm, elapsed_s=elapsed, limits=res.verdict.text if res.success else "",
+            revolutions=res.revolutions,
         )
 
 
