@@ -7,7 +7,7 @@ from rotortrim.aircraft import load_aircraft
 from rotortrim.problems.front import trim
 from rotortrim.sim.condition import FlightCondition
 from rotortrim.sim.methods import TABLEAUX
-from rotortrim.solver import Evaluation, TrimProblem, Variable, solve
+from rotortrim.solver import Evaluation, Residual, TrimProblem, Variable, solve
 from rotortrim.sweeps import sweep
 
 
@@ -47,6 +47,7 @@ class _Counted(TrimProblem):
     """A linear problem that says it simulated 2 revolutions per run."""
 
     variables = (Variable("a"), Variable("b"))
+    residuals = (Residual("ra"), Residual("rb"))
 
     def evaluate(self, X, warm_start=None, stencil=None):
         X = np.atleast_2d(X)
