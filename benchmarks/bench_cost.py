@@ -50,7 +50,7 @@ MANOEUVRES: tuple[tuple[str, dict], ...] = (
     ("autorotation 30 m/s", {"speed_m_s": 30.0, "autorotation": True}),
 )
 ACCURACY_SPEEDS = (0.0, 30.0, 50.0, 70.0)
-LONG_SETTLED = TrimSettings(cold_revolutions=20, warm_revolutions=20, average_revolutions=4)
+LONG_SETTLED = TrimSettings(cold_revolutions=20, warm_revolutions=20, average_revolutions=4, stencil_revolutions=20)
 TARGET_REVS, TARGET_RHS, TARGET_SWEEP_REVS = 30.0, 3000, 3.0
 TARGET_DEG_DEFAULT, TARGET_DEG_TIGHT = 0.01, 1e-4
 
@@ -89,7 +89,8 @@ def accuracy() -> list[dict]:
     rows = []
     for ac in TARGETED:
         for v in ACCURACY_SPEEDS:
-            ref = rotortrim.trim(ac, speed_m_s=v, epsilon=1e-8, settings=LONG_SETTLED, max_iterations=40)
+            ref = rotortrim.trim(ac, speed_m_s=v, epsilon=1e-8, settings=LONG_SETTLED, max_iterations=40,
+                                 jacobian_update="none")
             row = {"aircraft": ac, "speed_m_s": v, "reference_converged": bool(ref.success)}
             for key, eps in (("default", 1e-3), ("tight", 1e-8)):
                 res = rotortrim.trim(ac, speed_m_s=v, epsilon=eps, max_iterations=40)

@@ -38,6 +38,7 @@ FLAGS = {
     "cold_revolutions": "--cold-revolutions",
     "warm_revolutions": "--warm-revolutions",
     "average_revolutions": "--average-revolutions",
+    "stencil_revolutions": "--stencil-revolutions",
     "steps_per_rev": "--steps-per-rev",
     "integrator": "--integrator",
     "jacobian_update": "--jacobian-update",
@@ -106,6 +107,10 @@ def add_parser(subparsers) -> None:
     r.add_argument("--warm-revolutions", type=C.number("revolutions", ge=1, integer=True),
                    default=_SETTINGS.warm_revolutions, metavar="N",
                    help=f"length of a run from a settled state (default {_SETTINGS.warm_revolutions})")
+    r.add_argument("--stencil-revolutions", type=C.number("revolutions", ge=1, integer=True),
+                   default=_SETTINGS.stencil_revolutions, metavar="N",
+                   help="length of the runs of a Jacobian refreshed at the current iterate, from its predicted "
+                   f"settled state (default {_SETTINGS.stencil_revolutions})")
     r.add_argument("--average-revolutions", type=C.number("revolutions", ge=1, integer=True),
                    default=_SETTINGS.average_revolutions, metavar="N",
                    help=f"average the accelerations over the last N revolutions (default {_SETTINGS.average_revolutions})")
@@ -171,6 +176,7 @@ def _settings(args) -> TrimSettings:
             cold_revolutions=args.cold_revolutions,
             warm_revolutions=args.warm_revolutions,
             average_revolutions=args.average_revolutions,
+            stencil_revolutions=args.stencil_revolutions,
             integrator=args.integrator,
             steps_per_rev=args.steps_per_rev,
         )

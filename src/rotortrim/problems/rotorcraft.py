@@ -10,7 +10,8 @@ hold-mode run. :meth:`RotorcraftTrim.evaluate` runs every row of a batch in para
 
 Run lengths: a run that starts cold (rotor at rest in flap, inflow at its momentum value for the weight)
 settles for ``cold_revolutions``; a run started from a settled state (``warm_start``) for
-``warm_revolutions``; both average the last ``average_revolutions``. A warm run starts from the
+``warm_revolutions``, and the runs of a Jacobian refreshed about the point whose settled state they start from
+for ``stencil_revolutions``; all average the last ``average_revolutions``. A warm run starts from the
 first-order prediction of its own settled state (:class:`SettledState`), so the transient it has not yet
 shed is second order in the change of the variables and vanishes as the Newton iteration converges: the
 converged residual is that of the periodic solution. In a descent slower than a lifting rotor's hover
@@ -54,7 +55,15 @@ from rotortrim.solver.jacobian import Stencil
 # * probe_convergence: the converged base run alone, about 1,900 fewer evaluations per trim.
 # * probe_failure: a failed trim runs its best iterate once more from its own end state, so that its diagnosis
 #   tells a rotor that does not settle from a missing equilibrium (one run, against the 20 iterations spent).
-SOLVER_DEFAULTS = {"warm_start": True, "limiter": "box", "probe_convergence": True, "probe_failure": True}
+# * jacobian_update "broyden", max_jacobian_age 10, refresh_ratio 0.9 (issue 21): the Jacobian differenced once
+#   and carried by rank-one updates, differenced anew (at the current iterate, stencil_revolutions) when a step
+#   from it raises the norm or cuts it by less than a tenth. Measured on bell206 and bo105 from zero at 0..70 m/s
+#   by 5 (30 trims; bell206 at 70 m/s has no trim, below): main-rotor revolutions in all, a fresh Jacobian every
+#   iteration (the paper) 2,432, most 101 per trim; broyden with age 5 and ratio 0.5 1,872; age 10, ratio 0.8
+#   1,584; with 2 cold revolutions 1,342; with 1-revolution refreshes 1,120; ratio 0.9 1,101, most 39, every
+#   trim within 0.003 deg of the long-settled one. Iterations rise from 4-6 to 4-9: each is one run.
+SOLVER_DEFAULTS = {"warm_start": True, "limiter": "box", "probe_convergence": True, "probe_failure": True,
+                   "jacobian_update": "broyden", "max_jacobian_age": 10, "refresh_ratio": 0.9}
 
 
 @dataclass(frozen=True)
@@ -91,6 +100,10 @@ class TrimSettings:
         Integration steps per main-rotor revolution (36: 10 deg of azimuth, the paper's step).
     predict_state : bool
         Start warm runs from the first-order prediction of their settled state.
+    stencil_revolutions : int
+        Length of the runs of a finite-difference stencil about the very point whose settled state they start
+        from, with that state's sensitivity predicting each perturbed run's (a Jacobian refreshed at the current
+        iterate) [revolutions]; at least ``average_revolutions`` are run.
     descent_cold_revolutions, descent_warm_revolutions : int
         The least lengths of cold and warm runs [revolutions] in a descent slower than a lifting rotor's
         hover induced velocity (:func:`rotortrim.problems.validity.slow_inflow`).
@@ -98,14 +111,22 @@ class TrimSettings:
 
     # measured on bell206 over 69 zero-guess cases (0..60 m/s by 1 m/s and the 8 robustness cases), all
     # converged: cold/warm 4/3 revolutions 10,114 rhs evaluations and 3.81 iterations per trim, 3/3 9,330 and
-    # 3.80, 3/2 7,252 and 3.96, 2/2 6,399 and 3.90 (at most 5 iterations in each); 3/2 keeps a margin over the
-    # shortest, reaches 1e-10 in 9 (hover) and 6 (50 m/s) iterations, and trims bo105 0..70 m/s in at most 6
-    cold_revolutions: int = 3
+    # 3.80, 3/2 7,252 and 3.96, 2/2 6,399 and 3.90 (at most 5 iterations in each). With the Broyden update
+    # (SOLVER_DEFAULTS; issue 21, bell206 and bo105 0..70 m/s by 5) the cold runs make the one differenced
+    # Jacobian only: cold 2 took 1,101 revolutions in all (most 39), cold 1 1,044 but bo105 at 5 m/s 52 and
+    # the cold runs' 1-revolution transient in the Jacobian; warm 1 left bo105 below 15 m/s at 55-111
+    # revolutions (the transient a 1-revolution run has not shed confuses the rank-one updates), warm 2 28-37
+    cold_revolutions: int = 2
     warm_revolutions: int = 2
     average_revolutions: int = 1
     integrator: str = "rk3"
     steps_per_rev: int = 36
     predict_state: bool = True
+    # a refresh's runs start from predicted states: the transient is first order in the 1e-3 rad perturbation
+    # (issue 21: 1 revolution 1,101 revolutions in all against 1,342 with the warm 2, the trims unchanged
+    # within 0.003 deg); a stencil's runs from an unpredicted settled state need warm_revolutions (bo105 at
+    # 30 m/s, Jacobian error against 20 revolutions: 1 revolution 38 %, 2 8 %, 3 3 %)
+    stencil_revolutions: int = 1
     # measured on the population of scripts/population.py (200 varied bell206/bo105 from zero, seed 19): near-axial
     # descents settle slowly (bell206's vertical autorotation: the inflow's transient e-folds in 1.3 revolutions;
     # bo105's Pitt-Peters harmonics oscillate over about 10), and 3/2 revolutions left every low-speed autorotation
@@ -115,7 +136,7 @@ class TrimSettings:
 
     def __post_init__(self):
         for k in ("cold_revolutions", "warm_revolutions", "average_revolutions", "steps_per_rev",
-                  "descent_cold_revolutions", "descent_warm_revolutions"):
+                  "descent_cold_revolutions", "descent_warm_revolutions", "stencil_revolutions"):
             v = getattr(self, k)
             if isinstance(v, bool | np.bool_) or not isinstance(v, int | np.integer) or v < 1:
                 raise ValueError(f"{k} = {v!r}: must be a whole number >= 1")
@@ -298,6 +319,13 @@ class RotorcraftTrim(TrimProblem):
             x0[k, L.X_OMEGA] = self.rotor_speed(row)
         return x0
 
+    def _about_its_start(self, X: np.ndarray, warm_start: Any, stencil: Stencil | None) -> bool:
+        """Whether the batch is a stencil about the very point its warm start settled at, with the sensitivity
+        that predicts its perturbed runs' settled states (a Jacobian refreshed at the current iterate: the
+        base is re-run only to be differenced against); such a stencil runs ``stencil_revolutions``."""
+        return (stencil is not None and isinstance(warm_start, SettledState) and warm_start.sensitivity is not None
+                and warm_start.x is not None and np.array_equal(X[0], warm_start.x))
+
     # -- TrimProblem ---------------------------------------------------------------------------------
     def evaluate(self, X: np.ndarray, warm_start: Any = None, stencil: Stencil | None = None) -> Evaluation:
         """Hold-mode runs of every row of ``X`` (see :class:`~rotortrim.solver.TrimProblem`, rules 2-5):
@@ -310,6 +338,8 @@ class RotorcraftTrim(TrimProblem):
         X = np.atleast_2d(np.asarray(X, dtype=float))
         s = self.settings
         revs = s.cold_revolutions if warm_start is None else s.warm_revolutions
+        if self._about_its_start(X, warm_start, stencil):
+            revs = max(s.stencil_revolutions, s.average_revolutions)
         if slow_inflow(self.simulator.packed, self.condition_of(X[0])):
             revs = max(revs, s.descent_cold_revolutions if warm_start is None else s.descent_warm_revolutions)
         x0 = self.states_for(X, warm_start)
@@ -328,7 +358,10 @@ class RotorcraftTrim(TrimProblem):
             dS = out.states[1:] - out.states[0]
             dS[:, : L.N_BODY_STATES] = 0.0
             sensitivity = np.linalg.lstsq(dX, dS, rcond=None)[0]
-        states = [SettledState(x=X[k].copy(), state=out.states[k], sensitivity=sensitivity if k == 0 else None)
+        elif isinstance(warm_start, SettledState) and warm_start.sensitivity is not None:
+            sensitivity = warm_start.sensitivity  # carried: trial points predict from the stencil's
+        states = [SettledState(x=X[k].copy(), state=out.states[k],
+                               sensitivity=sensitivity if (k == 0 or stencil is None) else None)
                   for k in range(X.shape[0])]
         return Evaluation(
             residuals=out.averages[:, self._residual_index].copy(),

@@ -370,7 +370,9 @@ class JacobianUpdate:
        promises no decrease, when it no longer moves ``x``, or when it increases the
        residual norm. The default retries any old (age > 0) Jacobian; a fresh one is never
        retried (the failure is then reported, or handed to the globalization).
-    7. Strategies know nothing about the model: only arrays in the problem's own units.
+    7. :meth:`observe` is told the outcome of every accepted step: the age of the Jacobian that
+       made it and the norms before and after (the default ignores it).
+    8. Strategies know nothing about the model: only arrays in the problem's own units.
     """
 
     #: Registry name.
@@ -440,6 +442,10 @@ class JacobianUpdate:
         """
         return age > 0
 
+    def observe(self, age: int, norm_old: float, norm_new: float) -> None:
+        """An accepted step: made from a Jacobian of this ``age`` (steps; 0 fresh), the convergence norm
+        ``norm_old`` before and ``norm_new`` after it (residuals' units, ``nan`` if not finite). Default: nothing."""
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}()"
 
@@ -455,7 +461,10 @@ class ReuseUpdate(JacobianUpdate):
 
     The Jacobian is kept while each step reduces the norm at least by the factor
     ``refresh_ratio`` (new norm <= ``refresh_ratio`` times the old) and is differenced anew
-    with the iterate at which it would reach the age ``max_jacobian_age`` (steps).
+    with the iterate at which it would reach the age ``max_jacobian_age`` (steps). Once a step
+    from a *fresh* Jacobian has not reduced the norm, the iteration is where a carried Jacobian
+    cannot be trusted (strongly nonlinear, or residuals that depend on the runs' history): from
+    then on every iterate is differenced with its stencil, the paper's procedure.
 
     Parameters
     ----------
@@ -474,9 +483,17 @@ class ReuseUpdate(JacobianUpdate):
     def __init__(self, *, max_jacobian_age: int = 5, refresh_ratio: float = 0.5, **options: Any):
         self.max_jacobian_age = max_jacobian_age
         self.refresh_ratio = refresh_ratio
+        #: whether a fresh Jacobian's step failed: every iterate differenced from then on
+        self.every_iteration = False
 
     def difference_next(self, age: int) -> bool:
-        return age >= self.max_jacobian_age
+        return self.every_iteration or age >= self.max_jacobian_age
+
+    def observe(self, age: int, norm_old: float, norm_new: float) -> None:
+        """A step from a fresh Jacobian (``age`` 0) that did not reduce the norm switches to a Jacobian
+        differenced at every iterate."""
+        if age == 0 and not norm_new < norm_old:
+            self.every_iteration = True
 
     def update(self, J, dx, dr, x_scale):
         return J

@@ -769,6 +769,7 @@ class _Solver:
         """Move to ``new`` and carry the Jacobian to it (:class:`JacobianUpdate`)."""
         rec.step = new.x - cur.x
         jac = self.jac
+        self.update.observe(jac.age, cur.norm, new.norm)
         if J_new is not None or nan_new is not None:  # differenced in the new point's batch
             jac.fresh(J_new, nan_new)
             return

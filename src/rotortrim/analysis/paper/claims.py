@@ -17,7 +17,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rotortrim.aircraft import Aircraft
-from rotortrim.problems.rotorcraft import TrimSettings
 from rotortrim.solver.result import to_jsonable
 
 from . import experiments as E
@@ -415,11 +414,11 @@ def assess_epsilon_sweep(data: dict, paper_max_iterations: int = PAPER_MAX_ITERA
         for c in default.values()
     )
     all_reached = all(c["reached"] for c in default.values())
-    settings = TrimSettings()
+    settings = E.PAPER_SETTINGS
     opts = ", ".join(f"{k}={v}" for k, v in trim_options.items())
     notes = [
-        f"checked curves: the library's default settings (forward differences, {settings.warm_revolutions} "
-        "warm revolutions)"
+        f"checked curves: the paper's method (a forward-difference Jacobian every iteration, "
+        f"{settings.warm_revolutions} warm revolutions)"
         + (f" with solver options {opts}" if opts else "")
         + (f", which reach {min(epsilons):g} within {max_iterations} iterations, so no other setting was needed"
            if all_reached else f", which do NOT reach every epsilon within {max_iterations} iterations"),

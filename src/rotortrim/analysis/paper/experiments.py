@@ -24,13 +24,15 @@ from rotortrim import signals as S
 from rotortrim.aircraft import Aircraft, load_aircraft, without_flap_stops
 from rotortrim.model import layout as L
 from rotortrim.problems.axes import AUTOROTATION_GUESS, RESIDUAL_NAMES, VARIABLE_NAMES
-from rotortrim.problems.front import trim
+from rotortrim.problems.front import trim as library_trim
 from rotortrim.problems.rotorcraft import TrimSettings
 from rotortrim.sim.condition import FlightCondition
 
 __all__ = [
     "CLAIM_EPSILON",
     "COMPARISON_SETTINGS",
+    "PAPER_SETTINGS",
+    "PAPER_SOLVER",
     "EPSILONS",
     "ROBUSTNESS_CASES",
     "SWAPS",
@@ -55,8 +57,16 @@ EPSILONS = tuple(10.0**-k for k in range(0, 11))
 SWEEP_SPEEDS = tuple(float(v) for v in range(0, 55, 5))
 #: Figure 4: the tight epsilon used to compare solutions.
 SWAP_EPSILON = 1e-6
+#: The paper's method as these experiments run it (the library's defaults before issue 21 cut the product's
+#: cost): a finite-difference Jacobian with every iterate, 3 cold and 2 warm revolutions, every stencil's runs
+#: as long as a warm run. The claims were measured with these; the product's defaults carry one Jacobian by
+#: Broyden updates instead (rotortrim.problems.rotorcraft.SOLVER_DEFAULTS), which is not the paper's procedure.
+PAPER_SETTINGS = TrimSettings(cold_revolutions=3, warm_revolutions=2, average_revolutions=1, stencil_revolutions=2)
+#: The paper's Jacobian: differenced at every iterate (no reuse, no Broyden updates).
+PAPER_SOLVER = {"jacobian_update": "none"}
 #: Figure 7's comparison setting: longer warm runs (closer to the paper's ~10-revolution runs).
-COMPARISON_SETTINGS = TrimSettings(warm_revolutions=6)
+COMPARISON_SETTINGS = TrimSettings(cold_revolutions=3, warm_revolutions=6, average_revolutions=1,
+                                   stencil_revolutions=6)
 
 #: Figure 4's starting points: (label, pairs of variables whose trimmed values are exchanged).
 SWAPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
@@ -82,9 +92,9 @@ RESIDUAL_KEYS = {s.name: s.key for s in S.ACCELERATIONS}
 
 
 def comparison_variant(settings: TrimSettings = COMPARISON_SETTINGS) -> str:
-    """The name of figure 7's comparison curves: the settings that differ from :class:`TrimSettings`'s
-    defaults (``"warm_revolutions=6"``; ``"comparison (same settings)"`` where none differs)."""
-    default = TrimSettings().to_dict()
+    """The name of figure 7's comparison curves: the settings that differ from :data:`PAPER_SETTINGS`
+    (``"warm_revolutions=6, stencil_revolutions=6"``; ``"comparison (same settings)"`` where none differs)."""
+    default = PAPER_SETTINGS.to_dict()
     changed = [f"{k}={v}" for k, v in settings.to_dict().items() if default[k] != v]
     return ", ".join(changed) or "comparison (same settings)"
 
@@ -102,6 +112,15 @@ def resolve_aircraft(aircraft: Aircraft | str | os.PathLike | None) -> Aircraft:
     if isinstance(aircraft, Aircraft):
         return aircraft
     return load_aircraft(aircraft)
+
+
+def trim(ac: Aircraft, condition: FlightCondition, **kw):
+    """:func:`rotortrim.problems.front.trim` with the paper's method (:data:`PAPER_SETTINGS`,
+    :data:`PAPER_SOLVER`) where ``kw`` does not say otherwise."""
+    kw.setdefault("settings", PAPER_SETTINGS)
+    for k, v in PAPER_SOLVER.items():
+        kw.setdefault(k, v)
+    return library_trim(ac, condition, **kw)
 
 
 def _trim(ac: Aircraft, condition: FlightCondition, include_history: bool = True, **kw) -> dict:

@@ -20,6 +20,7 @@ from rotortrim.problems.rotorcraft import SOLVER_DEFAULTS, TrimSettings
 from rotortrim.solver.result import to_jsonable
 
 from . import claims as C
+from . import experiments as E
 from .claims import PAPER, PaperResult
 from .experiments import SWEEP_SPEEDS, resolve_aircraft
 
@@ -61,11 +62,12 @@ def robustness_table(r: PaperResult) -> str:
 
 
 def settings_line(settings: TrimSettings | None = None) -> str:
-    """One line: the trim defaults the experiments use (run lengths in revolutions from ``settings``,
-    default :class:`TrimSettings`'s defaults; solver options from :data:`SOLVER_DEFAULTS`)."""
-    s = settings or TrimSettings()
-    solver = ", ".join(f"{k}={v}" for k, v in SOLVER_DEFAULTS.items())
-    return (f"trim defaults: {s.cold_revolutions} cold / {s.warm_revolutions} warm revolutions, averaged over "
+    """One line: the trim settings the experiments use (run lengths in revolutions from ``settings``,
+    default the paper's method :data:`~.experiments.PAPER_SETTINGS`; solver options from :data:`SOLVER_DEFAULTS`
+    with :data:`~.experiments.PAPER_SOLVER` over them)."""
+    s = settings or E.PAPER_SETTINGS
+    solver = ", ".join(f"{k}={v}" for k, v in {**SOLVER_DEFAULTS, **E.PAPER_SOLVER}.items())
+    return (f"trim settings (the paper's method): {s.cold_revolutions} cold / {s.warm_revolutions} warm revolutions, averaged over "
             f"the last {s.average_revolutions}, {s.integrator} with {s.steps_per_rev} steps per revolution; "
             f"{solver}")
 
@@ -190,8 +192,8 @@ def _reproduce(out: Path, ac: Aircraft, progress, files: list[str], t0: float) -
         "aircraft": ac.name,
         "passed": passed,
         "elapsed_s": elapsed,
-        "trim_settings": TrimSettings().to_dict(),
-        "solver_defaults": dict(SOLVER_DEFAULTS),
+        "trim_settings": E.PAPER_SETTINGS.to_dict(),
+        "solver_defaults": {**SOLVER_DEFAULTS, **E.PAPER_SOLVER},
     }
     json_path = out / "summary.json"
     full = {**head, "results": {r.key: r.to_dict(include_data=True) for r in results}, "files": [*files, str(json_path)]}
