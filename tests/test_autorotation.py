@@ -213,7 +213,9 @@ def test_a_powered_free_rotor_solves_its_speed_with_the_engine_torque_that_holds
     free = dataclasses.replace(free0, drivetrain=dataclasses.replace(free0.drivetrain, engine_torque_Nm=q_shaft))
     r = rotortrim.trim(free, axes=(*DEFAULT_AXES, ROTOR_SPEED_AXIS), residuals=(*DEFAULT_RESIDUALS, "omega_dot"),
                        initial={"rotor_speed": 0.97 * sim.omega_main_rad_s}, epsilon=1e-5)
-    assert r.success and r.nit <= 8, r.message
+    # measured 14 iterations with the default Broyden updates (one run each: 89 runs), 8 with a Jacobian every
+    # iteration (before issue 21)
+    assert r.success and r.nit <= 16, r.message
     assert r.variables["rotor_speed_rad_s"] == pytest.approx(sim.omega_main_rad_s, rel=1e-4)
     for k, v in gov.variables.items():
         assert r.variables[k] == pytest.approx(v, abs=0.01), k
@@ -416,7 +418,9 @@ def test_every_helicopter_autorotates_from_the_documented_guess(name):
         blades_polar_inertia_kgm2(ac) > 0.0
     for v in (20.0, 40.0):
         r = rotortrim.trim(ac, speed_m_s=v, autorotation=True, epsilon=1e-6)
-        assert r.success and r.nit <= 8, (name, v, r.message)  # measured 3-4 at the default epsilon
+        # measured 3-4 at the default epsilon with a Jacobian every iteration; up to 11 at 1e-6 with the default
+        # Broyden updates (issue 21: coaxial at 40 m/s, 27 runs)
+        assert r.success and r.nit <= 14, (name, v, r.message)
         assert -15.0 < r.variables["climb_m_s"] < -3.0, (name, v)
     heavy = dataclasses.replace(ac, drivetrain=dataclasses.replace(
         ac.drivetrain, polar_inertia_kgm2=2.0 * blades_polar_inertia_kgm2(ac)))

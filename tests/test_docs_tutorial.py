@@ -36,7 +36,8 @@ def test_the_tutorial_file_loads(tutorial):
 def test_the_tutorial_aircraft_trims(tutorial, speed):
     res = rotortrim.trim(tutorial, speed_m_s=speed)
     assert res.success, res.message
-    assert res.nit <= 6  # "5 iterations" on the page
+    assert res.nit <= 9  # "6-7 iterations" on the page (5 with a Jacobian every iteration, before issue 21)
+    assert res.revolutions <= 45  # "35-37 revolutions" on the page (81-83 before issue 21)
     assert res.residual_norm < 1e-3
 
 

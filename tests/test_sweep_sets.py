@@ -3,16 +3,18 @@ every point equals the single trim with that set, and the Dataset, resume check 
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 import rotortrim
 from rotortrim import sweeps as SW
 from rotortrim.aircraft import without_flap_stops
+from rotortrim.analysis.paper.experiments import PAPER_SETTINGS, PAPER_SOLVER
 from rotortrim.cli.main import main
 from rotortrim.problems.axes import DEFAULT_AXES, DEFAULT_RESIDUALS, TrimAxis
 from rotortrim.problems.front import trim
-from rotortrim.problems.rotorcraft import TrimSettings
 from rotortrim.sweeps import check_resume
 
 AUTO_SPEEDS = [15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0]
@@ -272,24 +274,27 @@ def test_the_autorotation_sweep_stays_on_the_branch_of_the_single_trims():
     model's inflow has two stable equilibria at the same controls (at the default trim's, 12.2 m/s held from its
     settled state over 40 revolutions, 15.3 m/s reached from a cold start), and the zero-guess trims of the two
     run lengths end at different points. The other branch needs 20-25 deg of flapping, which bell206's +-10 deg
-    teeter stops forbid: the check is shown on the rotor without them, and the stock aircraft's sweep below.)"""
+    teeter stops forbid: the check is shown on the rotor without them, and the stock aircraft's sweep below.)
+    The short runs are those of the paper's method (a Jacobian every iteration, 3 cold revolutions,
+    PAPER_SETTINGS): with the Broyden default of issue 21 the short chain stays on its branch by itself, and the
+    check would have nothing to catch."""
     free = without_flap_stops(rotortrim.load_aircraft("bell206"))
     speeds = [float(v) for v in np.arange(0.0, 60.01, 2.5)]
     default = SW.sweep(free, speed=speeds, autorotation=True, branch_check=False)
     assert int(default["converged"].sum()) == len(speeds) and "zero_branch_check" not in list(default["start"].values)
-    short = TrimSettings(descent_cold_revolutions=3, descent_warm_revolutions=2)
-    ds = SW.sweep(free, speed=speeds, autorotation=True, settings=short)
+    short = dataclasses.replace(PAPER_SETTINGS, descent_cold_revolutions=3, descent_warm_revolutions=2)
+    ds = SW.sweep(free, speed=speeds, autorotation=True, settings=short, **PAPER_SOLVER)
     assert int(ds["converged"].sum()) == len(speeds)
     starts = list(ds["start"].values)
     assert starts[1] == "zero_branch_check" and "branch switch avoided" in str(ds["message"].values[1])
     for j, v in enumerate(speeds):
-        for run, settings in ((ds, short), (default, None)):  # each against the single trims of its run lengths
-            r = trim(free, speed_m_s=v, autorotation=True, settings=settings)
+        for run, settings, opts in ((ds, short, PAPER_SOLVER), (default, None, {})):  # each against its own
+            r = trim(free, speed_m_s=v, autorotation=True, settings=settings, **opts)
             assert r.success
             assert np.degrees(np.abs(_x(run, r, j)[:6] - r.x[:6])).max() < 0.1, v  # measured 0.006 deg at most
             assert abs(float(run["climb_m_s"].values[j]) - r.variables["climb_m_s"]) < 0.05, v
     # without the check the continued chain of short runs keeps the other equilibrium
-    off = SW.sweep(free, speed=speeds, autorotation=True, branch_check=False, settings=short)
+    off = SW.sweep(free, speed=speeds, autorotation=True, branch_check=False, settings=short, **PAPER_SOLVER)
     assert "zero_branch_check" not in list(off["start"].values)
     assert np.degrees(off["roll_rad"].values[-1]) < -10.0 and np.degrees(ds["roll_rad"].values[-1]) > -1.0
 
