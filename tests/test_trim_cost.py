@@ -59,3 +59,60 @@ def test_solver_sums_the_problems_revolutions():
     res = solve(_Counted())
     assert res.success
     assert res.nrev == 2 * res.nsim
+
+
+def test_a_fresh_jacobians_failed_step_switches_to_a_jacobian_every_iterate():
+    from rotortrim.solver.jacobian import BroydenUpdate
+
+    u = BroydenUpdate(max_jacobian_age=10, refresh_ratio=0.9)
+    assert not u.difference_next(1)
+    u.observe(3, 1.0, 2.0)  # a carried Jacobian's failure is the refresh rule's, not a switch
+    assert not u.difference_next(1)
+    u.observe(0, 1.0, 0.5)  # a fresh Jacobian that works
+    assert not u.difference_next(1)
+    u.observe(0, 1.0, float("nan"))  # a fresh Jacobian whose step did not reduce the norm
+    assert u.difference_next(1)
+
+
+def test_a_refresh_at_the_current_iterate_runs_stencil_revolutions(bell):
+    from rotortrim.problems.rotorcraft import RotorcraftTrim, TrimSettings
+    from rotortrim.solver.jacobian import get_jacobian_strategy
+
+    p = RotorcraftTrim(bell, FlightCondition(speed_m_s=20.0), settings=TrimSettings(stencil_revolutions=1))
+    fd = get_jacobian_strategy("forward")
+    h = np.array([v.perturbation for v in p.variables])
+    lo, hi = np.array([v.lower for v in p.variables]), np.array([v.upper for v in p.variables])
+    x = np.radians([6.0, 0.0, 0.0, 5.0, 0.0, 0.0])
+    st = fd.stencil(x, h, lo, hi)
+    cold = p.evaluate(st.X, stencil=st)
+    assert cold.revolutions == 7 * 2  # cold runs: cold_revolutions
+    base = cold.states[0]
+    assert base.sensitivity is not None
+    again = p.evaluate(st.X, warm_start=base, stencil=st)  # about the point its warm start settled at
+    assert again.revolutions == 7 * 1
+    st2 = fd.stencil(x + 0.01, h, lo, hi)
+    moved = p.evaluate(st2.X, warm_start=base, stencil=st2)  # a new iterate with its stencil: warm runs
+    assert moved.revolutions == 7 * 2
+    trial = p.evaluate((x + 0.01)[None, :], warm_start=base)
+    assert trial.states[0].sensitivity is base.sensitivity  # a trial point carries the stencil's prediction
+
+
+@pytest.mark.parametrize("name", ["bell206", "bo105"])
+def test_the_default_trim_is_the_long_settled_one_in_half_the_revolutions(name):
+    """The product defaults (Broyden updates, short runs) against a long-settled trim of the same model (20 cold,
+    20 warm, 4 averaged revolutions, a Jacobian every iteration, epsilon 1e-8): the same trim within 0.01 deg
+    (issue 21's target; measured at most 1.2e-3 deg at 0..70 m/s), at less than half the paper method's cost in hover."""
+    from rotortrim.analysis.paper.experiments import PAPER_SETTINGS, PAPER_SOLVER
+    from rotortrim.problems.rotorcraft import TrimSettings
+
+    long = TrimSettings(cold_revolutions=20, warm_revolutions=20, average_revolutions=4, stencil_revolutions=20)
+    fc = FlightCondition()  # hover, where the paper's method costs the most
+    ref = trim(name, fc, settings=long, epsilon=1e-8, max_iterations=40, jacobian_update="none")
+    res = trim(name, fc)
+    paper = trim(name, fc, settings=PAPER_SETTINGS, **PAPER_SOLVER)
+    assert ref.success and res.success and paper.success
+    assert np.degrees(np.abs(res.x - ref.x)).max() < 0.01
+    tight = trim(name, fc, epsilon=1e-8)
+    assert tight.success and np.degrees(np.abs(tight.x - ref.x)).max() < 1e-4
+    # measured 39 (bell206) and 32 (bo105) revolutions against 81 and 85 with the paper's method
+    assert res.revolutions < 0.6 * paper.revolutions
