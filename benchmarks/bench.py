@@ -20,6 +20,10 @@ def main() -> None:
     print("\n== trim (zero initial guess)")
     bench_trim.main(aircraft="bell206")
     bench_trim.main(aircraft="bo105")
+    import bench_cost
+
+    print("\n== cost in revolutions and accuracy (issue 21; the robustness table: benchmarks/bench_cost.py)")
+    bench_cost.targets()
     try:
         import bench_sweep
     except ImportError:  # pragma: no cover - without the sweep extra

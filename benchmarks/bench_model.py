@@ -65,9 +65,11 @@ def rhs_costs() -> dict:
         "bell206_pitt_peters_us": rhs_cost(bell206_pitt_peters()) * 1e6,
         "bo105_us": rhs_cost(load_aircraft("bo105")) * 1e6,
     }
-    print(f"right-hand side, bell206 (uniform):      {res['bell206_uniform_us']:8.2f} us   (target <= 3 us)")
-    print(f"right-hand side, bell206 (Pitt-Peters):  {res['bell206_pitt_peters_us']:8.2f} us   (target <= 3.5 us)")
-    print(f"right-hand side, bo105:                  {res['bo105_us']:8.2f} us   (target <= 6 us)")
+    for key, label, target in (("bell206_uniform_us", "bell206 (uniform):    ", 2.2),  # issue 21's targets
+                               ("bell206_pitt_peters_us", "bell206 (Pitt-Peters):", 3.5),
+                               ("bo105_us", "bo105:                ", 3.2)):
+        print(f"right-hand side, {label}  {res[key]:8.2f} us   (target <= {target:g} us: "
+              f"{'PASS' if res[key] <= target else 'FAIL'})")
     return res
 
 
