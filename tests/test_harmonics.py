@@ -88,10 +88,12 @@ def test_identical_blades_pass_only_multiples_of_the_blade_count(name):
     for sig in ("main.fx", "main.fy", "main.fz", "main.mx", "main.my"):
         amps = np.array([h.of(sig, n)[0] for n in range(1, 2 * b + 1)])
         # every n/rev but the multiples of b cancel between the blades: what is left is the decay of the
-        # transient the trim's last run left (exp(-6 revolutions of flap damping)) and round-off, 1e-14 of the
-        # thrust measured; 1e-10 leaves margin
+        # transient the trim's last run left (exp(-6 revolutions of flap damping)) and round-off: 1e-14 of the
+        # thrust measured with a Jacobian every iteration, 1.5e-10 (bo105) with the Broyden default of issue 21
+        # (the last run starts from a prediction by the carried sensitivity); 1e-8 leaves margin, 5e-6 below
+        # the real b/rev checked next
         others = np.delete(amps, [b - 1, 2 * b - 1])
-        assert others.max() < 1e-10 * thrust, (sig, amps)
+        assert others.max() < 1e-8 * thrust, (sig, amps)
     # the b/rev itself passes: a real vibration, not round-off (bell206 2/rev fz 5.6 % of the thrust)
     assert h.of("main.fz", b)[0] > 1e-4 * thrust
     assert h.of("wdot", 1)[0] < 1e-10 * thrust / rotortrim.load_aircraft(name).mass.mass_kg  # the same, in the body

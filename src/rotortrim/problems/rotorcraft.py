@@ -62,8 +62,13 @@ from rotortrim.solver.jacobian import Stencil
 #   iteration (the paper) 2,432, most 101 per trim; broyden with age 5 and ratio 0.5 1,872; age 10, ratio 0.8
 #   1,584; with 2 cold revolutions 1,342; with 1-revolution refreshes 1,120; ratio 0.9 1,101, most 39, every
 #   trim within 0.003 deg of the long-settled one. Iterations rise from 4-6 to 4-9: each is one run.
+# * fallback_update "none": a trim the Broyden iteration does not converge is solved once more from its guess with
+#   the paper's Jacobian at every iterate (near a flap stop, in a low-speed autorotation the path of the first
+#   steps decides the basin: bell206 with 0.5 deg of teeter at 40 m/s, population cases 27 and 40 of
+#   scripts/population.py converged only with the paper's path); a failure costs both iterations.
 SOLVER_DEFAULTS = {"warm_start": True, "limiter": "box", "probe_convergence": True, "probe_failure": True,
-                   "jacobian_update": "broyden", "max_jacobian_age": 10, "refresh_ratio": 0.9}
+                   "jacobian_update": "broyden", "max_jacobian_age": 10, "refresh_ratio": 0.9,
+                   "fallback_update": "none"}
 
 
 @dataclass(frozen=True)

@@ -443,8 +443,16 @@ class JacobianUpdate:
         return age > 0
 
     def observe(self, age: int, norm_old: float, norm_new: float) -> None:
-        """An accepted step: made from a Jacobian of this ``age`` (steps; 0 fresh), the convergence norm
-        ``norm_old`` before and ``norm_new`` after it (residuals' units, ``nan`` if not finite). Default: nothing."""
+        """Be told of an accepted step. Default: nothing.
+
+        Parameters
+        ----------
+        age : int
+            Age of the Jacobian that made the step (steps; 0 for a fresh one).
+        norm_old, norm_new : float
+            The solver's convergence norm before and after the step (in the residuals' units, or scaled
+            with ``norm="scaled"``; ``nan`` if not finite).
+        """
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}()"
@@ -490,8 +498,17 @@ class ReuseUpdate(JacobianUpdate):
         return self.every_iteration or age >= self.max_jacobian_age
 
     def observe(self, age: int, norm_old: float, norm_new: float) -> None:
-        """A step from a fresh Jacobian (``age`` 0) that did not reduce the norm switches to a Jacobian
-        differenced at every iterate."""
+        """Switch to a Jacobian differenced at every iterate after a step from a fresh one that did not reduce
+        the norm.
+
+        Parameters
+        ----------
+        age : int
+            Age of the Jacobian that made the step (steps; 0 for a fresh one).
+        norm_old, norm_new : float
+            The solver's convergence norm before and after the step (in the residuals' units, or scaled
+            with ``norm="scaled"``; ``nan`` if not finite).
+        """
         if age == 0 and not norm_new < norm_old:
             self.every_iteration = True
 

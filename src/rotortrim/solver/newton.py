@@ -43,6 +43,7 @@ protocol, and every value is in the problem's own units (variables in those of t
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import math
 import time
@@ -1145,6 +1146,7 @@ def solve(
     probe_convergence: bool = False,
     initial_jacobian=None,
     probe_failure: bool = False,
+    fallback_update: str | None = None,
 ) -> TrimResult:
     """Trim a problem with the limited Newton method of Friedman & Rand.
 
@@ -1232,6 +1234,11 @@ def solve(
         ``stalled``, ``nan`` after a finite iterate), run the best iterate once more, continued from its own end state, so that its
         :attr:`TrimResult.diagnosis` can tell a model that does not settle from the other causes (one more
         simulation, counted). Default False: the diagnosis from what the iteration saw.
+    fallback_update : str, optional
+        A name in :data:`JACOBIAN_UPDATES`: when the trim fails (the statuses ``probe_failure`` names) with
+        ``jacobian_update``, it is solved once more from ``x0`` with this update instead (e.g. ``"none"``, the
+        paper's Jacobian at every iterate, after a failed Broyden iteration); the counters add up, the message
+        says so, and the second solve's result is returned. Default None: no second solve.
 
     Returns
     -------
@@ -1266,6 +1273,8 @@ def solve(
     _lookup("norm", norm, dict.fromkeys(NORMS))
     if max_step is not None:
         _check_max_step(max_step)  # type and sign here, the length against the problem's variables
+    if fallback_update is not None:
+        _lookup("fallback_update", fallback_update, JACOBIAN_UPDATES)
     # the options as recorded in TrimResult.options (and handed to the strategies)
     opts = {
         "epsilon": epsilon,
@@ -1282,9 +1291,30 @@ def solve(
         "max_backtracks": max_backtracks,
         "probe_convergence": _check_bool("probe_convergence", probe_convergence),
         "probe_failure": _check_bool("probe_failure", probe_failure),
+        "fallback_update": fallback_update,
         "jacobian": strategy.name or type(strategy).__name__,
     }
     solver = _Solver(problem, x0, opts, strategy, initial_state)
     if initial_jacobian is not None:
         solver.set_initial_jacobian(initial_jacobian)
-    return solver.run(callback)
+    res = solver.run(callback)
+    if fallback_update is None or fallback_update == jacobian_update or res.status not in _DIAGNOSED:
+        return res
+    return _fall_back(res, problem, x0, {**opts, "jacobian_update": fallback_update}, strategy, initial_state,
+                      initial_jacobian, callback)
+
+
+def _fall_back(first: TrimResult, problem, x0, opts: dict, strategy, initial_state, initial_jacobian,
+               callback) -> TrimResult:
+    """The solve once more from ``x0`` with the fallback Jacobian update (``solve(fallback_update=...)``): its
+    result, with both solves' counters and the first one's failure in the message."""
+    solver = _Solver(problem, x0, opts, strategy, initial_state)
+    if initial_jacobian is not None:
+        solver.set_initial_jacobian(initial_jacobian)
+    res = solver.run(callback)
+    return dataclasses.replace(
+        res, nsim=first.nsim + res.nsim, nrhs=first.nrhs + res.nrhs, nrev=first.nrev + res.nrev,
+        ncalls=first.ncalls + res.ncalls, elapsed_s=first.elapsed_s + res.elapsed_s,
+        message=f"{res.message} (jacobian_update {opts['jacobian_update']!r} after {first.options['jacobian_update']!r} "
+                f"ended {first.reason} in {first.nit} iterations)",
+    )
