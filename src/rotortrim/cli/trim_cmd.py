@@ -81,7 +81,7 @@ def add_parser(subparsers) -> None:
                    help=f"finite-difference Jacobian (default {_SOLVER_DEFAULTS['jacobian']}: base + 6 runs)")
     s.add_argument("--jacobian-update", choices=JACOBIAN_UPDATES, default=None,
                    help=f"between finite-difference Jacobians (default {_SOLVER_DEFAULTS['jacobian_update']}: "
-                   "a new one every iteration)")
+                   "rank-one updates, a fresh one when a step fails; none: a new one every iteration, the paper's)")
     s.add_argument("--limiter", choices=LIMITERS, default=None,
                    help=f"step limiter (default {_SOLVER_DEFAULTS['limiter']}; componentwise is the paper's clipping)")
     s.add_argument("--max-step", type=C.number("deg", gt=0), default=_TRIM_DEFAULTS["max_step_deg"],
