@@ -30,8 +30,7 @@ the engine's retry from zero, branch checks and fold tracing). A case's outcome 
 
 "Cases that have a trim" are those converged (within or beyond the limits) by either run; the robustness rate
 is the share of them the trim from zero converged. The cost is counted in main-rotor revolutions per trim
-from zero: ``rhs_evaluations / (steps_per_rev * stages)`` (rk3 has 3 stages: 108 evaluations a revolution at
-36 steps), until the engine counts revolutions itself.
+from zero: the sweep Dataset's ``revolutions`` column (every run of the trim, the engine's own count).
 """
 
 from __future__ import annotations
@@ -55,7 +54,6 @@ from rotortrim import sweeps as SW  # noqa: E402
 from rotortrim.aircraft import load_aircraft  # noqa: E402
 from rotortrim.aircraft.keys import definition_keys, with_keys  # noqa: E402
 from rotortrim.aircraft.toml_format import builtin_aircraft  # noqa: E402
-from rotortrim.sim.methods import TABLEAUX  # noqa: E402
 from rotortrim.sweeps.population import Distribution  # noqa: E402
 
 #: Families of conditions: name -> (axes, base condition, autorotation). Speeds in m/s, climb m/s, sideslip
@@ -157,22 +155,25 @@ def classify(zero: dict, along: dict) -> str:
     return "failed"
 
 
-def _cases(name, fam, d, dz, ds, stages) -> list[dict]:
+_COUNTS = ("rhs_evaluations", "revolutions")
+_FIELDS = ("status", "diagnosis", "fold", "message", "start") + _COUNTS
+
+
+def _cases(name, fam, d, dz, ds) -> list[dict]:
     """One record per case of a family's two sweeps (``dz`` from zero, ``ds`` along the sweep)."""
-    steps = json.loads(dz.attrs["trim_settings"])["steps_per_rev"]
     axis = d.plan.axes[0]
     out = []
     for flat in range(d.plan.size):
         idx = np.unravel_index(flat, d.plan.shape)
-        z = {k: dz[k].values[idx] for k in ("status", "diagnosis", "fold", "message", "rhs_evaluations", "start")}
-        a = {k: ds[k].values[idx] for k in ("status", "diagnosis", "fold", "message", "rhs_evaluations", "start")}
+        z = {k: dz[k].values[idx] for k in _FIELDS}
+        a = {k: ds[k].values[idx] for k in _FIELDS}
         sample = int(d.plan.axes[1].values[idx[1]])
         out.append({"aircraft": name, "family": fam, "axis": axis.key, "value": float(axis.values[idx[0]]),
                     "condition": d.condition.to_dict(), "autorotation": bool(d.autorotation),
                     "sample": sample, "keys": d.samples.row(sample), "outcome": classify(z, a),
-                    "zero": {k: str(v) if k != "rhs_evaluations" else int(v) for k, v in z.items()},
-                    "along": {k: str(v) if k != "rhs_evaluations" else int(v) for k, v in a.items()},
-                    "revolutions": int(z["rhs_evaluations"]) / (steps * stages)})
+                    "zero": {k: int(v) if k in _COUNTS else str(v) for k, v in z.items()},
+                    "along": {k: int(v) if k in _COUNTS else str(v) for k, v in a.items()},
+                    "revolutions": int(z["revolutions"])})
     return out
 
 
@@ -194,8 +195,7 @@ def run(samples: int, seed: int, workers: int, names: list[str] | None = None, l
                 t = time.perf_counter()
                 d, dz = _sweep(ac, table, spec, pool, continuation=False)
                 _, ds = _sweep(ac, table, spec, pool, continuation=True)
-                stages = len(TABLEAUX[d.settings.integrator][1])
-                got = _cases(ac.name, fam, d, dz, ds, stages)
+                got = _cases(ac.name, fam, d, dz, ds)
                 records += got
                 bad = sum(r["outcome"] == "failed" for r in got)
                 log(f"  {ac.name:14s} {fam:14s} {len(got):4d} cases, {bad} failed, {time.perf_counter() - t:.1f} s")

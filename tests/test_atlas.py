@@ -59,7 +59,7 @@ def test_a_tiny_atlas_runs_writes_its_files_and_reruns_a_case(atlas, tmp_path, c
     cases = json.loads((out / "cases.json").read_text())["cases"]
     assert len(cases) == 10 and {c["family"] for c in cases} == {"level", "autorotation"}
     assert all(c["outcome"] in atlas.OUTCOMES for c in cases)
-    for c in cases:  # revolutions: rk3's 3 stages at 36 steps per revolution
+    for c in cases:  # the engine's count of revolutions: rk3's 3 stages at 36 steps a revolution
         assert c["revolutions"] == pytest.approx(c["zero"]["rhs_evaluations"] / 108)
         assert c["zero"]["start"] == "zero"
     assert json.loads((out / "failures.json").read_text())["cases"] == [c for c in cases if c["outcome"] == "failed"]

@@ -342,6 +342,7 @@ class _Runner(PointRunner):
             start=start, iterations=res.nit, simulations=res.nfev, rhs_evaluations=res.nrhs,
             residual_norm=res.residual_norm, elapsed_s=elapsed, limits=res.verdict.text if res.success else "",
             diagnosis="" if d is None else str(d.kind),
+            revolutions=res.revolutions,
         )
 
 
