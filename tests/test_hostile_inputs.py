@@ -538,17 +538,19 @@ def test_docs_list_every_range_as_the_table_has_it(page, table):
 
 # ------------------------------------------------------------ resume files that are not what they claim
 def _damaged_csv(path: Path, drop: str) -> Path:
-    """A real sweep's CSV with one key of its metadata line removed (or its type changed)."""
+    """A real sweep's CSV with one key of its metadata (in the sidecar) removed (or its type changed)."""
     from rotortrim import sweeps as SW
+    from rotortrim.sweeps.files import csv_sidecar
 
     SW.write_results(SW.sweep("bell206", speed=[0.0], continuation=False), path)
-    first, rest = path.read_text(encoding="utf-8").split("\n", 1)
-    meta = json.loads(first[len("# rotortrim-sweep "):])
+    side = csv_sidecar(path)
+    doc = json.loads(side.read_text(encoding="utf-8"))
+    meta = doc["rotortrim-sweep"]
     if drop == "shape-type":
         meta["shape"] = "three"
     else:
         meta.pop(drop)
-    path.write_text("# rotortrim-sweep " + json.dumps(meta) + "\n" + rest, encoding="utf-8")
+    side.write_text(json.dumps(doc), encoding="utf-8")
     return path
 
 

@@ -186,7 +186,8 @@ def test_results_files_round_trip(small, tmp_path, ext):
     back = read_results(path)
     _same(small, back)
     assert back["collective_rad"].attrs["units"] == "rad"
-    assert [p.name for p in tmp_path.iterdir()] == [f"r.{ext}"]  # no temporary file left
+    sidecar = ["r.csv-metadata.json"] if ext == "csv" else []  # a CSV's metadata beside it
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([f"r.{ext}", *sidecar])  # no temporary file left
 
 
 def test_a_failed_write_leaves_the_old_file(small, tmp_path, monkeypatch):

@@ -16,11 +16,11 @@ import socket
 import stat
 import tempfile
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import IO, Any
 
-__all__ = ["atomic_write", "atomic_write_path", "atomic_write_text"]
+__all__ = ["atomic_write", "atomic_write_files", "atomic_write_path", "atomic_write_text"]
 
 _umask_lock = threading.Lock()
 
@@ -97,6 +97,54 @@ def atomic_write_path(path: str | os.PathLike, write: Callable[[str], Any]) -> P
         os.close(fd)
         write(tmp)
     return path
+
+
+def atomic_write_files(files: Sequence[tuple[str | os.PathLike, Callable[[IO[Any]], Any]]]) -> list[Path]:
+    """Write several files that belong together (a CSV and its metadata sidecar) as :func:`atomic_write` does
+    one: every ``write(file)`` runs on a temporary file beside its path first; only when all are complete are
+    they renamed onto their paths, one after the other (the last one given last). On any exception before the
+    renames every temporary file is removed and no path is touched: both or neither. (Two renames are not one
+    atomic step: a reader that needs the pair to match checks it, as a checksum of one kept in the other.)
+
+    Only regular files (new or existing) are written; anything else at a path is refused
+    (``IsADirectoryError``).
+
+    Returns
+    -------
+    list of Path
+        The paths written, in the order given.
+    """
+    targets = []
+    for path, _ in files:
+        real, st = _target(path)
+        if st is not None and not stat.S_ISREG(st.st_mode):
+            raise IsADirectoryError(errno.EISDIR, "is not a regular file: these files are written together (refused)",
+                                    str(real))
+        targets.append((real, st))
+    with contextlib.ExitStack() as stack:
+        temps = []
+        for (real, st), (_, write) in zip(targets, files, strict=True):
+            fd, tmp = stack.enter_context(_temporary(real, st))
+            with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+                write(fh)
+            temps.append(tmp)
+        for (real, _), tmp in zip(targets, temps, strict=True):
+            os.replace(tmp, real)
+    return [real for real, _ in targets]
+
+
+@contextlib.contextmanager
+def _temporary(path: Path, st: os.stat_result | None) -> Iterator[tuple[int, str]]:
+    """A temporary file beside ``path`` with the permissions the result must have; removed when the block
+    ends unless it was renamed away."""
+    _remove_stale(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f"{_tmp_prefix(path)}{_owner()}.", suffix=".tmp")
+    try:
+        os.fchmod(fd, stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask())
+        yield fd, tmp
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
 
 
 def _target(path: str | os.PathLike) -> tuple[Path, os.stat_result | None]:

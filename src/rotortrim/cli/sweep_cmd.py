@@ -73,10 +73,15 @@ def _results_path(text: str) -> str:
         file_format(path)
     except ValueError as exc:
         raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
-    real = Path(os.path.realpath(path))
-    if real.exists() and not real.is_file():  # a FIFO, a device (a symlink to /dev/null, say)
-        raise argparse.ArgumentTypeError(f"invalid value {text!r}: {str(real)!r} is not a regular file; a results "
-                                         "file is written whole to a temporary file and renamed onto its path")
+    from rotortrim.sweeps.files import csv_sidecar
+
+    paths = [path, str(csv_sidecar(path))] if file_format(path) == "csv" else [path]  # a CSV's metadata beside it
+    for p in paths:
+        real = Path(os.path.realpath(p))
+        if real.exists() and not real.is_file():  # a FIFO, a device (a symlink to /dev/null, say)
+            raise argparse.ArgumentTypeError(f"invalid value {text!r}: {str(real)!r} is not a regular file; a "
+                                             "results file is written whole to a temporary file and renamed onto "
+                                             "its path")
     return path
 
 

@@ -12,8 +12,12 @@ alone: it imports nothing of the engine.
   ``units``/``description`` included.
 * ``.parquet``: one row per point (the axes first), the Dataset's attributes and every column's unit and
   description in the schema metadata.
-* ``.csv``: one row per point; the first line is ``# rotortrim-sweep {JSON}`` with the attributes and the
-  units (read it back with ``pandas.read_csv(path, comment=None, skiprows=1)``).
+* ``.csv``: one row per point under one header line of keys (``pandas.read_csv(path)`` reads it as it is);
+  the attributes and every column's unit and description in a sidecar, ``PATH-metadata.json`` (the name
+  CSV on the Web gives a table's metadata: ``envelope.csv`` -> ``envelope.csv-metadata.json``), which also
+  holds the CSV's SHA-256. Both files are written together (:func:`rotortrim._io.atomic_write_files`: both or
+  neither); :func:`read_results` refuses a CSV whose sidecar is missing or belongs to another content. A CSV
+  of the earlier format (its first line ``# rotortrim-sweep {JSON}``, no sidecar) is still read.
 
 A checkpoint or an interrupted sweep is written in the points layout
 (:func:`rotortrim.sweeps.engine.to_dataset` ``layout="points"``): the finished points alone, so that the
@@ -30,14 +34,15 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim._io import atomic_write, atomic_write_path
+from rotortrim._io import atomic_write_files, atomic_write_path
 
-__all__ = ["FORMATS", "file_format", "grid_dataset", "read_results", "write_results"]
+__all__ = ["FORMATS", "csv_sidecar", "file_format", "grid_dataset", "read_results", "write_results"]
 
 #: File extension -> format.
 FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".netcdf": "netcdf", ".parquet": "parquet", ".pq": "parquet",
            ".csv": "csv"}
-_CSV_MAGIC = "# rotortrim-sweep "
+_CSV_MAGIC = "# rotortrim-sweep "  # the first line of the earlier CSV format (metadata inline)
+_SIDECAR_SUFFIX = "-metadata.json"
 _TEXT = ("status", "message", "start", "limits", "fold")
 
 
@@ -48,6 +53,25 @@ def file_format(path: str | os.PathLike) -> str:
         raise ValueError(f"{str(path)!r}: unknown results format {ext or '(no extension)'!r}; allowed: "
                          f"{', '.join(FORMATS)}")
     return FORMATS[ext]
+
+
+def csv_sidecar(path: str | os.PathLike) -> Path:
+    """The metadata sidecar of the CSV ``path``: ``PATH-metadata.json`` beside it."""
+    path = Path(path)
+    return path.with_name(path.name + _SIDECAR_SUFFIX)
+
+
+def _sidecar(meta: dict[str, Any], csv_name: str, csv_text: str) -> str:
+    """The sidecar's JSON: a CSV on the Web table description (``url``, the columns' names, titles and
+    units) around rotortrim's own metadata and the CSV's SHA-256."""
+    import hashlib
+
+    columns = [{"name": k, "titles": k, **({"rotortrim:units": u["units"]} if u["units"] else {}),
+                **({"dc:description": u["description"]} if u["description"] else {})}
+               for k, u in meta["columns"].items()]
+    doc = {"@context": "http://www.w3.org/ns/csvw", "url": csv_name, "tableSchema": {"columns": columns},
+           "rotortrim-sweep": meta, "csv_sha256": hashlib.sha256(csv_text.encode("utf-8")).hexdigest()}
+    return json.dumps(doc, indent=1) + "\n"
 
 
 def _units(ds) -> dict[str, dict[str, str]]:
@@ -162,9 +186,10 @@ def write_results(ds, path: str | os.PathLike) -> Path:
                                              b"rotortrim_sweep": json.dumps(meta).encode()})
         table = table.cast(schema)
         return atomic_write_path(path, lambda tmp: pq.write_table(table, tmp))
-    text = _CSV_MAGIC + json.dumps(meta, separators=(",", ":")) + "\n"
-    return atomic_write(path, lambda fh: (fh.write(text), df.to_csv(fh, index=False, float_format="%.17g",
-                                                                    lineterminator="\n")))
+    text = df.to_csv(index=False, float_format="%.17g", lineterminator="\n")
+    side = _sidecar(meta, Path(path).name, text)
+    _, written = atomic_write_files([(csv_sidecar(path), lambda fh: fh.write(side)), (path, lambda fh: fh.write(text))])
+    return written
 
 
 def read_results(path: str | os.PathLike):
@@ -201,14 +226,7 @@ def read_results(path: str | os.PathLike):
             meta = json.loads(raw)
             df = table.to_pandas()
         else:
-            import pandas as pd
-
-            with open(path, encoding="utf-8") as fh:
-                first = fh.readline()
-            if not first.startswith(_CSV_MAGIC):
-                raise ValueError(f"not a rotortrim sweep (the first line does not start with {_CSV_MAGIC.strip()!r})")
-            meta = json.loads(first[len(_CSV_MAGIC):])
-            df = pd.read_csv(path, skiprows=1, keep_default_na=False, na_values=["nan", "NaN", ""])
+            meta, df = _read_csv(path)
     except (OSError, ValueError, KeyError, TypeError, AttributeError, IndexError) as exc:
         # a file that is not what its extension says (xarray's NetCDF-3 reader raises TypeError), damaged
         # metadata (missing keys, wrong types): the file is named, no traceback
@@ -220,6 +238,33 @@ def read_results(path: str | os.PathLike):
     except (KeyError, TypeError, AttributeError, IndexError) as exc:
         raise ValueError(f"{str(path)!r}: cannot read it as sweep results: damaged metadata "
                          f"({type(exc).__name__}: {exc})") from None
+
+
+def _read_csv(path: Path):
+    """The metadata and the table of a sweep's CSV: from its sidecar (:func:`csv_sidecar`, checked against
+    the CSV's SHA-256), or from the first line of a CSV of the earlier format."""
+    import hashlib
+    import io
+
+    import pandas as pd
+
+    raw = path.read_bytes()
+    text = raw.decode("utf-8")
+    options = {"keep_default_na": False, "na_values": ["nan", "NaN", ""]}
+    if text.startswith(_CSV_MAGIC):  # the earlier format: the metadata on the first line
+        first, _, rest = text.partition("\n")
+        return json.loads(first[len(_CSV_MAGIC):]), pd.read_csv(io.StringIO(rest), **options)
+    side = csv_sidecar(path)
+    if not side.is_file():
+        raise ValueError(f"not a rotortrim sweep: no metadata sidecar {str(side)!r} beside it (a sweep's CSV is "
+                         "written with one)")
+    doc = json.loads(side.read_text(encoding="utf-8"))
+    if not isinstance(doc, dict) or "rotortrim-sweep" not in doc:
+        raise ValueError(f"its sidecar {str(side)!r} is not a rotortrim sweep's metadata")
+    if doc.get("csv_sha256") != hashlib.sha256(raw).hexdigest():
+        raise ValueError(f"its sidecar {str(side)!r} describes another content (SHA-256 differs): the CSV was "
+                         "edited or the two files do not belong together")
+    return doc["rotortrim-sweep"], pd.read_csv(io.StringIO(text), **options)
 
 
 def _from_table(df, meta: dict, path: Path):
