@@ -58,6 +58,7 @@ __all__ = [
     "free_flight",
     "jsbsim_mapping",
     "load_fdm",
+    "messages_to_stderr",
     "read_table_functions",
     "trim_jsbsim",
 ]
@@ -81,7 +82,54 @@ def _jsbsim():
         raise AdapterUnavailable(
             f"the JSBSim adapter needs the 'jsbsim' package ({exc}); install it with pip install 'rotortrim[jsbsim]'"
         ) from None
+    _log_to_stderr(jsbsim)
     return jsbsim
+
+
+_STDERR_LOGGER: dict[int, Any] = {}
+
+
+def _log_to_stderr(jsbsim) -> None:
+    """Give this thread's JSBSim a logger that writes its records to file descriptor 2 (JSBSim 1.3's default
+    logger prints them on Python's standard output, where they break a result written there; the logger is
+    per thread). Older JSBSim without loggers writes through C's stdout: :func:`messages_to_stderr`."""
+    base = getattr(jsbsim, "FGLogger", None)
+    if base is None or not hasattr(jsbsim, "set_logger"):
+        return
+    import threading
+
+    key = threading.get_ident()
+    if key in _STDERR_LOGGER and jsbsim.get_logger() is _STDERR_LOGGER[key]:
+        return
+
+    class StderrLogger(base):  # type: ignore[misc, valid-type]
+        """JSBSim's log records, each written whole to standard error when JSBSim ends it."""
+
+        def __init__(self):
+            super().__init__()
+            self.parts: list[str] = []
+
+        def set_level(self, level) -> None:
+            self.parts.clear()
+
+        def file_location(self, filename: str, line: int) -> None:
+            self.parts.append(f"{filename}:{line}: ")
+
+        def message(self, message: str) -> None:
+            self.parts.append(message)
+
+        def format(self, format) -> None:  # colours and emphasis: not on a plain stream
+            pass
+
+        def flush(self) -> None:
+            text, self.parts = "".join(self.parts), []
+            if text:
+                with contextlib.suppress(OSError):
+                    os.write(2, text.encode("utf-8", "replace"))
+
+    logger = StderrLogger()
+    jsbsim.set_logger(logger)
+    _STDERR_LOGGER[key] = logger
 
 
 @contextlib.contextmanager
@@ -111,6 +159,34 @@ def _captured_output() -> Iterator[list[str]]:
             os.close(saved[1])
             tmp.seek(0)
             out.append(tmp.read().decode("utf-8", "replace"))
+
+
+@contextlib.contextmanager
+def messages_to_stderr() -> Iterator[None]:
+    """While the block runs, JSBSim's messages go to standard error: its log records through a logger of
+    ours (:func:`_log_to_stderr`: file descriptor 2), and whatever is written on the C-level standard output
+    (file descriptor 1, made standard error) meanwhile. So a run-time message (``ERROR: unable to open the
+    file ...csv`` of an aircraft's ``<output>``, a trim's notice) goes where diagnostics go and never into a
+    result written on standard output (``--json -``). Python's own buffered output is flushed before, C
+    stdio's before standard output comes back. Without real file descriptors (an embedding host) the
+    descriptors are left alone."""
+    import sys
+
+    _jsbsim()  # this thread's logger
+
+    try:
+        sys.stdout.flush()
+        saved = os.dup(1)
+    except (OSError, ValueError):
+        yield
+        return
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        _flush_c_streams()
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def _flush_c_streams() -> None:
@@ -247,7 +323,8 @@ class JSBSimTrimProblem(TrimProblem):
         if not pm.hasNode("gear/wow"):
             return
         self.fdm.set_property_value("ic/h-sl-ft", self.condition.altitude_m / FT_TO_M)
-        self.fdm.run_ic()
+        with messages_to_stderr():
+            self.fdm.run_ic()
         if self.fdm.get_property_value("gear/wow") > 0.5:
             raise ValueError(
                 f"FlightCondition.altitude_m = {self.condition.altitude_m:g}: the {self.mapping.model['aircraft']} "
@@ -360,8 +437,13 @@ class JSBSimTrimProblem(TrimProblem):
             ``settle_drift`` (norm of the change of the residuals between the last two windows, SI;
             ``aitken`` only), ``decay_ratio`` and ``decay_time_s`` of the extrapolated mode (``nan`` where
             none was extrapolated) and each mapped output property.
+
+        JSBSim's own messages during the run go to standard error (:func:`messages_to_stderr`).
         """
-        x = np.asarray(x, dtype=float)
+        with messages_to_stderr():
+            return self._run(np.asarray(x, dtype=float))
+
+    def _run(self, x: np.ndarray) -> tuple[np.ndarray, dict]:
         t = self.mapping.timing
         deadline = time.monotonic() + t.timeout_s
         self._start(x)
@@ -483,8 +565,14 @@ def free_flight(problem: JSBSimTrimProblem, x, seconds: float = 5.0, settle_s: f
         ``altitude_m`` (arrays over the flight) and the largest deviations from the release values:
         ``max_speed_change_kt``, ``max_theta_change_deg``, ``max_phi_change_deg``, ``max_psi_change_deg``,
         ``max_attitude_change_deg`` (largest of the three), ``max_altitude_change_m``.
+
+    JSBSim's own messages during the flight go to standard error (:func:`messages_to_stderr`).
     """
-    x = np.asarray(x, dtype=float)
+    with messages_to_stderr():
+        return _free_flight(problem, np.asarray(x, dtype=float), seconds, settle_s)
+
+
+def _free_flight(problem: JSBSimTrimProblem, x: np.ndarray, seconds: float, settle_s: float | None) -> dict:
     fdm = problem.fdm
     problem._start(x)
     t = problem.mapping.timing
