@@ -101,3 +101,32 @@ def test_atomic_write_files_writes_neither_when_the_second_fails(tmp_path):
     assert list(tmp_path.iterdir()) == []
     atomic_write_files([(a, lambda fh: fh.write("first")), (b, lambda fh: fh.write("second"))])
     assert (a.read_text(), b.read_text()) == ("first", "second")
+
+
+# ------------------------------------------------------------------------- NetCDF: the CF conventions
+def test_netcdf_follows_the_cf_conventions(two_points, tmp_path):
+    import xarray as xr
+
+    cfx = pytest.importorskip("cf_xarray")
+    path = files.write_results(two_points, tmp_path / "s.nc")
+    with xr.open_dataset(path, engine="scipy") as f:
+        ds = f.load()
+    assert ds.attrs["Conventions"] == "CF-1.8"
+    assert ds["pitch_rad"].attrs["standard_name"] == "platform_pitch"
+    assert ds.cf["platform_pitch"].name == "pitch_rad"  # cf-xarray finds it by its standard name
+    assert ds["collective_rad"].attrs["units"] == "rad" and ds["collective_rad"].attrs["long_name"] == "collective"
+    assert ds["iterations"].attrs["units"] == "1" and "units" not in ds["status"].attrs
+    assert "platform_roll" in ds.cf.standard_names and cfx is not None
+    back = files.read_results(path)  # and back as the other formats give it
+    assert back["iterations"].attrs["units"] == "" and "standard_name" not in back["pitch_rad"].attrs
+    assert "Conventions" not in back.attrs
+
+
+def test_altitude_axis_has_its_standard_name(tmp_path):
+    import xarray as xr
+
+    pytest.importorskip("cf_xarray")
+    ds = SW.sweep("bell206", altitude=[0.0, 500.0], continuation=False)
+    path = files.write_results(ds, tmp_path / "a.nc")
+    with xr.open_dataset(path, engine="scipy") as f:
+        assert f.cf["altitude"].name == "altitude_m" and f["altitude_m"].attrs["units"] == "m"

@@ -36,6 +36,7 @@ __all__ = [
     "BODY_STATES",
     "COMPONENT_OUTPUTS",
     "CONDITION",
+    "CF_STANDARD_NAMES",
     "CONTROLS",
     "DERIVATIVE_AXES",
     "DISPLAY_UNITS",
@@ -85,6 +86,19 @@ UNIT_SUFFIX: dict[str, str] = {
     "m/(s rad)": "m_s_rad",
     "m/(s^2 rad)": "m_s2_rad",
     "rad/(m s)": "rad_m_s",
+}
+
+#: Signal name -> its CF standard name (CF standard name table), where one means exactly this quantity:
+#: written as ``standard_name`` into NetCDF files. The rest have ``long_name`` and ``units`` alone.
+CF_STANDARD_NAMES: dict[str, str] = {
+    "altitude": "altitude",
+    "density": "air_density",
+    "temperature": "air_temperature",
+    "pitch": "platform_pitch",
+    "roll": "platform_roll",
+    "theta": "platform_pitch",
+    "phi": "platform_roll",
+    "psi": "platform_yaw",
 }
 
 #: SI unit -> (unit people read, factor from SI). Only angles differ.

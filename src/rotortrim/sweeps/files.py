@@ -9,7 +9,10 @@ sweep it is asked to finish (:func:`rotortrim.sweeps.engine.check_resume`). This
 alone: it imports nothing of the engine.
 
 * ``.nc``: the Dataset itself (``engine="scipy"``: no HDF5 library needed), attributes and per-variable
-  ``units``/``description`` included.
+  ``units``/``description`` included, following the CF conventions (``Conventions = "CF-1.8"``): every
+  variable has ``units`` (UDUNITS spellings; ``1`` for a dimensionless number, none for text) and
+  ``long_name``, and ``standard_name`` where the CF table has one for the quantity
+  (:data:`rotortrim.signals.CF_STANDARD_NAMES`: altitude, air_density, platform_pitch ...).
 * ``.parquet``: one row per point (the axes first), the Dataset's attributes and every column's unit and
   description in the schema metadata.
 * ``.csv``: one row per point under one header line of keys (``pandas.read_csv(path)`` reads it as it is);
@@ -72,6 +75,44 @@ def _sidecar(meta: dict[str, Any], csv_name: str, csv_text: str) -> str:
     doc = {"@context": "http://www.w3.org/ns/csvw", "url": csv_name, "tableSchema": {"columns": columns},
            "rotortrim-sweep": meta, "csv_sha256": hashlib.sha256(csv_text.encode("utf-8")).hexdigest()}
     return json.dumps(doc, indent=1) + "\n"
+
+
+_CF = "CF-1.8"
+
+
+def _cf(ds):
+    """A copy of ``ds`` with the CF conventions' attributes: ``Conventions``, ``units`` ``1`` on a
+    dimensionless number and none on text, ``long_name`` where missing, ``standard_name`` from
+    :data:`rotortrim.signals.CF_STANDARD_NAMES` (by the signal's name: the key without its unit)."""
+    from rotortrim.signals import CF_STANDARD_NAMES, UNIT_SUFFIX
+
+    out = ds.copy()
+    out.attrs["Conventions"] = _CF
+    suffixes = sorted({"_" + s for s in UNIT_SUFFIX.values() if s}, key=len, reverse=True)
+    for k, v in {**out.coords, **out.data_vars}.items():
+        attrs = dict(v.attrs)
+        name = next((str(k)[: -len(s)] for s in suffixes if str(k).endswith(s)), str(k))
+        attrs.setdefault("long_name", name)
+        if v.dtype.kind in "OUS":
+            attrs.pop("units", None)
+        elif not attrs.get("units"):
+            attrs["units"] = "1"
+        if name in CF_STANDARD_NAMES:
+            attrs["standard_name"] = CF_STANDARD_NAMES[name]
+        out[k].attrs = attrs
+    return out
+
+
+def _from_cf(ds):
+    """The Dataset of a NetCDF file written with :func:`_cf`: the units as the other formats have them."""
+    if ds.attrs.get("Conventions") != _CF:
+        return ds
+    del ds.attrs["Conventions"]
+    for v in {**ds.coords, **ds.data_vars}.values():
+        if v.attrs.get("units") == "1" or "units" not in v.attrs:
+            v.attrs["units"] = ""
+        v.attrs.pop("standard_name", None)
+    return ds
 
 
 def _units(ds) -> dict[str, dict[str, str]]:
@@ -161,7 +202,7 @@ def write_results(ds, path: str | os.PathLike) -> Path:
     """
     fmt = file_format(path)
     if fmt == "netcdf":
-        out = ds.copy()
+        out = _cf(ds)
         for k in _TEXT:  # NetCDF-3 has no variable-length strings: fixed-width characters
             out[k] = out[k].astype(str)
         return atomic_write_path(path, lambda tmp: out.to_netcdf(tmp, engine="scipy", format="NETCDF3_64BIT"))
@@ -209,7 +250,7 @@ def read_results(path: str | os.PathLike):
     try:
         if fmt == "netcdf":
             with xr.open_dataset(path, engine="scipy") as f:
-                ds = f.load()
+                ds = _from_cf(f.load())
             for k in _TEXT:
                 if k in ds:
                     ds[k] = ds[k].astype(object)
