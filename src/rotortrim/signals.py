@@ -44,7 +44,9 @@ __all__ = [
     "DRIVETRAIN_STATES",
     "ENVIRONMENT",
     "HARMONIC_FIELDS",
+    "AIRSPEED_KINDS",
     "INPUT_UNITS",
+    "UNIT_SYSTEMS",
     "ROTOR_OUTPUTS",
     "ROTOR_SPEED",
     "ROTOR_STATES",
@@ -58,6 +60,8 @@ __all__ = [
     "parse_quantity",
     "rotor_outputs",
     "rotor_states",
+    "split_airspeed_kind",
+    "unit_in",
     "unit_suffix",
 ]
 
@@ -86,6 +90,16 @@ UNIT_SUFFIX: dict[str, str] = {
     "m/(s rad)": "m_s_rad",
     "m/(s^2 rad)": "m_s2_rad",
     "rad/(m s)": "rad_m_s",
+    # the aviation unit system (UNIT_SYSTEMS): companion fields and columns only, never a signal's own unit
+    "kt": "kt",
+    "ft": "ft",
+    "fpm": "fpm",
+    "ft/s": "ft_s",
+    "ft/s^2": "ft_s2",
+    "lb": "lb",
+    "lbf": "lbf",
+    "ft lbf": "ftlbf",
+    "hp": "hp",
 }
 
 #: Signal name -> its CF standard name (CF standard name table), where one means exactly this quantity:
@@ -401,26 +415,43 @@ SWEEP_POINT = _table([
 
 # --- units people write on the command line ------------------------------------------------------------------
 _FT = 0.3048  # m, exact (international foot)
+_KT = 1852.0 / 3600.0  # m/s, exact (international nautical mile per hour)
+_LB = 0.45359237  # kg, exact (international avoirdupois pound)
+_LBF = _LB * 9.80665  # N, exact (pound-force: a pound under standard gravity)
+_HP = 550.0 * _FT * _LBF  # W, exact (mechanical horsepower: 550 ft lbf/s; about 745.7 W)
 #: SI unit -> {unit written after a number: factor to the SI unit}. The one table of input units: the
-#: command line's values (``60kt``, ``1000ft``, ``500fpm``, ``3deg``) are read through it; SI is the default
-#: and what is written to files.
+#: command line's values (``60kt``, ``1000ft``, ``500fpm``, ``3deg``) are read through it, case-insensitive
+#: (``KT``, ``Ft``); SI is the default and what is written to files. A speed may also name the airspeed it is
+#: (:data:`AIRSPEED_KINDS`: ``90KCAS``, ``60kt EAS``), converted to true airspeed with the atmosphere.
 INPUT_UNITS: dict[str, dict[str, float]] = {
-    "m/s": {"m/s": 1.0, "kt": 1852.0 / 3600.0, "kn": 1852.0 / 3600.0, "km/h": 1.0 / 3.6, "mph": 1609.344 / 3600.0,
-            "ft/s": _FT, "fpm": _FT / 60.0, "ft/min": _FT / 60.0},
+    "m/s": {"m/s": 1.0, "kt": _KT, "kts": _KT, "kn": _KT, "knot": _KT, "knots": _KT, "km/h": 1.0 / 3.6,
+            "mph": 1609.344 / 3600.0, "ft/s": _FT, "fps": _FT, "fpm": _FT / 60.0, "ft/min": _FT / 60.0},
     "m": {"m": 1.0, "km": 1000.0, "ft": _FT},
     "deg": {"deg": 1.0, "rad": 180.0 / math.pi},
     "rad": {"rad": 1.0, "deg": math.pi / 180.0},
-    "kg": {"kg": 1.0, "t": 1000.0, "lb": 0.45359237},
+    "kg": {"kg": 1.0, "t": 1000.0, "lb": _LB, "lbs": _LB},
     "K": {"K": 1.0},
 }
+#: Which airspeed a speed is, written after it (``90KCAS``, ``60kt CAS``, ``30 m/s EAS``): true (``TAS``, the
+#: default), calibrated (``CAS``: what a pitot-static airspeed indicator shows) or equivalent (``EAS``).
+#: ``KTAS``, ``KCAS``, ``KEAS`` are knots of each.
+AIRSPEED_KINDS: dict[str, str] = {"tas": "true", "cas": "calibrated", "eas": "equivalent"}
 
 _QUANTITY = None
 
 
+def _unit_factor(table: dict[str, float], suffix: str) -> float | None:
+    """The factor of ``suffix`` in ``table``, its case ignored (``KT`` is ``kt``)."""
+    if suffix in table:
+        return table[suffix]
+    folded = {k.lower(): v for k, v in table.items()}
+    return folded.get(suffix.lower())
+
+
 def parse_quantity(text: str, unit: str) -> float:
-    """The number in ``text`` (``"60kt"``, ``"1000 ft"``, ``"-3.5"``) in the SI ``unit`` (a key of
-    :data:`INPUT_UNITS`: ``"m/s"``, ``"m"``, ``"deg"``, ``"rad"``, ``"kg"``, ``"K"``); a number without a
-    unit is taken in ``unit`` itself.
+    """The number in ``text`` (``"60kt"``, ``"1000 ft"``, ``"60 KTS"``, ``"-3.5"``) in the SI ``unit`` (a key
+    of :data:`INPUT_UNITS`: ``"m/s"``, ``"m"``, ``"deg"``, ``"rad"``, ``"kg"``, ``"K"``); a number without a
+    unit is taken in ``unit`` itself; the unit's case is ignored.
 
     Raises ``ValueError`` naming the text and the units allowed for ``unit`` (an unknown unit, no number,
     a non-finite value).
@@ -438,9 +469,59 @@ def parse_quantity(text: str, unit: str) -> float:
     value = float(m.group(1))
     suffix = m.group(2)
     if suffix is not None:
-        if suffix not in table:
-            raise ValueError(f"{text!r}: unknown unit {suffix!r}; allowed: {allowed} (default {unit})")
-        value *= table[suffix]
+        factor = _unit_factor(table, suffix)
+        if factor is None:
+            raise ValueError(f"{text!r}: unknown unit {suffix!r}; allowed: {allowed} (default {unit}; any case)")
+        value *= factor
     if not math.isfinite(value):
         raise ValueError(f"{text!r}: not a finite number")
     return value
+
+
+def split_airspeed_kind(text: str) -> tuple[str, str]:
+    """``text`` without the airspeed it names at its end, and that kind (a key of :data:`AIRSPEED_KINDS`;
+    ``"tas"`` where none is named): ``"90KCAS"`` -> ``("90kt", "cas")``, ``"60kt EAS"`` -> ``("60kt", "eas")``,
+    ``"0:120:10 kcas"`` -> ``("0:120:10kt", "cas")``, ``"30"`` -> ``("30", "tas")``."""
+    import re
+
+    m = re.match(r"^(.*\d)\s*k(tas|cas|eas)\s*$", text, flags=re.IGNORECASE)  # 90KCAS: knots of it
+    if m is not None:
+        return m.group(1) + "kt", m.group(2).lower()
+    m = re.match(r"^(.*\S)\s+(tas|cas|eas)\s*$", text, flags=re.IGNORECASE)  # 60kt CAS, 30 m/s EAS
+    if m is not None:
+        return m.group(1), m.group(2).lower()
+    return text, "tas"
+
+
+# --- units people read: the output unit systems -----------------------------------------------------------------
+#: Unit system -> {SI unit: (unit shown, factor from SI)}; a unit not listed is shown in :data:`DISPLAY_UNITS`
+#: (angles in deg) or SI. ``si`` is the files' system with angles in deg; ``aviation`` what a pilot's
+#: instruments and handbooks use: knots, feet, feet per minute for a climb, pounds, horsepower.
+UNIT_SYSTEMS: dict[str, dict[str, tuple[str, float]]] = {
+    "si": {},
+    "aviation": {"m/s": ("kt", 1.0 / _KT), "m": ("ft", 1.0 / _FT), "kg": ("lb", 1.0 / _LB),
+                 "N": ("lbf", 1.0 / _LBF), "N m": ("ft lbf", 1.0 / (_FT * _LBF)), "W": ("hp", 1.0 / _HP),
+                 "m/s^2": ("ft/s^2", 1.0 / _FT)},
+}
+#: Signal name -> (unit shown, factor from SI) in a unit system, where the quantity has its own unit there
+#: (a climb rate in feet per minute, an induced velocity in feet per second: not knots).
+_SYSTEM_SIGNAL_UNITS: dict[str, dict[str, tuple[str, float]]] = {
+    "aviation": {"climb": ("fpm", 60.0 / _FT), "climb_rate": ("fpm", 60.0 / _FT), "climb_used": ("fpm", 60.0 / _FT),
+                 "w": ("fpm", 60.0 / _FT), "inflow": ("ft/s", 1.0 / _FT), "inflow_1s": ("ft/s", 1.0 / _FT),
+                 "inflow_1c": ("ft/s", 1.0 / _FT)},
+}
+
+
+def unit_in(system: str, unit: str, name: str = "") -> tuple[str, float]:
+    """The unit a quantity in the SI ``unit`` is shown in in the unit ``system`` (a key of
+    :data:`UNIT_SYSTEMS`) and the factor from SI: ``unit_in("aviation", "m/s")`` -> ``("kt", 1/0.514...)``.
+    ``name`` (a signal's name; a rotor's or component's prefix ignored) picks a quantity's own unit
+    (``climb`` in fpm). Raises ``ValueError`` for an unknown system."""
+    if system not in UNIT_SYSTEMS:
+        raise ValueError(f"unit system {system!r}: unknown; allowed: {', '.join(UNIT_SYSTEMS)}")
+    own = _SYSTEM_SIGNAL_UNITS.get(system, {}).get(name.rsplit(".", 1)[-1])
+    if own is not None and unit == "m/s":
+        return own
+    if unit in UNIT_SYSTEMS[system]:
+        return UNIT_SYSTEMS[system][unit]
+    return DISPLAY_UNITS.get(unit, (unit, 1.0))

@@ -108,6 +108,68 @@ def number(
     return parse
 
 
+class Airspeed(float):
+    """A speed from the command line [m/s] and the airspeed it is: ``kind`` ``"tas"`` (true, the default),
+    ``"cas"`` (calibrated) or ``"eas"`` (equivalent); :func:`condition_from_args` turns it into the true
+    airspeed with the condition's atmosphere."""
+
+    kind: str = "tas"
+
+    def __new__(cls, value: float, kind: str = "tas"):
+        obj = super().__new__(cls, value)
+        obj.kind = kind
+        return obj
+
+
+#: What a speed flag accepts, for its help and its errors.
+SPEED_UNITS_HELP = ("m/s; or a unit, any case: " + ", ".join(u for u in S.INPUT_UNITS["m/s"] if u != "m/s")
+                    + "; true airspeed unless KCAS or KEAS (60kt CAS, 30 m/s EAS) is written")
+
+
+def airspeed(**bounds) -> Callable[[str], Airspeed]:
+    """An argparse ``type`` for an airspeed: :func:`number` in m/s (``60``, ``60kt``, ``60 KTS``, ``60knots``)
+    that may also name the airspeed it is (:data:`rotortrim.signals.AIRSPEED_KINDS`): ``90KCAS``, ``60kt CAS``,
+    ``30 m/s EAS``, ``90KTAS``; an :class:`Airspeed`."""
+    read = number("m/s", **bounds)
+
+    def parse(text: str):
+        rest, kind = S.split_airspeed_kind(text)
+        try:
+            return Airspeed(read(rest), kind)
+        except argparse.ArgumentTypeError as exc:
+            message = str(exc)
+            if kind != "tas":
+                message = message.replace(repr(rest), repr(text))
+            raise argparse.ArgumentTypeError(message + "; the airspeed may be named: KCAS, KEAS, KTAS or '60kt CAS'"
+                                             ) from None
+
+    parse.__name__ = "airspeed"
+    return parse
+
+
+def true_airspeed(speed: float, condition: FlightCondition, flag: str = "--speed") -> float:
+    """The true airspeed [m/s] of ``speed`` (an :class:`Airspeed` names CAS or EAS; a plain number is true
+    airspeed) in the air of ``condition`` (:meth:`FlightCondition.air`: ISA at its altitude unless its density
+    or temperature is given); a failure (supersonic) names ``flag``."""
+    kind = getattr(speed, "kind", "tas")
+    if kind == "tas":
+        return float(speed)
+    from rotortrim.atmosphere import true_airspeed as convert
+
+    rho, temperature, _ = condition.air()
+    try:
+        return convert(float(speed), kind, rho, temperature)
+    except ValueError as exc:
+        raise CliError(f"{flag} {float(speed):g} m/s {kind.upper()}: {exc}") from None
+
+
+def add_units_arg(group, what: str = "the tables") -> None:
+    """``--units SYSTEM`` (:data:`rotortrim.signals.UNIT_SYSTEMS`): the unit system of what people read."""
+    group.add_argument("--units", choices=tuple(S.UNIT_SYSTEMS), default="si",
+                       help=f"unit system of {what}: si (default; angles in deg) or aviation (kt, ft, fpm, lb, "
+                       "lbf, hp; with the calibrated and equivalent airspeeds); files and JSON values stay SI")
+
+
 def vector3(unit: str = "m") -> Callable[[str], tuple[float, float, float]]:
     """An argparse ``type`` for ``X,Y,Z`` (three finite numbers)."""
 
@@ -218,17 +280,17 @@ def add_aircraft_args(p: argparse.ArgumentParser) -> None:
 def add_condition_args(p: argparse.ArgumentParser) -> None:
     """The flight condition: speeds, sideslip, altitude, density, temperature."""
     g = p.add_argument_group("flight condition")
-    g.add_argument("--speed", type=number("m/s"), default=0.0, metavar="V",
-                   help="horizontal airspeed along the flight path [m/s] (default 0: hover)")
+    g.add_argument("--speed", type=airspeed(), default=0.0, metavar="V",
+                   help=f"horizontal airspeed along the flight path [{SPEED_UNITS_HELP}] (default 0: hover)")
     g.add_argument("--lateral-speed", "--lateral", dest="lateral_speed", type=number("m/s"), default=0.0,
-                   metavar="VY", help="horizontal airspeed to the right of the flight path [m/s] (default 0; "
-                   "--lateral is the old spelling)")
+                   metavar="VY", help="horizontal airspeed to the right of the flight path [m/s; kt, km/h, ft/s "
+                   "...] (default 0; --lateral is the old spelling)")
     g.add_argument("--climb", type=number("m/s"), default=0.0, metavar="VZ",
-                   help="rate of climb [m/s], negative for descent (default 0)")
+                   help="rate of climb [m/s; fpm, ft/min, ft/s ...], negative for descent (default 0)")
     g.add_argument("--sideslip", type=number("deg"), default=0.0, metavar="DEG",
                    help="sideslip, air from the right of the nose positive [deg], within -90..90 (default 0)")
     g.add_argument("--altitude", type=number("m"), default=0.0, metavar="M",
-                   help="ISA altitude [m] (default 0)")
+                   help="ISA altitude [m; ft, km] (default 0)")
     g.add_argument("--density", type=number("kg/m^3"), default=None, metavar="RHO",
                    help=f"air density override [kg/m^3], {limits.CONDITION['density_kg_m3'].allowed()} "
                    "(default: ISA at --altitude)")
@@ -255,10 +317,18 @@ def add_manoeuvre_args(p: argparse.ArgumentParser) -> None:
 
 
 def condition_from_args(args: argparse.Namespace) -> FlightCondition:
-    """The :class:`FlightCondition` of the parsed flags; the library's range checks name the flag."""
+    """The :class:`FlightCondition` of the parsed flags; the library's range checks name the flag. A
+    ``--speed`` in CAS or EAS becomes the true airspeed of the condition's air (:func:`true_airspeed`)."""
+    speed = args.speed
+    if getattr(speed, "kind", "tas") != "tas":
+        try:
+            air = FlightCondition(altitude_m=args.altitude, density_kg_m3=args.density, temperature_K=args.temperature)
+        except ValueError as exc:
+            raise CliError(flagify(str(exc), CONDITION_FLAGS)) from None
+        speed = true_airspeed(speed, air)
     try:
         return FlightCondition(
-            speed_m_s=args.speed,
+            speed_m_s=speed,
             lateral_speed_m_s=args.lateral_speed,
             climb_m_s=args.climb,
             sideslip_deg=args.sideslip,
@@ -293,8 +363,11 @@ def aircraft_from_args(args: argparse.Namespace) -> Aircraft:
     return ac
 
 
-def describe_condition(c: FlightCondition) -> str:
-    """One line: the flight condition with units."""
+def describe_condition(c: FlightCondition, units: str = "si") -> str:
+    """One line: the flight condition with units (``units``: a unit system of
+    :data:`rotortrim.signals.UNIT_SYSTEMS`; ``aviation`` also gives the calibrated and equivalent airspeeds)."""
+    if units != "si":
+        return _describe_condition_in(c, units)
     text = (
         f"speed {c.speed_m_s:g} m/s, lateral speed {c.lateral_speed_m_s:g} m/s, climb {c.climb_m_s:g} m/s, "
         f"sideslip {c.sideslip_deg:g} deg, altitude {c.altitude_m:g} m"
@@ -309,6 +382,73 @@ def describe_condition(c: FlightCondition) -> str:
                  + f", load factor {c.load_factor:.4g}, climb {c.climb_rate_m_s:.4g} m/s"
                  + (f" (flight path {c.flight_path_deg:g} deg)" if c.flight_path_deg is not None else ""))
     return text
+
+
+def _describe_condition_in(c: FlightCondition, units: str) -> str:
+    values = condition_in_units(c, units)
+    unit = values.pop("units")
+
+    def q(key: str, spec: str = ".4g") -> str:
+        return f"{format(values[key], spec)} {unit[key]}"
+
+    text = (f"speed {q('speed')} TAS ({q('cas')} CAS, {q('eas')} EAS), lateral speed {q('lateral_speed')}, "
+            f"climb {q('climb', '.0f')}, sideslip {c.sideslip_deg:g} deg, altitude {q('altitude', '.0f')}")
+    if c.density_kg_m3 is not None:
+        text += f", density {c.density_kg_m3:g} kg/m^3"
+    if c.temperature_K is not None:
+        text += f", temperature {c.temperature_K:g} K"
+    if c.is_manoeuvre:
+        text += (f"; turn rate {math.degrees(c.turn_rate_rad_s):.4g} deg/s, load factor {c.load_factor:.4g}, "
+                 f"climb {q('climb_rate', '.0f')}")
+    return text
+
+
+def condition_in_units(c: FlightCondition, units: str) -> dict[str, Any]:
+    """The condition's speeds and altitude in the unit system ``units``, with its calibrated and equivalent
+    airspeeds (``cas``, ``eas``: :func:`rotortrim.atmosphere.airspeeds` of the airspeed along the flight path)
+    and ``units`` (name -> unit): ``{"speed": 60.0, "cas": ..., "climb": 500.0, ..., "units": {"speed": "kt",
+    ...}}``."""
+    from rotortrim.atmosphere import airspeeds
+
+    rho, temperature, _ = c.air()
+    si = {"speed": c.speed_m_s, "lateral_speed": c.lateral_speed_m_s, "climb": c.climb_m_s,
+          "climb_rate": c.climb_rate_m_s, "altitude": c.altitude_m}
+    try:
+        si |= airspeeds(c.speed_m_s, rho, temperature)
+    except ValueError:  # supersonic: no pitot reading of ours
+        si |= {"cas": math.nan, "eas": math.nan}
+    out: dict[str, Any] = {}
+    unit: dict[str, str] = {}
+    for name, v in si.items():
+        shown, factor = S.unit_in(units, "m" if name == "altitude" else "m/s", name)
+        out[name], unit[name] = v * factor, shown
+    out["units"] = unit
+    return out
+
+
+def companions(data: dict, units: str) -> dict:
+    """The companion block of a result's JSON in the unit system ``units`` (``"aviation"``): the condition's
+    speeds and altitude (:func:`condition_in_units`, keys with their unit: ``speed_kt``, ``cas_kt``,
+    ``climb_fpm``, ``altitude_ft``) and every output whose unit the system changes (``main.thrust_lbf``,
+    ``main.power_hp``), with a ``units`` table. The SI values stay where they are; ``{}`` for ``si``."""
+    if units == "si":
+        return {}
+    cond = FlightCondition(**{k: data["condition"][k] for k in FlightCondition.fields()})
+    values = condition_in_units(cond, units)
+    unit = values.pop("units")
+    block: dict[str, Any] = {"system": units, "condition": {}, "outputs": {}, "units": {}}
+    for name, v in values.items():
+        key = f"{name}_{S.unit_suffix(unit[name])}"
+        block["condition"][key], block["units"][key] = v, unit[name]
+    si_units = data.get("units", {})
+    for key, v in (data.get("outputs") or {}).items():
+        u = si_units.get(key, "")
+        name = key.removesuffix("_" + S.unit_suffix(u)) if S.unit_suffix(u) else key
+        shown, factor = S.unit_in(units, u, name)
+        if shown != S.DISPLAY_UNITS.get(u, (u, 1.0))[0] and isinstance(v, (int, float)):
+            k2 = f"{name}_{S.unit_suffix(shown)}"
+            block["outputs"][k2], block["units"][k2] = v * factor, shown
+    return block
 
 
 # ---------------------------------------------------------------------------------------------- output
@@ -358,24 +498,32 @@ def table(headers: Sequence[str], rows: Iterable[Sequence[str]], indent: str = "
     return "\n".join([line(headers), *(line(r) for r in rows)])
 
 
-#: The per-rotor columns of the rotor tables: (output name, header, display scale, format).
+#: The per-rotor columns of the rotor tables: (output name, SI display scale, format).
 ROTOR_COLUMNS = (("thrust", 1.0, ".1f"), ("power", 1e-3, ".2f"), ("torque", 1.0, ".1f"), ("inflow", 1.0, ".3f"),
                  ("beta0", 1.0, ".3f"), ("beta1c", 1.0, ".3f"), ("beta1s", 1.0, ".3f"))
 _ROTOR_SIGNALS = {s.name.removeprefix("ROTOR."): s for s in S.ROTOR_OUTPUTS}
 
 
-def _rotor_header(name: str, scale: float) -> str:
+def _rotor_column(name: str, scale: float, units: str) -> tuple[str, float]:
+    """The header unit of a rotor column and the factor from the JSON's display value (deg for angles)."""
     sig = _ROTOR_SIGNALS[name]
-    unit = "kW" if (sig.unit == "W" and scale == 1e-3) else sig.display_unit
-    return f"{name} {unit}"
+    shown, factor = S.unit_in(units, sig.unit, name)
+    if units == "si" or shown == sig.display_unit:
+        return ("kW" if (sig.unit == "W" and scale == 1e-3) else sig.display_unit), scale
+    return shown, factor
 
 
-ROTOR_HEADERS = ("rotor", *(_rotor_header(n, k) for n, k, _ in ROTOR_COLUMNS))
+def rotor_headers(units: str = "si") -> tuple[str, ...]:
+    """The headers of :func:`rotor_rows` in the unit system ``units``."""
+    return ("rotor", *(f"{n} {_rotor_column(n, k, units)[0]}" for n, k, _ in ROTOR_COLUMNS))
 
 
-def rotor_rows(outputs: dict[str, float]) -> list[list[str]]:
+ROTOR_HEADERS = rotor_headers()
+
+
+def rotor_rows(outputs: dict[str, float], units: str = "si") -> list[list[str]]:
     """One row per rotor of named outputs in display keys (``"main.thrust_N"`` ...), columns
-    :data:`ROTOR_HEADERS`."""
+    :func:`rotor_headers` (``units``: a unit system of :data:`rotortrim.signals.UNIT_SYSTEMS`)."""
     thrust_suffix = "." + _ROTOR_SIGNALS["thrust"].display_key.removeprefix("ROTOR.")
     rotors = [k.removesuffix(thrust_suffix) for k in outputs if k.endswith(thrust_suffix)]
     rows = []
@@ -383,6 +531,7 @@ def rotor_rows(outputs: dict[str, float]) -> list[list[str]]:
         row = [r]
         for name, scale, spec in ROTOR_COLUMNS:
             v = outputs.get(_ROTOR_SIGNALS[name].display_key.replace("ROTOR", r, 1))
-            row.append(fmt(None if v is None else v * scale, spec))
+            factor = _rotor_column(name, scale, units)[1]
+            row.append(fmt(None if v is None else v * factor, spec))
         rows.append(row)
     return rows

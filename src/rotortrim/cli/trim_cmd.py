@@ -120,6 +120,7 @@ def add_parser(subparsers) -> None:
                    help="write the result as JSON ('-': standard output, and nothing else there)")
     o.add_argument("--plot", type=C.output_path(plot=True), metavar="PATH",
                    help="write the convergence plot (variables and residuals per iteration) as PNG")
+    C.add_units_arg(o, "the tables (and, in the JSON, a companion block named after it beside the SI values)")
     add_harmonics_args(o)
     p.set_defaults(func=run)
 
@@ -225,6 +226,8 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise C.CliError(C.flagify(str(exc), FLAGS)) from None
     data = result.to_dict()
+    if args.units != "si":
+        data[args.units] = C.companions(data, args.units)
     if args.harmonics is not None:
         from rotortrim.analysis.harmonics import trim_harmonics
 
@@ -258,7 +261,8 @@ def run(args: argparse.Namespace) -> int:
 def report(d: dict, args: argparse.Namespace | None = None) -> str:
     """The readable text of a trim result dict (:meth:`RotorcraftTrimResult.to_dict`)."""
     cond = FlightCondition(**{k: d["condition"][k] for k in FlightCondition.fields()})
-    lines = [f"rotortrim trim: {d['aircraft']['name']}, " + C.describe_condition(cond)]
+    system = getattr(args, "units", "si") if args is not None else "si"
+    lines = [f"rotortrim trim: {d['aircraft']['name']}, " + C.describe_condition(cond, system)]
     beyond = d["converged"] and not d.get("within_limits", True)
     head = "CONVERGED BEYOND LIMITS: " if beyond else ("CONVERGED: " if d["converged"] else "NOT CONVERGED: ")
     lines.append(head + str(d["message"]))
@@ -294,10 +298,12 @@ def report(d: dict, args: argparse.Namespace | None = None) -> str:
     if d.get("outputs"):
         lines.append("")
         lines.append("rotors (averaged over the last revolution of the base run)")
-        lines.append(C.table(C.ROTOR_HEADERS, C.rotor_rows(d["outputs"])))
+        lines.append(C.table(C.rotor_headers(system), C.rotor_rows(d["outputs"], system)))
         tp = d["outputs"].get("total_power_W")
         if tp is not None:
-            lines.append(f"  total rotor power {tp / 1e3:.2f} kW")
+            shown, factor = S.unit_in(system, "W")
+            lines.append(f"  total rotor power {tp / 1e3:.2f} kW" if system == "si" else
+                         f"  total rotor power {tp * factor:.1f} {shown}")
     if d.get("history"):
         lines.append("")
         lines.append("convergence (variables in deg at each iterate; step = largest change taken from it)")
