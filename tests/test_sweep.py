@@ -45,8 +45,8 @@ def test_units_table_converts_what_pilots_write():
     assert S.parse_quantity("1000ft", "m") == 1000 * 0.3048
     assert S.parse_quantity("500fpm", "m/s") == 500 * 0.3048 / 60
     assert S.parse_quantity("3deg", "deg") == 3.0 and S.parse_quantity("-2.5", "m/s") == -2.5
-    with pytest.raises(ValueError, match="unknown unit 'knots'.*kt"):
-        S.parse_quantity("60knots", "m/s")
+    with pytest.raises(ValueError, match="unknown unit 'furlongs'.*kt, kts, kn, knot, knots"):
+        S.parse_quantity("60furlongs", "m/s")
     # the command line's number type reads the same table (trim, simulate and sweep)
     assert C.number("m/s")("60kt") == 60 * KT
     with pytest.raises(Exception, match="unknown unit"):

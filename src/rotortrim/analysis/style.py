@@ -18,7 +18,7 @@ from typing import Any
 
 from rotortrim._io import atomic_write
 
-__all__ = ["COLORS", "DPI", "STYLE", "new_figure", "save_figure", "styled", "use"]
+__all__ = ["COLORS", "DPI", "STYLE", "caption", "new_figure", "save_figure", "styled", "use"]
 
 #: Okabe & Ito's colour-blind-safe palette (Color Universal Design, 2008), black last.
 COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
@@ -85,6 +85,16 @@ def new_figure(width_in: float, height_in: float):
     fig = Figure(figsize=(width_in, height_in), layout="constrained")
     FigureCanvasAgg(fig)
     return fig
+
+
+def caption(fig, text: str) -> None:
+    """Write the one-line caption ``text`` (what the reader should see in the figure) under ``fig``, in
+    italics, wrapped to the figure's width; constrained layout makes room for it."""
+    import textwrap
+
+    width = max(40, int(fig.get_figwidth() * 13))  # characters of the caption's size per line
+    fig.supxlabel("\n".join(textwrap.wrap(text, width)), fontsize=STYLE["legend.fontsize"] + 0.5,
+                  fontstyle="italic", ha="center")
 
 
 def save_figure(fig, path: str | os.PathLike, dpi: int = DPI) -> Path:

@@ -24,7 +24,8 @@ from rotortrim.cli import guard, scheduler
 
 #: Axis flags: flag -> (axis name, SI unit, help).
 AXIS_FLAGS = {
-    "--speed": ("speed", "m/s", "horizontal airspeed [m/s; kt, km/h, mph, ft/s, fpm]"),
+    "--speed": ("speed", "m/s", "horizontal airspeed [m/s; kt, kts, knots, km/h, mph, ft/s, fpm, any case; true "
+                "airspeed unless KCAS or KEAS: 0:120:10KCAS, 60,80kt CAS, with one altitude]"),
     "--climb": ("climb", "m/s", "rate of climb, negative for descent [m/s; fpm, ft/s, kt]"),
     "--sideslip": ("sideslip", "deg", "sideslip, air from the right of the nose positive [deg; rad]"),
     "--lateral-speed": ("lateral_speed", "m/s", "airspeed to the right of the flight path [m/s; kt ...]"),
@@ -38,19 +39,55 @@ FLAGS = {"epsilon": "--epsilon", "max_iterations": "--max-iterations", "jacobian
 FLAGS |= {f"sweep axis {name}": flag for flag, (name, _, _) in AXIS_FLAGS.items()}
 
 
+class _Speeds(tuple):
+    """The values of a speed axis [m/s] and the airspeed they are (``kind``: tas, cas or eas)."""
+
+    kind = "tas"
+
+
 def _values(unit: str):
-    """argparse type: the values of an axis (:func:`rotortrim.sweeps.plan.parse_values`)."""
+    """argparse type: the values of an axis (:func:`rotortrim.sweeps.plan.parse_values`); a speed's may name
+    the airspeed they are (``0:120:10KCAS``: :func:`rotortrim.signals.split_airspeed_kind`)."""
 
     def parse(text: str):
         from rotortrim.sweeps.plan import parse_values
 
+        rest, kind = S.split_airspeed_kind(text) if unit == "m/s" else (text, "tas")
         try:
-            return parse_values(text, unit)
+            values = parse_values(rest, unit)
         except ValueError as exc:
             raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
+        if unit != "m/s":
+            return values
+        out = _Speeds(values)
+        out.kind = kind
+        return out
 
     parse.__name__ = "values"
     return parse
+
+
+def _true_speeds(args: argparse.Namespace) -> None:
+    """A ``--speed`` axis in CAS or EAS made true airspeeds with the sweep's one altitude (its air: ISA there, or
+    --density, --temperature); with several altitudes each would need other true airspeeds: refused."""
+    speeds = getattr(args, "axis_speed", None)
+    kind = getattr(speeds, "kind", "tas")
+    if speeds is None or kind == "tas":
+        return
+    from rotortrim.sweeps.model import DEFAULT_ALTITUDE_M
+
+    altitudes = getattr(args, "axis_altitude", None) or ((DEFAULT_ALTITUDE_M if args.model else 0.0),)
+    if len(altitudes) != 1:
+        raise C.CliError(f"--speed in {kind.upper()} with {len(altitudes)} --altitude values: a calibrated or "
+                         "equivalent airspeed is another true airspeed at each altitude; give true airspeeds "
+                         "(kt, m/s) or one altitude")
+    from rotortrim.sim.condition import FlightCondition
+
+    try:
+        air = FlightCondition(altitude_m=altitudes[0], density_kg_m3=args.density, temperature_K=args.temperature)
+    except ValueError as exc:
+        raise C.CliError(C.flagify(str(exc), {**C.CONDITION_FLAGS, **FLAGS})) from None
+    args.axis_speed = tuple(C.true_airspeed(v, air) for v in (C.Airspeed(v, kind) for v in speeds))
 
 
 class _Axis(argparse.Action):
@@ -168,6 +205,8 @@ def add_parser(subparsers) -> None:
                    "written back to --out, default FILE itself")
     o.add_argument("--plot", type=_plot_dir, metavar="DIR",
                    help="write the figures (fig1, power, flapping; contour for two axes) into DIR as PNG")
+    C.add_units_arg(o, "the summary table, the figures and the CSV's (or Parquet's) companion columns beside "
+                    "the SI ones")
     o.add_argument("--checkpoint", type=C.number("s", gt=0), default=60.0, metavar="S",
                    help="write the finished points to the results file every S seconds (default 60)")
     o.add_argument("--progress", dest="progress", action="store_true", default=None,
@@ -212,7 +251,7 @@ def _executor(args):
     return scheduler.connect(args.scheduler)
 
 
-def _checkpointer(out: str):
+def _checkpointer(out: str, units: str = "si"):
     """``run_sweep``'s checkpoint: the finished points written to ``--out``; a write that fails (a full disk)
     is told once on stderr, naming the flag and the path, and the sweep goes on (the next checkpoint and the
     final write try again; the old file stays whole)."""
@@ -222,7 +261,7 @@ def _checkpointer(out: str):
 
     def checkpoint(ds) -> None:
         try:
-            write_results(ds, out)
+            write_results(ds, out, units)
         except OSError as exc:
             if not told:
                 told.append(exc)
@@ -248,6 +287,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.axis_order:
         raise C.CliError("give at least one axis, e.g. --speed 0:60:5 (see 'rotortrim sweep --help')")
     flags = {v[0]: k for k, v in AXIS_FLAGS.items()}
+    _true_speeds(args)
     axes = [SW.SweepAxis(dest.removeprefix("axis_"), getattr(args, dest)) for dest in args.axis_order]
     definition = _model_definition(args, axes, flags) if args.model is not None else _definition(args, axes, flags)
     out = args.out or args.resume
@@ -266,26 +306,26 @@ def run(args: argparse.Namespace) -> int:
     executor, client = _executor(args)
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _Progress(show)
-    checkpoint = None if out is None else _checkpointer(out)
+    checkpoint = None if out is None else _checkpointer(out, args.units)
     try:
         results = SW.run_sweep(definition, executor, workers=args.workers, skip=skip, progress=bar,
                                checkpoint=checkpoint, checkpoint_s=args.checkpoint)
     except SW.SweepInterrupted as exc:
-        return _interrupted(exc.points_dataset, out, show, exc.terminated)  # the finished points alone
+        return _interrupted(exc.points_dataset, out, show, exc.terminated, args.units)  # the finished points
     finally:
         if client is not None:
             client.close()
     ds = SW.to_dataset(results)
     if out is not None:
         with guard.writing("--out", out):  # a full disk: the flag and the path named, the old file kept
-            SW.write_results(ds, out)
+            SW.write_results(ds, out, args.units)
     if args.plot is not None:
         from rotortrim.analysis.sweep_plots import plot_sweep
 
-        files = plot_sweep(ds, args.plot)
+        files = plot_sweep(ds, args.plot, units=args.units)
     else:
         files = []
-    print(report(ds, results.elapsed_s, out, files))
+    print(report(ds, results.elapsed_s, out, files, args.units))
     if results.interrupted:
         print(f"rotortrim sweep: {results.interrupted}; the points it held are marked missing"
               + (f"; finish them with --resume {out}" if out else ""), file=sys.stderr)
@@ -353,7 +393,7 @@ def _model_definition(args: argparse.Namespace, axes, flags):
         raise C.CliError(_axis_error(exc, flags)) from None
 
 
-def _interrupted(ds, out: str | None, show: bool, terminated: bool = False) -> int:
+def _interrupted(ds, out: str | None, show: bool, terminated: bool = False, units: str = "si") -> int:
     """After Ctrl-C or SIGTERM (``terminated``): write the finished points of ``ds`` to ``out`` (if given),
     say how to finish them, and return the exit code (130, or 143 for SIGTERM)."""
     from rotortrim.sweeps.files import write_results
@@ -364,7 +404,7 @@ def _interrupted(ds, out: str | None, show: bool, terminated: bool = False) -> i
     n, total = int(ds.attrs["points_finished"]), int(ds.attrs["points"])
     if out is not None:
         with guard.writing("--out", out):
-            write_results(ds, out)
+            write_results(ds, out, units)
         print(f"rotortrim sweep: {what}: {n} of {total} points finished, written to {out}; finish them "
               f"with --resume {out}", file=sys.stderr)
     else:
@@ -372,8 +412,9 @@ def _interrupted(ds, out: str | None, show: bool, terminated: bool = False) -> i
     return C.EXIT_TERMINATED if terminated else C.EXIT_INTERRUPTED
 
 
-def report(ds, elapsed_s: float, out: str | None, files) -> str:
-    """The readable summary of a sweep Dataset: counts, the points that did not converge, the files."""
+def report(ds, elapsed_s: float, out: str | None, files, units: str = "si") -> str:
+    """The readable summary of a sweep Dataset: counts, the points that did not converge, the files (``units``:
+    the unit system of the table, :data:`rotortrim.signals.UNIT_SYSTEMS`)."""
     import numpy as np
 
     n = int(np.prod([ds.sizes[d] for d in ds.dims]))
@@ -415,13 +456,15 @@ def report(ds, elapsed_s: float, out: str | None, files) -> str:
         sig = {s.key: s for s in (*S.CONDITION, *S.AIRCRAFT_PARAMETERS)}.get(d)
         variables = trim_set(ds, "trim variable")  # whatever the sweep's trim set (display units)
         power = S.TOTAL_POWER.key in ds  # a --model sweep reports its mapping's trims only
-        head = [sig.key if sig else d, *(v.display_key for _, v, _ in variables), *(["power_kW"] * power),
-                "status"]
+        x_unit, x_factor = S.unit_in(units, sig.unit, sig.name) if sig else ("", 1.0)
+        p_unit, p_factor = ("kW", 1e-3) if units == "si" else S.unit_in(units, "W")
+        head = [f"{sig.name}_{S.unit_suffix(x_unit)}" if sig else d, *(v.display_key for _, v, _ in variables),
+                *([f"power_{p_unit}"] * power), "status"]
         rows = []
         for j in range(n):
-            rows.append([f"{ds[d].values[j]:g}",
+            rows.append([f"{float(ds[d].values[j]) * x_factor:.6g}",
                          *(C.fmt(float(ds[k].values[j]) * v.display_factor, ".3f") for k, v, _ in variables),
-                         *([C.fmt(float(ds[S.TOTAL_POWER.key].values[j]) / 1e3, ".1f")] if power else []),
+                         *([C.fmt(float(ds[S.TOTAL_POWER.key].values[j]) * p_factor, ".1f")] if power else []),
                          str(status[j])])
         lines.append(C.table(head, rows))
     if out:

@@ -185,7 +185,7 @@ def grid_dataset(ds):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def write_results(ds, path: str | os.PathLike) -> Path:
+def write_results(ds, path: str | os.PathLike, units: str = "si") -> Path:
     """Write a sweep's Dataset to ``path`` (format by extension: ``.nc``, ``.parquet``, ``.csv``), atomically.
 
     Parameters
@@ -194,6 +194,11 @@ def write_results(ds, path: str | os.PathLike) -> Path:
         :func:`rotortrim.sweeps.engine.to_dataset` output.
     path : str or path-like
         The file; its folder must exist.
+    units : str, optional
+        A unit system of :data:`rotortrim.signals.UNIT_SYSTEMS`; other than ``"si"`` (the default), a CSV or
+        Parquet file has, after each column whose unit that system changes, a companion column in its unit
+        (``speed_m_s`` then ``speed_kt``, ``main.power_W`` then ``main.power_hp``; listed as ``companions``
+        in the metadata and dropped by :func:`read_results`). The SI columns stay as they are.
 
     Returns
     -------
@@ -213,6 +218,10 @@ def write_results(ds, path: str | os.PathLike) -> Path:
     if grid:  # the finished points alone: the axes' values travel in the metadata
         meta["axes"] = {d: np.asarray(ds[d].values, dtype=float).tolist() for d in grid}
     df = _table(ds)
+    if units != "si":
+        df, meta["companions"] = _with_companions(df, meta["columns"], units)
+        meta["columns"].update({k: {"units": u, "description": f"{c}: the column before it in {u}"}
+                                for k, (c, u) in meta["companions"].items()})
     if fmt == "parquet":
         import pyarrow as pa
         import pyarrow.parquet as pq
@@ -273,12 +282,42 @@ def read_results(path: str | os.PathLike):
         # metadata (missing keys, wrong types): the file is named, no traceback
         raise ValueError(f"{str(path)!r}: cannot read it as sweep results: {' '.join(str(exc).split())}") from None
     try:
-        return _from_table(df, meta, path)
+        return _from_table(_drop_companions(df, meta), meta, path)
     except ValueError:
         raise
     except (KeyError, TypeError, AttributeError, IndexError) as exc:
         raise ValueError(f"{str(path)!r}: cannot read it as sweep results: damaged metadata "
                          f"({type(exc).__name__}: {exc})") from None
+
+
+def _with_companions(df, columns: dict[str, dict[str, str]], units: str):
+    """``df`` with a companion column after each column whose unit the system ``units`` changes, and the
+    companions (name -> (the column it accompanies, its unit))."""
+    from rotortrim.signals import UNIT_SUFFIX, unit_in
+
+    out = df.copy()
+    companions: dict[str, tuple[str, str]] = {}
+    for k in list(df.columns):
+        si = columns.get(k, {}).get("units", "")
+        if not si or df[k].dtype.kind not in "fiu" or si not in UNIT_SUFFIX:
+            continue
+        suffix = UNIT_SUFFIX[si]
+        name = k[: -len(suffix) - 1] if suffix and k.endswith("_" + suffix) else k
+        shown, factor = unit_in(units, si, name)
+        if shown == si:
+            continue
+        new = f"{name}_{UNIT_SUFFIX[shown]}"
+        out.insert(out.columns.get_loc(k) + 1, new, df[k].to_numpy(dtype=float) * factor)
+        companions[new] = (k, shown)
+    return out, companions
+
+
+def _drop_companions(df, meta: dict):
+    """A table read back without the companion columns :func:`write_results` added (its ``units``)."""
+    extra = [k for k in meta.get("companions", {}) if k in df.columns]
+    for k in extra:
+        meta["columns"].pop(k, None)
+    return df.drop(columns=extra)
 
 
 def _read_csv(path: Path):
