@@ -11,7 +11,7 @@ from rotortrim.cli.main import main
     (["--speed", "10:0:5"], "--speed: invalid value: '10:0:5': reversed range"),
     (["--speed", ""], "--speed: invalid value: empty value"),
     (["--speed", "0:10:0"], "step is zero"),
-    (["--speed", "0:60:5knots"], "unknown unit 'knots'"),
+    (["--speed", "0:60:5furlongs"], "unknown unit 'furlongs'"),
     (["--altitude", "0,10mi"], "unknown unit 'mi'"),
     (["--sideslip", "0,120"], "--sideslip"),
     ([], "give at least one axis"),

@@ -68,7 +68,7 @@ def test_axis_values(text, unit, values):
 
 @pytest.mark.parametrize(("text", "match"), [
     ("10:0:5", "reversed"), ("0:10:0", "step is zero"), ("0:10", "A:B:S"), ("", "empty"),
-    ("0:60:1knot", "unknown unit"), ("1,1", "repeated"), ("1,,2", "empty entry"),
+    ("0:60:1furlong", "unknown unit"), ("1,1", "repeated"), ("1,,2", "empty entry"),
 ])
 def test_bad_axis_values(text, match):
     with pytest.raises(ValueError, match=match):

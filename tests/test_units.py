@@ -143,3 +143,11 @@ def test_sweep_csv_companions_and_resume(tmp_path, capsys):
     ds = read_results(out)
     assert "speed_kt" not in ds and "main.power_hp" not in ds.data_vars  # companions dropped on reading
     assert main(["sweep", "--speed", "0,60kt", "--executor", "serial", "--no-progress", "--resume", str(out)]) == 0
+
+
+def test_a_sweep_range_takes_its_unit_in_any_case():
+    from rotortrim.sweeps.plan import parse_values
+
+    assert parse_values("0:60:20KTS", "m/s") == pytest.approx([0.0, 20 * KT, 40 * KT, 60 * KT], rel=1e-12)
+    assert parse_values("0:2000:1000FT", "m") == pytest.approx([0.0, 1000 * FT, 2000 * FT], rel=1e-12)
+    assert parse_values("-1000:0:500FPM", "m/s") == pytest.approx([-1000 * FPM, -500 * FPM, 0.0], rel=1e-12)

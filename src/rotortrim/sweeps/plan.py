@@ -138,14 +138,15 @@ def _numbers(parts: list[str], unit: str) -> list[tuple[float, float]]:
     table = S.INPUT_UNITS.get(unit, {unit: 1.0})
     last = parts[-1]
     shared = None
-    for suffix in sorted(table, key=len, reverse=True):
-        if last.endswith(suffix) and last[: -len(suffix)].strip():
-            shared = suffix
+    by_length = sorted(table, key=len, reverse=True)
+    for suffix in by_length:  # a unit's case is ignored (KTS is kts), as parse_quantity ignores it
+        if last.lower().endswith(suffix.lower()) and last[: -len(suffix)].strip():
+            shared = last[-len(suffix):]
             break
     out = []
     for p in parts:
         text = p + shared if (_is_number(p) and shared) else p
-        written = next((sfx for sfx in sorted(table, key=len, reverse=True) if text.endswith(sfx)), None)
+        written = next((sfx for sfx in by_length if text.lower().endswith(sfx.lower())), None)
         out.append((S.parse_quantity(text, unit), table[written] if written else 1.0))
     return out
 
