@@ -151,3 +151,12 @@ def test_a_sweep_range_takes_its_unit_in_any_case():
     assert parse_values("0:60:20KTS", "m/s") == pytest.approx([0.0, 20 * KT, 40 * KT, 60 * KT], rel=1e-12)
     assert parse_values("0:2000:1000FT", "m") == pytest.approx([0.0, 1000 * FT, 2000 * FT], rel=1e-12)
     assert parse_values("-1000:0:500FPM", "m/s") == pytest.approx([-1000 * FPM, -500 * FPM, 0.0], rel=1e-12)
+
+
+# ---------------------------------------------------------------------------- progress bars: tqdm's
+def test_the_sweep_progress_bar_is_tqdm(capsys):
+    assert main(["sweep", "--speed", "0,10", "--executor", "serial", "--progress"]) == 0
+    err = capsys.readouterr().err
+    assert "rotortrim sweep: 100%" in err and "2/2" in err and "0 not converged" in err
+    assert main(["sweep", "--speed", "0,10", "--executor", "serial", "--no-progress"]) == 0
+    assert "rotortrim sweep:" not in capsys.readouterr().err

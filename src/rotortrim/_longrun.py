@@ -7,8 +7,8 @@ run longer than a few seconds shows its progress on a terminal.
   ``except BaseException`` on the way out runs (the atomic writer removes its temporary file). The chunks
   do not change the result: the compiled loop carries all its state in the arrays it is given.
 * :func:`terminate_raises` turns SIGTERM into :class:`Terminated` (a ``KeyboardInterrupt``) while active.
-* :func:`show_progress` makes :func:`report` print one self-overwriting line on a terminal (stderr, only if
-  it is one) once a run has taken longer than a couple of seconds.
+* :func:`show_progress` makes :func:`report` draw a tqdm progress bar on a terminal (stderr, only if it is
+  one) once a run has taken longer than a couple of seconds.
 
 This module imports nothing from the package: every layer may use it.
 """
@@ -57,33 +57,34 @@ def terminate_raises() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
+#: Steps of a :func:`show_progress` bar (its fraction is drawn in thousandths).
+_STEPS = 1000
+
+
 class _Progress:
-    """One line of progress on a terminal, rewritten in place, after :data:`PROGRESS_AFTER_S` seconds."""
+    """One line of progress on a terminal (a tqdm bar, erased at the end), after :data:`PROGRESS_AFTER_S`
+    seconds."""
 
     def __init__(self, label: str, stream: TextIO, after_s: float) -> None:
-        self.label = label
-        self.stream = stream
+        from tqdm import tqdm
+
         self.after_s = after_s
         self.t0 = time.perf_counter()
         self.shown = False
-        self.last = 0.0
+        self.bar = tqdm(total=_STEPS, desc=label, file=stream, delay=after_s, leave=False, mininterval=0.25,
+                        bar_format="{desc}: {postfix} |{bar:20}| {elapsed} elapsed, {remaining} left (Ctrl-C stops)",
+                        dynamic_ncols=True)
 
     def update(self, fraction: float, text: str) -> None:
-        now = time.perf_counter()
-        elapsed = now - self.t0
-        if elapsed < self.after_s or (self.shown and now - self.last < 0.25):
-            return
-        self.last = now
-        left = f", about {elapsed * (1.0 - fraction) / fraction:.0f} s left" if 0.0 < fraction < 1.0 else ""
-        line = f"{self.label}: {text}, {elapsed:.0f} s elapsed{left} (Ctrl-C stops)"
-        self.stream.write("\r" + line[:200] + "\033[K")
-        self.stream.flush()
-        self.shown = True
+        n = min(_STEPS, max(0, round(fraction * _STEPS)))
+        self.bar.set_postfix_str(text, refresh=False)
+        self.bar.update(n - self.bar.n)
+        if not self.shown and time.perf_counter() - self.t0 >= self.after_s:  # the first report: drawn at once
+            self.bar.refresh()
+            self.shown = True
 
     def close(self) -> None:
-        if self.shown:
-            self.stream.write("\r\033[K")
-            self.stream.flush()
+        self.bar.close()
 
 
 _active: list[_Progress] = []

@@ -12,10 +12,8 @@ points are written; finish them with ``--resume FILE``.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
-import time
 from pathlib import Path
 
 from rotortrim import signals as S
@@ -216,33 +214,33 @@ def add_parser(subparsers) -> None:
 
 
 class _Progress:
-    """A one-line progress bar on stderr."""
+    """The sweep's progress bar on stderr (tqdm): points done of the total, how many did not converge, the
+    time left; ``enabled`` False draws nothing but still counts."""
 
     def __init__(self, enabled: bool):
         self.enabled = enabled
-        self.t0 = time.perf_counter()
         self.failed = 0
-        self.last = 0.0
+        self.bar = None
 
     def __call__(self, done: int, total: int, point) -> None:
         if point is not None and not point.converged:
             self.failed += 1
         if not self.enabled:
             return
-        now = time.perf_counter()
-        if done < total and now - self.last < 0.1:
-            return
-        self.last = now
-        width = 30
-        k = int(width * done / max(total, 1))
-        el = now - self.t0
-        eta = el / done * (total - done) if done else math.nan
-        sys.stderr.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{total} points, {self.failed} not converged, "
-                         f"{el:.1f} s" + (f", {eta:.0f} s left" if done < total and math.isfinite(eta) else "")
-                         + "   ")
+        if self.bar is None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit="point", file=sys.stderr, mininterval=0.1, dynamic_ncols=True,
+                            desc="rotortrim sweep")
+        self.bar.set_postfix_str(f"{self.failed} not converged", refresh=False)
+        self.bar.update(done - self.bar.n)
         if done >= total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+            self.close()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 def _executor(args):
@@ -311,8 +309,10 @@ def run(args: argparse.Namespace) -> int:
         results = SW.run_sweep(definition, executor, workers=args.workers, skip=skip, progress=bar,
                                checkpoint=checkpoint, checkpoint_s=args.checkpoint)
     except SW.SweepInterrupted as exc:
+        bar.close()  # the bar's line ends before the message
         return _interrupted(exc.points_dataset, out, show, exc.terminated, args.units)  # the finished points
     finally:
+        bar.close()
         if client is not None:
             client.close()
     ds = SW.to_dataset(results)
@@ -398,8 +398,6 @@ def _interrupted(ds, out: str | None, show: bool, terminated: bool = False, unit
     say how to finish them, and return the exit code (130, or 143 for SIGTERM)."""
     from rotortrim.sweeps.files import write_results
 
-    if show:
-        sys.stderr.write("\n")
     what = "terminated (SIGTERM)" if terminated else "interrupted"
     n, total = int(ds.attrs["points_finished"]), int(ds.attrs["points"])
     if out is not None:
