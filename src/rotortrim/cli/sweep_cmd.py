@@ -15,6 +15,7 @@ import argparse
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 from rotortrim import signals as S
 from rotortrim.cli import common as C
@@ -220,7 +221,7 @@ class _Progress:
     def __init__(self, enabled: bool):
         self.enabled = enabled
         self.failed = 0
-        self.bar = None
+        self.bar: Any = None
 
     def __call__(self, done: int, total: int, point) -> None:
         if point is not None and not point.converged:
