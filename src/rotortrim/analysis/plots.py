@@ -11,8 +11,10 @@ import os
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from rotortrim import signals as S
-from rotortrim.analysis.style import new_figure, save_figure, styled
+from rotortrim.analysis.style import COLORS, caption, new_figure, save_figure, styled
 from rotortrim.problems.axes import DEFAULT_AXES
 
 #: Signals whose keys a trim result carries, to find a unit where the result has no ``units`` map.
@@ -155,7 +157,7 @@ def plot_convergence(result: Any, path: str | os.PathLike, title: str | None = N
     return save_figure(fig, path)
 
 
-__all__ = ["describe_condition", "plot_convergence"]
+__all__ = ["describe_condition", "draw_body_rates", "plot_body_rates", "plot_convergence", "rate_series", "revolution_mean"]
 
 
 def _rate_key(sig: S.Signal) -> str:
@@ -163,27 +165,61 @@ def _rate_key(sig: S.Signal) -> str:
     return f"{sig.name}_{S.unit_suffix('deg/s')}"
 
 
+def _mean_key(sig: S.Signal) -> str:
+    """``p_mean_deg_s``: the key of a body rate's one-revolution moving mean in deg/s."""
+    return f"{sig.name}_mean_{S.unit_suffix('deg/s')}"
+
+
+def revolution_mean(values: np.ndarray, n: int) -> np.ndarray:
+    """The centred moving mean of ``values`` (one row per step, any columns) over ``n`` steps (one rotor
+    revolution): the rigid-body motion without the rotor's n/rev (every harmonic of the revolution averages
+    out exactly); NaN within half a revolution of either end."""
+    values = np.asarray(values, dtype=float)
+    out = np.full(values.shape, np.nan)
+    if n < 1 or values.shape[0] < n:
+        return out
+    c = np.cumsum(np.concatenate([np.zeros((1, *values.shape[1:])), values]), axis=0)
+    means = (c[n:] - c[:-n]) / n  # the mean of values[i : i + n], centred on i + (n - 1) / 2
+    start = (n - 1) // 2
+    out[start : start + means.shape[0]] = means
+    return out
+
+
 def rate_series(flight, label: str) -> dict:
     """The body rates of a flight from trim (:class:`rotortrim.flight.free.FlightResult`) as plain data for
-    :func:`draw_body_rates`: ``{"label", "t_s", "p_deg_s", "q_deg_s", "r_deg_s"}`` (lists; the hold
-    included, at negative times)."""
+    :func:`draw_body_rates`: ``{"label", "t_s", "p_deg_s", "q_deg_s", "r_deg_s"}`` and, where the flight
+    says its steps per revolution, their one-revolution means ``p_mean_deg_s`` ... (:func:`revolution_mean`)
+    (lists; the hold included, at negative times)."""
     rates = flight.rates_deg_s
-    keys = [_rate_key(s) for s in S.BODY_STATES[3:6]]
-    return {"label": label, S.FLIGHT_TIME.key: flight.time_s.tolist(),
-            **{k: rates[:, j].tolist() for j, k in enumerate(keys)}}
+    sigs = S.BODY_STATES[3:6]
+    out = {"label": label, S.FLIGHT_TIME.key: flight.time_s.tolist(),
+           **{_rate_key(sig): rates[:, j].tolist() for j, sig in enumerate(sigs)}}
+    n = int(getattr(flight, "meta", {}).get("steps_per_rev", 0) or 0)
+    if n > 0:
+        means = revolution_mean(rates, n)
+        out |= {_mean_key(sig): means[:, j].tolist() for j, sig in enumerate(sigs)}
+    return out
 
 
 @styled
 def draw_body_rates(series: list[dict], title: str | None = None, threshold_deg_s: float | None = None):
     """A figure like Friedman & Rand's figure 5: roll, pitch and yaw rate [deg/s] against the time from the
-    release [s], one panel per rate, one line per series of :func:`rate_series`; ``threshold_deg_s`` draws
-    +-that rate as dotted lines. Returns the matplotlib ``Figure`` (Agg canvas)."""
-    fig = new_figure(8.0, 7.0)
+    release [s], one panel per rate, one colour per series of :func:`rate_series`: the rates as sampled
+    (thin, light: the rotor's n/rev shows as a band) and, where the series has them, their one-revolution
+    means (thick: the body's motion); ``threshold_deg_s`` draws +-that rate as dotted lines. Returns the
+    matplotlib ``Figure`` (Agg canvas)."""
+    fig = new_figure(8.0, 7.4)
     axes = fig.subplots(3, 1, sharex=True)
     rate_sigs = S.BODY_STATES[3:6]
+    means = any(_mean_key(rate_sigs[0]) in s for s in series)
     for ax, sig in zip(axes, rate_sigs, strict=True):
-        for s in series:
-            ax.plot(s[S.FLIGHT_TIME.key], s[_rate_key(sig)], lw=0.9, label=s["label"])
+        for k, s in enumerate(series):
+            color = COLORS[k % len(COLORS)]
+            ax.plot(s[S.FLIGHT_TIME.key], s[_rate_key(sig)], lw=0.6, alpha=0.35 if means else 1.0, color=color,
+                    label=None if means else s["label"])
+            if _mean_key(sig) in s:
+                ax.plot(s[S.FLIGHT_TIME.key], s[_mean_key(sig)], lw=2.0, color=color,
+                        linestyle=("-", "--", "-.", ":")[k % 4], label=f"{s['label']} (revolution mean)")
         if threshold_deg_s is not None:
             for v in (threshold_deg_s, -threshold_deg_s):
                 ax.axhline(v, color="0.5", ls=":", lw=0.8)
@@ -193,6 +229,9 @@ def draw_body_rates(series: list[dict], title: str | None = None, threshold_deg_
     axes[-1].set_xlabel(f"time from release [{S.FLIGHT_TIME.unit}]")
     if title:
         fig.suptitle(title)
+    caption(fig, "What to see: the thick lines, each rate's mean over one rotor revolution, are the body's "
+            "motion after the release (t = 0); the thin bands around them are the rotor's n/rev vibration."
+            if means else "What to see: the body's rates after the release at t = 0.")
     return fig
 
 
