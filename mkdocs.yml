@@ -20,6 +20,7 @@ nav:
   - Command line: cli.md
   - Aircraft definitions: aircraft.md
   - Models we did not write (JSBSim, FMI): adapters.md
+  - "How to: a sweep on a Dask cluster": dask.md
   - Validation: validation.md
   - Gallery: gallery.md
   - Performance: performance.md
@@ -38,6 +39,10 @@ nav:
       - Vocabulary (signals): api/signals.md
       - Trim problem and results: api/problems.md
       - Sweeps: api/sweeps.md
+      - Flight and the linear model: api/flight.md
+      - Adapters and the export: api/adapters.md
+      - Figures and harmonics: api/analysis.md
+      - Atmosphere and airspeeds: api/bottom.md
       - Generic solver: api/solver.md
       - Simulation: api/sim.md
       - Aircraft definitions: api/aircraft.md
