@@ -65,3 +65,21 @@ def test_every_sweep_figure_has_a_caption_and_aviation_axes(two_altitudes, tmp_p
         assert any("[kt]" in ax.get_xlabel() for ax in fig.axes)
     files = SP.plot_sweep(two_altitudes, tmp_path, units="aviation")
     assert len(files) == 4
+
+
+# ------------------------------------------------------------------------ rotortrim paper's known difference
+def test_the_summary_says_why_the_known_difference_fails():
+    from rotortrim.analysis.paper.claims import KNOWN_DIFFERENCES, PaperResult
+    from rotortrim.analysis.paper.report import summary_text
+
+    def result(key, checks):
+        return PaperResult(key=key, experiment="x", title="t", paper="p", target="t", measured="m", checks=checks)
+
+    ok = result("fig1", {"a": True})
+    fig5 = result("fig5", {"released hover without SCAS at the trim's mean state: a rate beyond 20 deg/s": False,
+                           "with the paper's SCAS every rate below 1 deg/s": True})
+    text = summary_text([ok, fig5])
+    assert "overall: FAIL (1/2 results pass; the one that fails differs from the paper for a known reason" in text
+    assert f"known difference, fig5: {KNOWN_DIFFERENCES['fig5'][1]}" in text and "docs/validation.md" in text
+    other = result("fig5", {"with the paper's SCAS every rate below 1 deg/s": False})  # not the known check
+    assert "known difference" not in summary_text([ok, other])

@@ -25,6 +25,7 @@ from .experiments import CLAIM_EPSILON, EPSILONS, SWAP_EPSILON, SWEEP_SPEEDS
 
 __all__ = [
     "CLAIM_MAX_ITERATIONS",
+    "KNOWN_DIFFERENCES",
     "FM_RANGE",
     "PAPER",
     "PAPER_MAX_ITERATIONS_FIG7",
@@ -63,6 +64,21 @@ PAPER_MAX_ITERATIONS_FIG7 = 9
 THRUST_TOLERANCE = 0.06
 #: Hover physics: the figure of merit of a typical full-scale rotor.
 FM_RANGE = (0.6, 0.8)
+
+
+#: Result key -> (the start of the checks that fail on our model for a known reason, the reason in one
+#: paragraph): :func:`rotortrim.analysis.paper.report.summary_text` says so under the overall verdict, so a
+#: reader of ``rotortrim paper`` learns why it ends FAIL (docs/validation.md, section 5, has the measurements).
+KNOWN_DIFFERENCES: dict[str, tuple[str, str]] = {
+    "fig5": ("released hover without SCAS",
+             "the paper's released hover reaches -150 deg/s within 12 s; ours grows as its linear model says "
+             "(an unstable oscillation doubling every 3.6 s) from a small start, and first passes 20 deg/s at "
+             "21.3 s released at the trim's mean state as the paper released it (15.5-21.3 s over six release "
+             "azimuths) and at 22.3 s on the periodic orbit. Reaching -150 deg/s in 12 s would take a start "
+             "about 10 times larger or a doubling time of 1.6-1.9 s, a more unstable aircraft than ours; the "
+             "paper gives neither its disturbance nor its eigenvalues. Every SCAS claim of the figure passes. "
+             "Measurements: docs/validation.md, section 5."),
+}
 
 
 @dataclass

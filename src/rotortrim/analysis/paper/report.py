@@ -78,8 +78,25 @@ def summary_text(results: Sequence[PaperResult], header: str = "") -> str:
         lines += r.summary_lines()
         lines.append("")
     n_pass = sum(r.passed for r in results)
-    lines.append(f"overall: {'PASS' if n_pass == len(results) else 'FAIL'} ({n_pass}/{len(results)} results pass)")
+    known = [r for r in results if not r.passed and _known(r)]
+    tail = ""
+    if known and len(known) == len(results) - n_pass:
+        tail = (f"; {'the one that fails differs' if len(known) == 1 else 'those that fail differ'} from the paper "
+                "for a known reason, below")
+    lines.append(f"overall: {'PASS' if n_pass == len(results) else 'FAIL'} ({n_pass}/{len(results)} results "
+                 f"pass{tail})")
+    for r in known:
+        lines.append(f"known difference, {r.key}: {C.KNOWN_DIFFERENCES[r.key][1]}")
     return "\n".join(lines) + "\n"
+
+
+def _known(result: PaperResult) -> bool:
+    """Whether every check ``result`` fails is one of :data:`.claims.KNOWN_DIFFERENCES` (its start)."""
+    if result.key not in C.KNOWN_DIFFERENCES:
+        return False
+    start = C.KNOWN_DIFFERENCES[result.key][0]
+    failed = [name for name, ok in result.checks.items() if not ok]
+    return bool(failed) and all(name.startswith(start) for name in failed)
 
 
 def _figure1_sweep(ac: Aircraft, path: Path, say: Callable[[str], Any]) -> str | None:
