@@ -42,7 +42,7 @@ nav:
       - Flight and the linear model: api/flight.md
       - Adapters and the export: api/adapters.md
       - Figures and harmonics: api/analysis.md
-      - Atmosphere and airspeeds: api/bottom.md
+      - Atmosphere, airspeeds and ranges: api/bottom.md
       - Generic solver: api/solver.md
       - Simulation: api/sim.md
       - Aircraft definitions: api/aircraft.md
