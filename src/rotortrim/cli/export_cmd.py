@@ -150,10 +150,14 @@ def _result_dict(problem, result, condition) -> dict:
             "elapsed_s": result.elapsed_s, "outputs": result.outputs, "result": d}
 
 
-def _report(d: dict) -> str:
+def _report(d: dict, units: str = "si") -> str:
+    from rotortrim.sim.condition import FlightCondition
+
     c = d["condition"]
-    lines = [f"rotortrim trim: {d['model']['name']} ({d['model']['kind']}), speed {c['speed_m_s']:g} m/s, climb "
-             f"{c['climb_m_s']:g} m/s, sideslip {c['sideslip_deg']:g} deg, altitude {c['altitude_m']:g} m",
+    where = (f"speed {c['speed_m_s']:g} m/s, climb {c['climb_m_s']:g} m/s, sideslip {c['sideslip_deg']:g} deg, "
+             f"altitude {c['altitude_m']:g} m") if units == "si" else C.describe_condition(
+        FlightCondition(**{k: c[k] for k in FlightCondition.fields()}), units)
+    lines = [f"rotortrim trim: {d['model']['name']} ({d['model']['kind']}), {where}",
              ("CONVERGED BEYOND LIMITS: " if d["converged"] and not d["within_limits"] else
               "CONVERGED: " if d["converged"] else "NOT CONVERGED: ") + str(d["message"])]
     if not d["converged"]:
@@ -175,10 +179,13 @@ def run_trim(args: argparse.Namespace) -> int:
     problem = load_problem(args, condition)
     result = _solve(problem, args, progress="rotortrim trim")
     d = _result_dict(problem, result, condition)
+    units = getattr(args, "units", "si")
+    if units != "si":
+        d[units] = C.companions(d, units)
     if args.json is not None:
         C.write_json(d, args.json)
     if args.json != "-":
-        print(_report(d))
+        print(_report(d, units))
     elif not d["converged"]:
         print(f"rotortrim trim: not converged: {d['message']}", file=sys.stderr)
     if d["converged"] and not d["within_limits"]:
