@@ -150,13 +150,13 @@ def _result_dict(problem, result, condition) -> dict:
             "elapsed_s": result.elapsed_s, "outputs": result.outputs, "result": d}
 
 
-def _report(d: dict, units: str = "si") -> str:
+def _report(d: dict, system: str = "si") -> str:
     from rotortrim.sim.condition import FlightCondition
 
     c = d["condition"]
     where = (f"speed {c['speed_m_s']:g} m/s, climb {c['climb_m_s']:g} m/s, sideslip {c['sideslip_deg']:g} deg, "
-             f"altitude {c['altitude_m']:g} m") if units == "si" else C.describe_condition(
-        FlightCondition(**{k: c[k] for k in FlightCondition.fields()}), units)
+             f"altitude {c['altitude_m']:g} m") if system == "si" else C.describe_condition(
+        FlightCondition(**{k: c[k] for k in FlightCondition.fields()}), system)
     lines = [f"rotortrim trim: {d['model']['name']} ({d['model']['kind']}), {where}",
              ("CONVERGED BEYOND LIMITS: " if d["converged"] and not d["within_limits"] else
               "CONVERGED: " if d["converged"] else "NOT CONVERGED: ") + str(d["message"])]
