@@ -162,7 +162,8 @@ def run(args: argparse.Namespace) -> int:
         label = "SCAS " + ",".join(f"{g:g}" for g in flight.scas.gains) if scas is not None else "no SCAS"
         label += f", released {_RELEASE_TEXT[flight.meta['release']]}"
         plot_body_rates([rate_series(flight, label)], args.plot,
-                        title=f"{aircraft.name} released from trim: {C.describe_condition(condition)}")
+                        title=f"{aircraft.name} released from trim: "
+                        f"{C.describe_condition(condition, getattr(args, 'units', 'si'))}")
     if args.json is not None:
         C.write_json(data, args.json)
     if args.json != "-":

@@ -82,6 +82,8 @@ def add_parser(subparsers) -> None:
                    help="write the time history (SI units, angles in rad) as CSV")
     o.add_argument("--json", type=C.output_path(allow_stdout=True), metavar="PATH|-",
                    help="write the results as JSON ('-': standard output, and nothing else there)")
+    C.add_units_arg(o, "the tables and the flight's figure (and, in the JSON, a companion block named after it "
+                    "beside the SI values)")
     p.set_defaults(func=run)
 
 
@@ -151,10 +153,12 @@ def run(args: argparse.Namespace) -> int:
             res.to_csv(args.csv)
     data = summary(args, aircraft.name, condition, sim, res)
     data["warnings"] = warnings
+    if args.units != "si":
+        data[args.units] = C.companions(data, args.units)
     if args.json is not None:
         C.write_json(data, args.json)
     if args.json != "-":
-        print(report(data))
+        print(report(data, args.units))
     if not data["finite"]:
         print("rotortrim simulate: the run went non-finite (diverged); the averages are not valid",
               file=sys.stderr)
@@ -192,13 +196,13 @@ def summary(args, aircraft_name, condition, sim: Simulator, res) -> dict:
     }
 
 
-def report(d: dict) -> str:
-    """The readable text of a run."""
+def report(d: dict, units: str = "si") -> str:
+    """The readable text of a run (``units``: the unit system of the condition and the rotor table)."""
     cond = FlightCondition(**{k: d["condition"][k] for k in FlightCondition.fields()})
     run = d["integrator"]
     lines = [
         f"rotortrim simulate ({d['mode']} {'mode' if d['mode'] == 'hold' else 'flight'}): {d['aircraft']['name']}, "
-        + C.describe_condition(cond),
+        + C.describe_condition(cond, units),
         "controls: " + ", ".join(f"{k.removesuffix('_deg').replace('_', ' ')} {v:g}"
                                  for k, v in d["controls_deg"].items())
         + f" deg; pitch {d['attitude_deg']['pitch_deg']:g} deg, roll {d['attitude_deg']['roll_deg']:g} deg",
@@ -221,8 +225,9 @@ def report(d: dict) -> str:
     lines.append(f"  norm {norm:.4e} (sqrt of the sum of squares, as the trim's convergence test)")
     lines.append("")
     lines.append("rotors (averaged)")
-    lines.append(C.table(C.ROTOR_HEADERS, C.rotor_rows(d["outputs"])))
-    lines.append(f"  total rotor power {d['outputs']['total_power_W'] / 1e3:.2f} kW")
+    lines.append(C.table(C.rotor_headers(units), C.rotor_rows(d["outputs"], units)))
+    shown, factor = ("kW", 1e-3) if units == "si" else S.unit_in(units, "W")
+    lines.append(f"  total rotor power {d['outputs']['total_power_W'] * factor:.2f} {shown}")
     s = d["final_state"]
     lines.append("")
     lines.append(
