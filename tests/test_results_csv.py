@@ -130,3 +130,14 @@ def test_altitude_axis_has_its_standard_name(tmp_path):
     path = files.write_results(ds, tmp_path / "a.nc")
     with xr.open_dataset(path, engine="scipy") as f:
         assert f.cf["altitude"].name == "altitude_m" and f["altitude_m"].attrs["units"] == "m"
+
+
+def test_a_csv_whose_sidecar_cannot_be_written_is_refused_before_any_work(tmp_path, capsys):
+    from rotortrim.cli.main import main
+
+    (tmp_path / "s.csv-metadata.json").mkdir()
+    assert main(["sweep", "--speed", "0", "--executor", "serial", "--no-progress", "--out",
+                 str(tmp_path / "s.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and "s.csv-metadata.json" in err and "not a regular file" in err
+    assert not (tmp_path / "s.csv").exists()
