@@ -9,6 +9,8 @@ where the contract is about the process (exit codes, time to fail, tracebacks, s
 from __future__ import annotations
 
 import contextlib
+import hashlib
+import json
 import os
 import socket
 import subprocess
@@ -539,8 +541,13 @@ def test_damaged_points_file_is_refused_naming_it(small_sweep, tmp_path):
 
     path = tmp_path / "bad.csv"
     files.write_results(engine.to_dataset(_partial(small_sweep), layout="points"), path)
-    head, rest = path.read_text(encoding="utf-8").split("\n", 1)
-    header, first, *more = rest.split("\n")
-    path.write_text("\n".join([head, header, "99" + first[first.index(","):], *more]), encoding="utf-8")
+    header, first, *more = path.read_text(encoding="utf-8").split("\n")
+    path.write_text("\n".join([header, "99" + first[first.index(","):], *more]), encoding="utf-8")
+    # the sidecar made to match the edited CSV (an edit alone is refused by its SHA-256: test_results_csv.py):
+    # the check under test is the point index's
+    side = files.csv_sidecar(path)
+    doc = json.loads(side.read_text(encoding="utf-8"))
+    doc["csv_sha256"] = hashlib.sha256(path.read_bytes()).hexdigest()
+    side.write_text(json.dumps(doc), encoding="utf-8")
     with pytest.raises(ValueError, match=r"bad.csv.*(point index|grid)"):
         files.read_results(path)

@@ -88,8 +88,9 @@ def _speed_of_impact(qc_pa: float, p_pa: float, a_m_s: float) -> float:
 
 
 def true_airspeed(speed_m_s: float, kind: str, density_kg_m3: float, temperature_K: float) -> float:
-    """The true airspeed [m/s] of an airspeed ``speed_m_s`` of ``kind`` in air of the given density and
-    temperature (its static pressure from the gas law, p = rho R T).
+    """The true airspeed [m/s] of an airspeed ``speed_m_s`` [m/s] of ``kind`` in air of density
+    ``density_kg_m3`` [kg/m^3] and temperature ``temperature_K`` [K] (its static pressure from the gas law,
+    p = rho R T).
 
     * ``"tas"``: true airspeed, returned as it is;
     * ``"eas"``: equivalent airspeed, the speed at sea-level density with the same dynamic pressure:
@@ -113,8 +114,9 @@ def true_airspeed(speed_m_s: float, kind: str, density_kg_m3: float, temperature
 
 
 def airspeeds(tas_m_s: float, density_kg_m3: float, temperature_K: float) -> dict[str, float]:
-    """The calibrated and equivalent airspeeds [m/s] of the true airspeed ``tas_m_s`` in air of the given
-    density and temperature (the inverse of :func:`true_airspeed`): ``{"cas": ..., "eas": ...}``."""
+    """The calibrated and equivalent airspeeds [m/s] of the true airspeed ``tas_m_s`` [m/s] in air of density
+    ``density_kg_m3`` [kg/m^3] and temperature ``temperature_K`` [K] (the inverse of :func:`true_airspeed`):
+    ``{"cas": ..., "eas": ...}``."""
     p = density_kg_m3 * R_AIR_J_KGK * temperature_K
     qc = _impact_pressure(abs(tas_m_s), p, speed_of_sound(temperature_K))
     return {"cas": math.copysign(_speed_of_impact(qc, P0_PA, speed_of_sound(T0_K)), tas_m_s),

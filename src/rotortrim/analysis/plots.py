@@ -206,8 +206,8 @@ def draw_body_rates(series: list[dict], title: str | None = None, threshold_deg_
     """A figure like Friedman & Rand's figure 5: roll, pitch and yaw rate [deg/s] against the time from the
     release [s], one panel per rate, one colour per series of :func:`rate_series`: the rates as sampled
     (thin, light: the rotor's n/rev shows as a band) and, where the series has them, their one-revolution
-    means (thick: the body's motion); ``threshold_deg_s`` draws +-that rate as dotted lines. Returns the
-    matplotlib ``Figure`` (Agg canvas)."""
+    means (thick: the body's motion); ``threshold_deg_s`` [deg/s] draws +-that rate as dotted lines; ``title``
+    the figure's title (none by default). Returns the matplotlib ``Figure`` (Agg canvas)."""
     fig = new_figure(8.0, 7.4)
     axes = fig.subplots(3, 1, sharex=True)
     rate_sigs = S.BODY_STATES[3:6]
