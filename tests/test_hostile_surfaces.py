@@ -87,6 +87,31 @@ def test_malformed_scheduler_exits_2_when_the_flag_is_read(capsys, address):
     assert time.monotonic() - t0 < 5.0
 
 
+def test_dask_and_tornado_log_lines_carry_no_traceback():
+    """A worker lost mid-sweep makes tornado log 'Exception in callback' with its traceback (seen under load);
+    the CLI's filter turns every such record into one line with the exception's type and text."""
+    import io
+    import logging
+
+    from rotortrim.cli.scheduler import OneLine
+
+    stream = io.StringIO()
+    handler = logging.StreamHandler(stream)
+    handler.addFilter(OneLine())
+    log = logging.getLogger("rotortrim-test-one-line")
+    log.addHandler(handler)
+    log.propagate = False
+    try:
+        try:
+            raise ConnectionError("worker tcp://127.0.0.1:1 lost")
+        except ConnectionError:
+            log.error("Exception in callback %r", "gather", exc_info=True)
+    finally:
+        log.removeHandler(handler)
+    text = stream.getvalue()
+    assert text == "Exception in callback 'gather' (ConnectionError: worker tcp://127.0.0.1:1 lost)\n"
+
+
 def test_malformed_scheduler_as_a_process_no_hang_no_traceback():
     t0 = time.monotonic()
     res = cli("sweep", "--speed", "0:20:10", "--scheduler", "not a url", timeout=60)
@@ -245,7 +270,7 @@ def test_mapping_timing_out_of_range_names_key_value_and_range(key, value):
     with pytest.raises(MappingError) as info:
         parse_mapping({**_FMU_TIMING, "timing": timing}, "m.toml")
     text = str(info.value)
-    assert f"m.toml: timing.{key}" in text and f"{value:g}" in text
+    assert f"m.toml: timing.{key} = {value!r}" in text  # the value as written
     if not (key == "settle_s" and value < 0):  # a negative settling is refused as ">= 0" before the table
         assert limits.INPUTS[f"timing.{key}"].allowed() in text
 
@@ -266,7 +291,7 @@ def test_mapping_timing_refused_on_the_command_line_before_work(tmp_path, capsys
     path.write_text(text, encoding="utf-8")
     t0 = time.monotonic()
     code, _, err = run(capsys, "trim", "--model", f"jsbsim:{path}", "--speed", "60kt", "--altitude", "1000ft")
-    assert code == 2 and "timing.settle_s = 1e+09 s" in err and "0..3600 s" in err
+    assert code == 2 and "timing.settle_s = 1000000000.0: is outside" in err and "0..3600 s" in err
     assert time.monotonic() - t0 < 10.0  # not 60-120 s of runs
 
 

@@ -233,7 +233,7 @@ class Simulator:
         gear0 = p.rp[0, L.R_GEAR] if p.rp.shape[0] else 1.0
         self.gear_main: float = float(gear0)
         self.omega_main_rad_s = p.omega_ref_rad_s * gear0
-        self.dt_s = 2.0 * math.pi / (self.omega_main_rad_s * steps_per_rev)
+        self.dt_s: float = 2.0 * math.pi / (self.omega_main_rad_s * steps_per_rev)
         self.state_signals: tuple[S.Signal, ...] = p.state_signals
         self.output_signals: tuple[S.Signal, ...] = p.output_signals
         self.model: tuple[np.ndarray, ...] = (p.rp, p.bp, p.st, p.sp, p.fp, p.mp, p.dp, p.af_data, p.af_grid)
@@ -418,6 +418,57 @@ class Simulator:
             history=rec if record else None, hold=hold,
             meta={"finite": n >= 0, "controls_rad": u, "condition": condition.to_dict()},
         )
+
+    def advance(
+        self,
+        x0: np.ndarray,
+        controls: dict[str, float] | np.ndarray | None,
+        condition: FlightCondition,
+        steps: int,
+        hold: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray, bool]:
+        """``steps`` whole time steps from ``x0`` (copied), for a caller that steps the model itself (a
+        co-simulation FMU): unlike :meth:`run`, any number of steps, not whole revolutions; 0 steps give the
+        outputs at ``x0``.
+
+        Parameters
+        ----------
+        x0 : ndarray, shape (n_x,)
+            Initial state (SI, angles in rad), copied.
+        controls : dict, ndarray or None
+            Pilot controls, as :meth:`run` takes them (an array in rad).
+        condition : FlightCondition
+            The air (density [kg/m^3], speed of sound [m/s], gravity [m/s^2]).
+        steps : int
+            Time steps of :meth:`dt_for` the initial rotor speed [s] each.
+        hold : bool, optional
+            Hold mode (default True) or free flight.
+
+        Returns
+        -------
+        state : ndarray, shape (n_x,)
+            The state after the last step (SI, rad).
+        outputs : ndarray, shape (n_y,)
+            The outputs at that state (:attr:`output_signals`).
+        finite : bool
+            Whether the state stayed finite (if not, the run stopped where it went non-finite).
+        """
+        if isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or not 0 <= steps <= 10**7:
+            raise ValueError(f"steps = {steps!r}: must be a whole number of time steps, 0..1e7")
+        n = int(steps)
+        x = np.array(x0, dtype=float)
+        self._check_states(x)
+        dt = self.dt_for(x[L.X_OMEGA])
+        u = controls_array(controls)
+        en = np.array(condition.environment(), dtype=float)
+        nx, ny = self.n_states, self.n_outputs
+        rec = np.zeros((n + 1, nx + ny))
+        s = np.zeros((N_STAGES_MAX + 1, nx))
+        y_avg, y, work = np.zeros(ny), np.zeros(ny), np.zeros(self.n_work)
+        done = entries.run_chunk(x, u, en, hold, METHODS[self.method], dt, n, 1, 0, n, self.model, y_avg, rec,
+                                 s[:N_STAGES_MAX], s[N_STAGES_MAX], y, work)
+        finite = done >= 0 and bool(np.all(np.isfinite(rec[-1])))
+        return x, rec[-1, nx:].copy(), finite
 
     def run_batch(
         self,

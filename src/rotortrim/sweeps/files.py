@@ -46,7 +46,7 @@ FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".netcdf": "netcdf", ".parquet": "
            ".csv": "csv"}
 _CSV_MAGIC = "# rotortrim-sweep "  # the first line of the earlier CSV format (metadata inline)
 _SIDECAR_SUFFIX = "-metadata.json"
-_TEXT = ("status", "message", "start", "limits", "fold")
+_TEXT = ("status", "message", "start", "limits", "fold", "diagnosis")
 
 
 def file_format(path: str | os.PathLike) -> str:
