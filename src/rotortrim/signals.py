@@ -52,8 +52,10 @@ __all__ = [
     "ROTOR_STATES",
     "SCAS_GAINS",
     "SWEEP_POINT",
+    "SYSTEM_UNIT_SUFFIX",
     "Signal",
     "UNIT_SUFFIX",
+    "companion_suffix",
     "component_outputs",
     "find",
     "stability_derivative",
@@ -90,17 +92,12 @@ UNIT_SUFFIX: dict[str, str] = {
     "m/(s rad)": "m_s_rad",
     "m/(s^2 rad)": "m_s2_rad",
     "rad/(m s)": "rad_m_s",
-    # the aviation unit system (UNIT_SYSTEMS): companion fields and columns only, never a signal's own unit
-    "kt": "kt",
-    "ft": "ft",
-    "fpm": "fpm",
-    "ft/s": "ft_s",
-    "ft/s^2": "ft_s2",
-    "lb": "lb",
-    "lbf": "lbf",
-    "ft lbf": "ftlbf",
-    "hp": "hp",
 }
+#: The key suffixes of the units of :data:`UNIT_SYSTEMS` that are not SI (``kt`` -> ``speed_kt``): companion
+#: fields and columns only, never a signal's own unit (a mapping's or a signal's unit is one of
+#: :data:`UNIT_SUFFIX`); :func:`companion_suffix` reads both tables.
+SYSTEM_UNIT_SUFFIX: dict[str, str] = {"kt": "kt", "ft": "ft", "fpm": "fpm", "ft/s": "ft_s", "ft/s^2": "ft_s2",
+                                      "lb": "lb", "lbf": "lbf", "ft lbf": "ftlbf", "hp": "hp"}
 
 #: Signal name -> its CF standard name (CF standard name table), where one means exactly this quantity:
 #: written as ``standard_name`` into NetCDF files. The rest have ``long_name`` and ``units`` alone.
@@ -125,6 +122,15 @@ def unit_suffix(unit: str) -> str:
         return UNIT_SUFFIX[unit]
     except KeyError:
         raise ValueError(f"unit {unit!r}: unknown; allowed: {', '.join(repr(u) for u in UNIT_SUFFIX)}") from None
+
+
+def companion_suffix(unit: str) -> str:
+    """The key suffix of ``unit``, an SI unit (:data:`UNIT_SUFFIX`) or one of a unit system
+    (:data:`SYSTEM_UNIT_SUFFIX`): ``"kt"`` -> ``"kt"``, ``"ft lbf"`` -> ``"ftlbf"``; ``ValueError`` for
+    another."""
+    if unit in SYSTEM_UNIT_SUFFIX:
+        return SYSTEM_UNIT_SUFFIX[unit]
+    return unit_suffix(unit)
 
 
 @dataclass(frozen=True)

@@ -438,7 +438,7 @@ def companions(data: dict, units: str) -> dict:
     unit = values.pop("units")
     block: dict[str, Any] = {"system": units, "condition": {}, "outputs": {}, "units": {}}
     for name, v in values.items():
-        key = f"{name}_{S.unit_suffix(unit[name])}"
+        key = f"{name}_{S.companion_suffix(unit[name])}"
         block["condition"][key], block["units"][key] = v, unit[name]
     si_units = data.get("units", {})
     for key, v in (data.get("outputs") or {}).items():
@@ -446,7 +446,7 @@ def companions(data: dict, units: str) -> dict:
         name = key.removesuffix("_" + S.unit_suffix(u)) if S.unit_suffix(u) else key
         shown, factor = S.unit_in(units, u, name)
         if shown != S.DISPLAY_UNITS.get(u, (u, 1.0))[0] and isinstance(v, (int, float)):
-            k2 = f"{name}_{S.unit_suffix(shown)}"
+            k2 = f"{name}_{S.companion_suffix(shown)}"
             block["outputs"][k2], block["units"][k2] = v * factor, shown
     return block
 

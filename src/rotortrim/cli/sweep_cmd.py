@@ -561,7 +561,7 @@ def report(ds, elapsed_s: float, out: str | None, files, units: str = "si") -> s
         power = S.TOTAL_POWER.key in ds  # a --model sweep reports its mapping's trims only
         x_unit, x_factor = S.unit_in(units, sig.unit, sig.name) if sig else ("", 1.0)
         p_unit, p_factor = ("kW", 1e-3) if units == "si" else S.unit_in(units, "W")
-        head = [f"{sig.name}_{S.unit_suffix(x_unit)}" if sig else d, *(v.display_key for _, v, _ in variables),
+        head = [f"{sig.name}_{S.companion_suffix(x_unit)}" if sig else d, *(v.display_key for _, v, _ in variables),
                 *([f"power_{p_unit}"] * power), "status"]
         rows = []
         for j in range(n):

@@ -293,7 +293,7 @@ def read_results(path: str | os.PathLike):
 def _with_companions(df, columns: dict[str, dict[str, str]], units: str):
     """``df`` with a companion column after each column whose unit the system ``units`` changes, and the
     companions (name -> (the column it accompanies, its unit))."""
-    from rotortrim.signals import UNIT_SUFFIX, unit_in
+    from rotortrim.signals import UNIT_SUFFIX, companion_suffix, unit_in
 
     out = df.copy()
     companions: dict[str, tuple[str, str]] = {}
@@ -306,7 +306,7 @@ def _with_companions(df, columns: dict[str, dict[str, str]], units: str):
         shown, factor = unit_in(units, si, name)
         if shown == si:
             continue
-        new = f"{name}_{UNIT_SUFFIX[shown]}"
+        new = f"{name}_{companion_suffix(shown)}"
         out.insert(out.columns.get_loc(k) + 1, new, df[k].to_numpy(dtype=float) * factor)
         companions[new] = (k, shown)
     return out, companions
