@@ -21,6 +21,7 @@ nav:
   - Aircraft definitions: aircraft.md
   - Models we did not write (JSBSim, FMI): adapters.md
   - Exporting the trimmed model (FMU, JSBSim start): export.md
+  - "How to: a sweep on a Dask cluster": dask.md
   - Validation: validation.md
   - Gallery: gallery.md
   - Performance: performance.md
@@ -39,6 +40,10 @@ nav:
       - Vocabulary (signals): api/signals.md
       - Trim problem and results: api/problems.md
       - Sweeps: api/sweeps.md
+      - Flight and the linear model: api/flight.md
+      - Adapters and the export: api/adapters.md
+      - Figures and harmonics: api/analysis.md
+      - Atmosphere, airspeeds and ranges: api/bottom.md
       - Generic solver: api/solver.md
       - Simulation: api/sim.md
       - Aircraft definitions: api/aircraft.md

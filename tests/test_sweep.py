@@ -45,8 +45,8 @@ def test_units_table_converts_what_pilots_write():
     assert S.parse_quantity("1000ft", "m") == 1000 * 0.3048
     assert S.parse_quantity("500fpm", "m/s") == 500 * 0.3048 / 60
     assert S.parse_quantity("3deg", "deg") == 3.0 and S.parse_quantity("-2.5", "m/s") == -2.5
-    with pytest.raises(ValueError, match="unknown unit 'knots'.*kt"):
-        S.parse_quantity("60knots", "m/s")
+    with pytest.raises(ValueError, match="unknown unit 'furlongs'.*kt, kts, kn, knot, knots"):
+        S.parse_quantity("60furlongs", "m/s")
     # the command line's number type reads the same table (trim, simulate and sweep)
     assert C.number("m/s")("60kt") == 60 * KT
     with pytest.raises(Exception, match="unknown unit"):
@@ -68,7 +68,7 @@ def test_axis_values(text, unit, values):
 
 @pytest.mark.parametrize(("text", "match"), [
     ("10:0:5", "reversed"), ("0:10:0", "step is zero"), ("0:10", "A:B:S"), ("", "empty"),
-    ("0:60:1knot", "unknown unit"), ("1,1", "repeated"), ("1,,2", "empty entry"),
+    ("0:60:1furlong", "unknown unit"), ("1,1", "repeated"), ("1,,2", "empty entry"),
 ])
 def test_bad_axis_values(text, match):
     with pytest.raises(ValueError, match=match):
@@ -186,7 +186,8 @@ def test_results_files_round_trip(small, tmp_path, ext):
     back = read_results(path)
     _same(small, back)
     assert back["collective_rad"].attrs["units"] == "rad"
-    assert [p.name for p in tmp_path.iterdir()] == [f"r.{ext}"]  # no temporary file left
+    sidecar = ["r.csv-metadata.json"] if ext == "csv" else []  # a CSV's metadata beside it
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([f"r.{ext}", *sidecar])  # no temporary file left
 
 
 def test_a_failed_write_leaves_the_old_file(small, tmp_path, monkeypatch):

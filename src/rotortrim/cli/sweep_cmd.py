@@ -12,11 +12,10 @@ points are written; finish them with ``--resume FILE``.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
-import time
 from pathlib import Path
+from typing import Any
 
 from rotortrim import signals as S
 from rotortrim.cli import common as C
@@ -24,7 +23,8 @@ from rotortrim.cli import guard, scheduler
 
 #: Axis flags: flag -> (axis name, SI unit, help).
 AXIS_FLAGS = {
-    "--speed": ("speed", "m/s", "horizontal airspeed [m/s; kt, km/h, mph, ft/s, fpm]"),
+    "--speed": ("speed", "m/s", "horizontal airspeed [m/s; kt, kts, knots, km/h, mph, ft/s, fpm, any case; true "
+                "airspeed unless KCAS or KEAS: 0:120:10KCAS, 60,80kt CAS, with one altitude]"),
     "--climb": ("climb", "m/s", "rate of climb, negative for descent [m/s; fpm, ft/s, kt]"),
     "--sideslip": ("sideslip", "deg", "sideslip, air from the right of the nose positive [deg; rad]"),
     "--lateral-speed": ("lateral_speed", "m/s", "airspeed to the right of the flight path [m/s; kt ...]"),
@@ -38,19 +38,55 @@ FLAGS = {"epsilon": "--epsilon", "max_iterations": "--max-iterations", "jacobian
 FLAGS |= {f"sweep axis {name}": flag for flag, (name, _, _) in AXIS_FLAGS.items()}
 
 
+class _Speeds(tuple):
+    """The values of a speed axis [m/s] and the airspeed they are (``kind``: tas, cas or eas)."""
+
+    kind = "tas"
+
+
 def _values(unit: str):
-    """argparse type: the values of an axis (:func:`rotortrim.sweeps.plan.parse_values`)."""
+    """argparse type: the values of an axis (:func:`rotortrim.sweeps.plan.parse_values`); a speed's may name
+    the airspeed they are (``0:120:10KCAS``: :func:`rotortrim.signals.split_airspeed_kind`)."""
 
     def parse(text: str):
         from rotortrim.sweeps.plan import parse_values
 
+        rest, kind = S.split_airspeed_kind(text) if unit == "m/s" else (text, "tas")
         try:
-            return parse_values(text, unit)
+            values = parse_values(rest, unit)
         except ValueError as exc:
             raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
+        if unit != "m/s":
+            return values
+        out = _Speeds(values)
+        out.kind = kind
+        return out
 
     parse.__name__ = "values"
     return parse
+
+
+def _true_speeds(args: argparse.Namespace) -> None:
+    """A ``--speed`` axis in CAS or EAS made true airspeeds with the sweep's one altitude (its air: ISA there, or
+    --density, --temperature); with several altitudes each would need other true airspeeds: refused."""
+    speeds = getattr(args, "axis_speed", None)
+    kind = getattr(speeds, "kind", "tas")
+    if speeds is None or kind == "tas":
+        return
+    from rotortrim.sweeps.model import DEFAULT_ALTITUDE_M
+
+    altitudes = getattr(args, "axis_altitude", None) or ((DEFAULT_ALTITUDE_M if args.model else 0.0),)
+    if len(altitudes) != 1:
+        raise C.CliError(f"--speed in {kind.upper()} with {len(altitudes)} --altitude values: a calibrated or "
+                         "equivalent airspeed is another true airspeed at each altitude; give true airspeeds "
+                         "(kt, m/s) or one altitude")
+    from rotortrim.sim.condition import FlightCondition
+
+    try:
+        air = FlightCondition(altitude_m=altitudes[0], density_kg_m3=args.density, temperature_K=args.temperature)
+    except ValueError as exc:
+        raise C.CliError(C.flagify(str(exc), {**C.CONDITION_FLAGS, **FLAGS})) from None
+    args.axis_speed = tuple(C.true_airspeed(v, air) for v in (C.Airspeed(v, kind) for v in speeds))
 
 
 def _key_values(text: str):
@@ -112,10 +148,15 @@ def _results_path(text: str) -> str:
         file_format(path)
     except ValueError as exc:
         raise argparse.ArgumentTypeError(f"invalid value: {exc}") from None
-    real = Path(os.path.realpath(path))
-    if real.exists() and not real.is_file():  # a FIFO, a device (a symlink to /dev/null, say)
-        raise argparse.ArgumentTypeError(f"invalid value {text!r}: {str(real)!r} is not a regular file; a results "
-                                         "file is written whole to a temporary file and renamed onto its path")
+    from rotortrim.sweeps.files import csv_sidecar
+
+    paths = [path, str(csv_sidecar(path))] if file_format(path) == "csv" else [path]  # a CSV's metadata beside it
+    for p in paths:
+        real = Path(os.path.realpath(p))
+        if real.exists() and not real.is_file():  # a FIFO, a device (a symlink to /dev/null, say)
+            raise argparse.ArgumentTypeError(f"invalid value {text!r}: {str(real)!r} is not a regular file; a "
+                                             "results file is written whole to a temporary file and renamed onto "
+                                             "its path")
     return path
 
 
@@ -224,6 +265,8 @@ def add_parser(subparsers) -> None:
                    "written back to --out, default FILE itself")
     o.add_argument("--plot", type=_plot_dir, metavar="DIR",
                    help="write the figures (fig1, power, flapping; contour for two axes) into DIR as PNG")
+    C.add_units_arg(o, "the summary table, the figures and the CSV's (or Parquet's) companion columns beside "
+                    "the SI ones")
     o.add_argument("--checkpoint", type=C.number("s", gt=0), default=60.0, metavar="S",
                    help="write the finished points to the results file every S seconds (default 60)")
     o.add_argument("--progress", dest="progress", action="store_true", default=None,
@@ -233,33 +276,33 @@ def add_parser(subparsers) -> None:
 
 
 class _Progress:
-    """A one-line progress bar on stderr."""
+    """The sweep's progress bar on stderr (tqdm): points done of the total, how many did not converge, the
+    time left; ``enabled`` False draws nothing but still counts."""
 
     def __init__(self, enabled: bool):
         self.enabled = enabled
-        self.t0 = time.perf_counter()
         self.failed = 0
-        self.last = 0.0
+        self.bar: Any = None
 
     def __call__(self, done: int, total: int, point) -> None:
         if point is not None and not point.converged:
             self.failed += 1
         if not self.enabled:
             return
-        now = time.perf_counter()
-        if done < total and now - self.last < 0.1:
-            return
-        self.last = now
-        width = 30
-        k = int(width * done / max(total, 1))
-        el = now - self.t0
-        eta = el / done * (total - done) if done else math.nan
-        sys.stderr.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{total} points, {self.failed} not converged, "
-                         f"{el:.1f} s" + (f", {eta:.0f} s left" if done < total and math.isfinite(eta) else "")
-                         + "   ")
+        if self.bar is None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit="point", file=sys.stderr, mininterval=0.1, dynamic_ncols=True,
+                            desc="rotortrim sweep")
+        self.bar.set_postfix_str(f"{self.failed} not converged", refresh=False)
+        self.bar.update(done - self.bar.n)
         if done >= total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+            self.close()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 def _executor(args):
@@ -268,7 +311,7 @@ def _executor(args):
     return scheduler.connect(args.scheduler)
 
 
-def _checkpointer(out: str):
+def _checkpointer(out: str, units: str = "si"):
     """``run_sweep``'s checkpoint: the finished points written to ``--out``; a write that fails (a full disk)
     is told once on stderr, naming the flag and the path, and the sweep goes on (the next checkpoint and the
     final write try again; the old file stays whole)."""
@@ -278,7 +321,7 @@ def _checkpointer(out: str):
 
     def checkpoint(ds) -> None:
         try:
-            write_results(ds, out)
+            write_results(ds, out, units)
         except OSError as exc:
             if not told:
                 told.append(exc)
@@ -308,6 +351,7 @@ def run(args: argparse.Namespace) -> int:
                                 ("--seed", args.seed != 0)) if on]
         raise C.CliError(f"{', '.join(used)}: for a population only; give the sampled keys with --sample KEY=DIST")
     flags = {v[0]: k for k, v in AXIS_FLAGS.items()}
+    _true_speeds(args)
     axes = [SW.SweepAxis(dest.removeprefix("axis_"), getattr(args, dest)) if not dest.startswith("vary:")
             else dest for dest in args.axis_order]
     definition = _model_definition(args, axes, flags) if args.model is not None else _definition(args, axes, flags)
@@ -327,13 +371,15 @@ def run(args: argparse.Namespace) -> int:
     executor, client = _executor(args)
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _Progress(show)
-    checkpoint = None if out is None else _checkpointer(out)
+    checkpoint = None if out is None else _checkpointer(out, args.units)
     try:
         results = SW.run_sweep(definition, executor, workers=args.workers, skip=skip, progress=bar,
                                checkpoint=checkpoint, checkpoint_s=args.checkpoint)
     except SW.SweepInterrupted as exc:
-        return _interrupted(exc.points_dataset, out, show, exc.terminated)  # the finished points alone
+        bar.close()  # the bar's line ends before the message
+        return _interrupted(exc.points_dataset, out, show, exc.terminated, args.units)  # the finished points
     finally:
+        bar.close()
         if client is not None:
             client.close()
     ds = SW.to_dataset(results)
@@ -341,14 +387,14 @@ def run(args: argparse.Namespace) -> int:
         ds = SW.with_samples(ds)
     if out is not None:
         with guard.writing("--out", out):  # a full disk: the flag and the path named, the old file kept
-            SW.write_results(ds, out)
+            SW.write_results(ds, out, args.units)
     if args.plot is not None:
         from rotortrim.analysis.sweep_plots import plot_sweep
 
-        files = plot_sweep(ds, args.plot)
+        files = plot_sweep(ds, args.plot, units=args.units)
     else:
         files = []
-    print(report(ds, results.elapsed_s, out, files))
+    print(report(ds, results.elapsed_s, out, files, args.units))
     if results.interrupted:
         print(f"rotortrim sweep: {results.interrupted}; the points it held are marked missing"
               + (f"; finish them with --resume {out}" if out else ""), file=sys.stderr)
@@ -452,18 +498,16 @@ def _model_definition(args: argparse.Namespace, axes, flags):
         raise C.CliError(_axis_error(exc, flags)) from None
 
 
-def _interrupted(ds, out: str | None, show: bool, terminated: bool = False) -> int:
+def _interrupted(ds, out: str | None, show: bool, terminated: bool = False, units: str = "si") -> int:
     """After Ctrl-C or SIGTERM (``terminated``): write the finished points of ``ds`` to ``out`` (if given),
     say how to finish them, and return the exit code (130, or 143 for SIGTERM)."""
     from rotortrim.sweeps.files import write_results
 
-    if show:
-        sys.stderr.write("\n")
     what = "terminated (SIGTERM)" if terminated else "interrupted"
     n, total = int(ds.attrs["points_finished"]), int(ds.attrs["points"])
     if out is not None:
         with guard.writing("--out", out):
-            write_results(ds, out)
+            write_results(ds, out, units)
         print(f"rotortrim sweep: {what}: {n} of {total} points finished, written to {out}; finish them "
               f"with --resume {out}", file=sys.stderr)
     else:
@@ -471,8 +515,9 @@ def _interrupted(ds, out: str | None, show: bool, terminated: bool = False) -> i
     return C.EXIT_TERMINATED if terminated else C.EXIT_INTERRUPTED
 
 
-def report(ds, elapsed_s: float, out: str | None, files) -> str:
-    """The readable summary of a sweep Dataset: counts, the points that did not converge, the files."""
+def report(ds, elapsed_s: float, out: str | None, files, units: str = "si") -> str:
+    """The readable summary of a sweep Dataset: counts, the points that did not converge, the files (``units``:
+    the unit system of the table, :data:`rotortrim.signals.UNIT_SYSTEMS`)."""
     import numpy as np
 
     n = int(np.prod([ds.sizes[d] for d in ds.dims]))
@@ -517,13 +562,15 @@ def report(ds, elapsed_s: float, out: str | None, files) -> str:
         sig = {s.key: s for s in (*S.CONDITION, *S.AIRCRAFT_PARAMETERS)}.get(d)
         variables = trim_set(ds, "trim variable")  # whatever the sweep's trim set (display units)
         power = S.TOTAL_POWER.key in ds  # a --model sweep reports its mapping's trims only
-        head = [sig.key if sig else d, *(v.display_key for _, v, _ in variables), *(["power_kW"] * power),
-                "status"]
+        x_unit, x_factor = S.unit_in(units, sig.unit, sig.name) if sig else ("", 1.0)
+        p_unit, p_factor = ("kW", 1e-3) if units == "si" else S.unit_in(units, "W")
+        head = [f"{sig.name}_{S.companion_suffix(x_unit)}" if sig else d, *(v.display_key for _, v, _ in variables),
+                *([f"power_{p_unit}"] * power), "status"]
         rows = []
         for j in range(n):
-            rows.append([f"{ds[d].values[j]:g}",
+            rows.append([f"{float(ds[d].values[j]) * x_factor:.6g}",
                          *(C.fmt(float(ds[k].values[j]) * v.display_factor, ".3f") for k, v, _ in variables),
-                         *([C.fmt(float(ds[S.TOTAL_POWER.key].values[j]) / 1e3, ".1f")] if power else []),
+                         *([C.fmt(float(ds[S.TOTAL_POWER.key].values[j]) * p_factor, ".1f")] if power else []),
                          str(status[j])])
         lines.append(C.table(head, rows))
     if "sample" in ds.dims and S.TOTAL_POWER.key in ds:

@@ -9,11 +9,18 @@ sweep it is asked to finish (:func:`rotortrim.sweeps.engine.check_resume`). This
 alone: it imports nothing of the engine.
 
 * ``.nc``: the Dataset itself (``engine="scipy"``: no HDF5 library needed), attributes and per-variable
-  ``units``/``description`` included.
+  ``units``/``description`` included, following the CF conventions (``Conventions = "CF-1.8"``): every
+  variable has ``units`` (UDUNITS spellings; ``1`` for a dimensionless number, none for text) and
+  ``long_name``, and ``standard_name`` where the CF table has one for the quantity
+  (:data:`rotortrim.signals.CF_STANDARD_NAMES`: altitude, air_density, platform_pitch ...).
 * ``.parquet``: one row per point (the axes first), the Dataset's attributes and every column's unit and
   description in the schema metadata.
-* ``.csv``: one row per point; the first line is ``# rotortrim-sweep {JSON}`` with the attributes and the
-  units (read it back with ``pandas.read_csv(path, comment=None, skiprows=1)``).
+* ``.csv``: one row per point under one header line of keys (``pandas.read_csv(path)`` reads it as it is);
+  the attributes and every column's unit and description in a sidecar, ``PATH-metadata.json`` (the name
+  CSV on the Web gives a table's metadata: ``envelope.csv`` -> ``envelope.csv-metadata.json``), which also
+  holds the CSV's SHA-256. Both files are written together (:func:`rotortrim._io.atomic_write_files`: both or
+  neither); :func:`read_results` refuses a CSV whose sidecar is missing or belongs to another content. A CSV
+  of the earlier format (its first line ``# rotortrim-sweep {JSON}``, no sidecar) is still read.
 
 A checkpoint or an interrupted sweep is written in the points layout
 (:func:`rotortrim.sweeps.engine.to_dataset` ``layout="points"``): the finished points alone, so that the
@@ -30,14 +37,15 @@ from typing import Any
 
 import numpy as np
 
-from rotortrim._io import atomic_write, atomic_write_path
+from rotortrim._io import atomic_write_files, atomic_write_path
 
-__all__ = ["FORMATS", "file_format", "grid_dataset", "read_results", "write_results"]
+__all__ = ["FORMATS", "csv_sidecar", "file_format", "grid_dataset", "read_results", "write_results"]
 
 #: File extension -> format.
 FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".netcdf": "netcdf", ".parquet": "parquet", ".pq": "parquet",
            ".csv": "csv"}
-_CSV_MAGIC = "# rotortrim-sweep "
+_CSV_MAGIC = "# rotortrim-sweep "  # the first line of the earlier CSV format (metadata inline)
+_SIDECAR_SUFFIX = "-metadata.json"
 _TEXT = ("status", "message", "start", "limits", "fold", "diagnosis")
 
 
@@ -48,6 +56,63 @@ def file_format(path: str | os.PathLike) -> str:
         raise ValueError(f"{str(path)!r}: unknown results format {ext or '(no extension)'!r}; allowed: "
                          f"{', '.join(FORMATS)}")
     return FORMATS[ext]
+
+
+def csv_sidecar(path: str | os.PathLike) -> Path:
+    """The metadata sidecar of the CSV ``path``: ``PATH-metadata.json`` beside it."""
+    path = Path(path)
+    return path.with_name(path.name + _SIDECAR_SUFFIX)
+
+
+def _sidecar(meta: dict[str, Any], csv_name: str, csv_text: str) -> str:
+    """The sidecar's JSON: a CSV on the Web table description (``url``, the columns' names, titles and
+    units) around rotortrim's own metadata and the CSV's SHA-256."""
+    import hashlib
+
+    columns = [{"name": k, "titles": k, **({"rotortrim:units": u["units"]} if u["units"] else {}),
+                **({"dc:description": u["description"]} if u["description"] else {})}
+               for k, u in meta["columns"].items()]
+    doc = {"@context": "http://www.w3.org/ns/csvw", "url": csv_name, "tableSchema": {"columns": columns},
+           "rotortrim-sweep": meta, "csv_sha256": hashlib.sha256(csv_text.encode("utf-8")).hexdigest()}
+    return json.dumps(doc, indent=1) + "\n"
+
+
+_CF = "CF-1.8"
+
+
+def _cf(ds):
+    """A copy of ``ds`` with the CF conventions' attributes: ``Conventions``, ``units`` ``1`` on a
+    dimensionless number and none on text, ``long_name`` where missing, ``standard_name`` from
+    :data:`rotortrim.signals.CF_STANDARD_NAMES` (by the signal's name: the key without its unit)."""
+    from rotortrim.signals import CF_STANDARD_NAMES, UNIT_SUFFIX
+
+    out = ds.copy()
+    out.attrs["Conventions"] = _CF
+    suffixes = sorted({"_" + s for s in UNIT_SUFFIX.values() if s}, key=len, reverse=True)
+    for k, v in {**out.coords, **out.data_vars}.items():
+        attrs = dict(v.attrs)
+        name = next((str(k)[: -len(s)] for s in suffixes if str(k).endswith(s)), str(k))
+        attrs.setdefault("long_name", name)
+        if v.dtype.kind in "OUS":
+            attrs.pop("units", None)
+        elif not attrs.get("units"):
+            attrs["units"] = "1"
+        if name in CF_STANDARD_NAMES:
+            attrs["standard_name"] = CF_STANDARD_NAMES[name]
+        out[k].attrs = attrs
+    return out
+
+
+def _from_cf(ds):
+    """The Dataset of a NetCDF file written with :func:`_cf`: the units as the other formats have them."""
+    if ds.attrs.get("Conventions") != _CF:
+        return ds
+    del ds.attrs["Conventions"]
+    for v in {**ds.coords, **ds.data_vars}.values():
+        if v.attrs.get("units") == "1" or "units" not in v.attrs:
+            v.attrs["units"] = ""
+        v.attrs.pop("standard_name", None)
+    return ds
 
 
 def _units(ds) -> dict[str, dict[str, str]]:
@@ -120,7 +185,7 @@ def grid_dataset(ds):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def write_results(ds, path: str | os.PathLike) -> Path:
+def write_results(ds, path: str | os.PathLike, units: str = "si") -> Path:
     """Write a sweep's Dataset to ``path`` (format by extension: ``.nc``, ``.parquet``, ``.csv``), atomically.
 
     Parameters
@@ -129,6 +194,11 @@ def write_results(ds, path: str | os.PathLike) -> Path:
         :func:`rotortrim.sweeps.engine.to_dataset` output.
     path : str or path-like
         The file; its folder must exist.
+    units : str, optional
+        A unit system of :data:`rotortrim.signals.UNIT_SYSTEMS`; other than ``"si"`` (the default), a CSV or
+        Parquet file has, after each column whose unit that system changes, a companion column in its unit
+        (``speed_m_s`` then ``speed_kt``, ``main.power_W`` then ``main.power_hp``; listed as ``companions``
+        in the metadata and dropped by :func:`read_results`). The SI columns stay as they are.
 
     Returns
     -------
@@ -137,7 +207,7 @@ def write_results(ds, path: str | os.PathLike) -> Path:
     """
     fmt = file_format(path)
     if fmt == "netcdf":
-        out = ds.copy()
+        out = _cf(ds)
         for k in _TEXT:  # NetCDF-3 has no variable-length strings: fixed-width characters
             out[k] = out[k].astype(str)
         return atomic_write_path(path, lambda tmp: out.to_netcdf(tmp, engine="scipy", format="NETCDF3_64BIT"))
@@ -148,6 +218,10 @@ def write_results(ds, path: str | os.PathLike) -> Path:
     if grid:  # the finished points alone: the axes' values travel in the metadata
         meta["axes"] = {d: np.asarray(ds[d].values, dtype=float).tolist() for d in grid}
     df = _table(ds)
+    if units != "si":
+        df, meta["companions"] = _with_companions(df, meta["columns"], units)
+        meta["columns"].update({k: {"units": u, "description": f"{c}: the column before it in {u}"}
+                                for k, (c, u) in meta["companions"].items()})
     if fmt == "parquet":
         import pyarrow as pa
         import pyarrow.parquet as pq
@@ -162,9 +236,10 @@ def write_results(ds, path: str | os.PathLike) -> Path:
                                              b"rotortrim_sweep": json.dumps(meta).encode()})
         table = table.cast(schema)
         return atomic_write_path(path, lambda tmp: pq.write_table(table, tmp))
-    text = _CSV_MAGIC + json.dumps(meta, separators=(",", ":")) + "\n"
-    return atomic_write(path, lambda fh: (fh.write(text), df.to_csv(fh, index=False, float_format="%.17g",
-                                                                    lineterminator="\n")))
+    text = df.to_csv(index=False, float_format="%.17g", lineterminator="\n")
+    side = _sidecar(meta, Path(path).name, text)
+    _, written = atomic_write_files([(csv_sidecar(path), lambda fh: fh.write(side)), (path, lambda fh: fh.write(text))])
+    return written
 
 
 def read_results(path: str | os.PathLike):
@@ -184,7 +259,7 @@ def read_results(path: str | os.PathLike):
     try:
         if fmt == "netcdf":
             with xr.open_dataset(path, engine="scipy") as f:
-                ds = f.load()
+                ds = _from_cf(f.load())
             for k in _TEXT:
                 if k in ds:
                     ds[k] = ds[k].astype(object)
@@ -201,25 +276,75 @@ def read_results(path: str | os.PathLike):
             meta = json.loads(raw)
             df = table.to_pandas()
         else:
-            import pandas as pd
-
-            with open(path, encoding="utf-8") as fh:
-                first = fh.readline()
-            if not first.startswith(_CSV_MAGIC):
-                raise ValueError(f"not a rotortrim sweep (the first line does not start with {_CSV_MAGIC.strip()!r})")
-            meta = json.loads(first[len(_CSV_MAGIC):])
-            df = pd.read_csv(path, skiprows=1, keep_default_na=False, na_values=["nan", "NaN", ""])
+            meta, df = _read_csv(path)
     except (OSError, ValueError, KeyError, TypeError, AttributeError, IndexError) as exc:
         # a file that is not what its extension says (xarray's NetCDF-3 reader raises TypeError), damaged
         # metadata (missing keys, wrong types): the file is named, no traceback
         raise ValueError(f"{str(path)!r}: cannot read it as sweep results: {' '.join(str(exc).split())}") from None
     try:
-        return _from_table(df, meta, path)
+        return _from_table(_drop_companions(df, meta), meta, path)
     except ValueError:
         raise
     except (KeyError, TypeError, AttributeError, IndexError) as exc:
         raise ValueError(f"{str(path)!r}: cannot read it as sweep results: damaged metadata "
                          f"({type(exc).__name__}: {exc})") from None
+
+
+def _with_companions(df, columns: dict[str, dict[str, str]], units: str):
+    """``df`` with a companion column after each column whose unit the system ``units`` changes, and the
+    companions (name -> (the column it accompanies, its unit))."""
+    from rotortrim.signals import UNIT_SUFFIX, companion_suffix, unit_in
+
+    out = df.copy()
+    companions: dict[str, tuple[str, str]] = {}
+    for k in list(df.columns):
+        si = columns.get(k, {}).get("units", "")
+        if not si or df[k].dtype.kind not in "fiu" or si not in UNIT_SUFFIX:
+            continue
+        suffix = UNIT_SUFFIX[si]
+        name = k[: -len(suffix) - 1] if suffix and k.endswith("_" + suffix) else k
+        shown, factor = unit_in(units, si, name)
+        if shown == si:
+            continue
+        new = f"{name}_{companion_suffix(shown)}"
+        out.insert(out.columns.get_loc(k) + 1, new, df[k].to_numpy(dtype=float) * factor)
+        companions[new] = (k, shown)
+    return out, companions
+
+
+def _drop_companions(df, meta: dict):
+    """A table read back without the companion columns :func:`write_results` added (its ``units``)."""
+    extra = [k for k in meta.get("companions", {}) if k in df.columns]
+    for k in extra:
+        meta["columns"].pop(k, None)
+    return df.drop(columns=extra)
+
+
+def _read_csv(path: Path):
+    """The metadata and the table of a sweep's CSV: from its sidecar (:func:`csv_sidecar`, checked against
+    the CSV's SHA-256), or from the first line of a CSV of the earlier format."""
+    import hashlib
+    import io
+
+    import pandas as pd
+
+    raw = path.read_bytes()
+    text = raw.decode("utf-8")
+    options = {"keep_default_na": False, "na_values": ["nan", "NaN", ""]}
+    if text.startswith(_CSV_MAGIC):  # the earlier format: the metadata on the first line
+        first, _, rest = text.partition("\n")
+        return json.loads(first[len(_CSV_MAGIC):]), pd.read_csv(io.StringIO(rest), **options)
+    side = csv_sidecar(path)
+    if not side.is_file():
+        raise ValueError(f"not a rotortrim sweep: no metadata sidecar {str(side)!r} beside it (a sweep's CSV is "
+                         "written with one)")
+    doc = json.loads(side.read_text(encoding="utf-8"))
+    if not isinstance(doc, dict) or "rotortrim-sweep" not in doc:
+        raise ValueError(f"its sidecar {str(side)!r} is not a rotortrim sweep's metadata")
+    if doc.get("csv_sha256") != hashlib.sha256(raw).hexdigest():
+        raise ValueError(f"its sidecar {str(side)!r} describes another content (SHA-256 differs): the CSV was "
+                         "edited or the two files do not belong together")
+    return doc["rotortrim-sweep"], pd.read_csv(io.StringIO(text), **options)
 
 
 def _from_table(df, meta: dict, path: Path):
