@@ -164,7 +164,8 @@ def _singular(Js, b, names, residual_names) -> Diagnosis | None:
                "near_null_direction": Vt[-1].tolist()}
     if along > OUTSIDE_FRACTION:
         return Diagnosis("no_equilibrium", (
-            f"no equilibrium nearby: the residual norm has a nonzero minimum ({bn:.3g} scaled); {along:.0%} of the "
+            f"no equilibrium reached from this start: the residual norm has a nonzero minimum ({bn:.3g} scaled); "
+            f"{along:.0%} of the "
             f"residual lies along the balance the variables cannot move ({weak}), the Jacobian's smallest "
             f"singular value {ratio:.2g} of its largest, its near-null direction {null}: the condition is beyond "
             "a fold of the equilibrium branch; trim a neighbouring condition, or sweep towards this one to see "
@@ -190,12 +191,14 @@ def _cycling(history, x_scale, r_scale, names, units, residual_names) -> Diagnos
         xa, xb = (np.asarray(h.x, dtype=float) for h in history[-2:])
         j = int(np.argmax(np.abs(xb - xa) / x_scale))
         return Diagnosis("no_equilibrium", (
-            f"no equilibrium nearby: the iteration cycles with period {p} across a fold ({names[j]} between "
+            f"no equilibrium reached from this start: the iteration cycles with period {p} across a fold ({names[j]} "
+            "between "
             f"{xa[j]:.4g} and {xb[j]:.4g}{' ' + units[j] if units[j] else ''}), its residuals on the same side at "
             f"both ends (cosine {cos:.2f}; {residual_names[k]} {history[-2].residuals[k]:+.3g} and "
             f"{history[-1].residuals[k]:+.3g}): the residual norm has a nonzero minimum between them and the "
-            f"balance of {residual_names[k]} cannot be met there; trim a neighbouring condition, or sweep towards "
-            "this one to see where the branch turns"),
+            f"balance of {residual_names[k]} cannot be met there; a trim on another branch is not ruled out (a "
+            "sweep from a neighbouring trim tells: the robustness atlas found such trims by continuation from "
+            "hover), so trim a neighbouring condition, or sweep towards this one to see where the branch turns"),
             {"period": p, "repeats": reps, "residual_cosine": cos, "variable": names[j]})
     lim = [np.asarray(h.limited, dtype=bool) for h in history[-reps:] if h.limited is not None]
     limited = np.flatnonzero(np.sum(lim, axis=0) >= max(1, len(lim) // 2)) if lim else np.array([], int)
