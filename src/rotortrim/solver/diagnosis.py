@@ -196,9 +196,10 @@ def _cycling(history, x_scale, r_scale, names, units, residual_names) -> Diagnos
             f"{xa[j]:.4g} and {xb[j]:.4g}{' ' + units[j] if units[j] else ''}), its residuals on the same side at "
             f"both ends (cosine {cos:.2f}; {residual_names[k]} {history[-2].residuals[k]:+.3g} and "
             f"{history[-1].residuals[k]:+.3g}): the residual norm has a nonzero minimum between them and the "
-            f"balance of {residual_names[k]} cannot be met there; a trim on another branch is not ruled out (a "
-            "sweep from a neighbouring trim tells: the robustness atlas found such trims by continuation from "
-            "hover), so trim a neighbouring condition, or sweep towards this one to see where the branch turns"),
+            f"balance of {residual_names[k]} cannot be met there; another branch is not ruled out (a sweep from "
+            "a neighbouring trim tells; the robustness atlas found some, far from the usual trim: check one so "
+            "found against the aircraft's limits), so trim a neighbouring condition, or sweep towards this one to "
+            "see where the branch turns"),
             {"period": p, "repeats": reps, "residual_cosine": cos, "variable": names[j]})
     lim = [np.asarray(h.limited, dtype=bool) for h in history[-reps:] if h.limited is not None]
     limited = np.flatnonzero(np.sum(lim, axis=0) >= max(1, len(lim) // 2)) if lim else np.array([], int)
