@@ -503,7 +503,7 @@ def test_zero_chord_in_a_blade_override_is_a_named_error(tmp_path, capsys):
 @pytest.mark.parametrize("speed", [float(v) for v in range(0, 75, 5)])
 def test_bo105_trims_from_zero_guess(speed):
     """The built-in Bo105 (hingeless rotor, Pitt-Peters inflow, Padfield's fuselage) trims from a zero guess at
-    every speed 0..70 m/s with the library's defaults (measured: 3-5 iterations)."""
+    every speed 0..70 m/s with the library's defaults (measured: 28-39 revolutions a trim, docs/performance.md)."""
     r = trim("bo105", speed_m_s=speed)
     assert r.success and r.reason == "converged", (speed, r.message)
     assert r.residual_norm < 1e-3
