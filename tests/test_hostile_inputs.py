@@ -87,6 +87,8 @@ RANGES = [
     (["simulate", "--revolutions", "100000000"], "--revolutions 100000000", "1..1e+06 revolutions"),
     (["simulate", "--average-revolutions", "2000000", "--revolutions", "3000000"], "--revolutions", "1e+06"),
     (["trim", "--cold-revolutions", "100000"], "--cold-revolutions 100000", "1..10000 revolutions"),
+    (["trim", "--stencil-revolutions", "100000"], "--stencil-revolutions 100000", "1..10000 revolutions"),
+    (["trim", "--stencil-revolutions", "0"], "--stencil-revolutions", ">= 1"),
     (["trim", "--max-iterations", "100000"], "--max-iterations 100000", "1..10000 iterations"),
     (["trim", "--epsilon", "1e9"], "--epsilon 1e+09", "1000"),
     (["trim", "--max-step", "90"], "--max-step 90 deg", "60 deg"),
