@@ -1,9 +1,10 @@
 """The kernels' cheaper atan2 and cos/sin (rotortrim.model.angles) against the library's.
 
-Bounds: atan2_near's rational approximation is within 3 ulp of a correctly rounded atan2 over its domain
-(measured over 2,000,000 random points; the reference numpy.arctan2 may itself be 1 ulp off on another
-platform's libm, hence 4 ulp here), cos_sin_near's fdlibm kernels within 1 ulp (2 here, for the same reason).
-Outside their domains both return the library's value itself.
+Bounds: atan2_fast's rational approximation is within 3 ulp of a correctly rounded atan2 on its direct domain
+and, after Cephes' reductions, in every quadrant (measured over 2,000,000 random points; the reference
+numpy.arctan2 may itself be 1 ulp off on another platform's libm, hence 4 ulp here), cos_sin_near's fdlibm kernels
+within 1 ulp (2 here, for the same reason). Outside their domains (atan2_fast: zeros, inf, NaN, magnitudes
+beyond 1e-30..5e29; cos_sin_near: beyond pi/4) both return the library's value itself.
 """
 
 import math
@@ -12,13 +13,13 @@ import numpy as np
 import pytest
 
 from rotortrim._jit import njit
-from rotortrim.model.angles import NEAR, QUARTER_PI, REDUCED_MAX, atan2_near, cos_sin_near, cos_sin_reduced
+from rotortrim.model.angles import NEAR, QUARTER_PI, REDUCED_MAX, T3P8, atan2_fast, cos_sin_near, cos_sin_reduced
 
 
 @njit(cache=False)
 def _atan2_all(y, x, out):
     for i in range(x.shape[0]):
-        out[i] = atan2_near(y[i], x[i])
+        out[i] = atan2_fast(y[i], x[i])
 
 
 @njit(cache=False)
@@ -31,7 +32,7 @@ def _ulps(got, ref):
     return np.abs(got - ref) / np.spacing(np.maximum(np.abs(ref), np.finfo(float).tiny))
 
 
-def test_atan2_near_within_4_ulp_on_its_domain():
+def test_atan2_fast_within_4_ulp_on_its_direct_domain():
     rng = np.random.default_rng(21)
     x = 10.0 ** rng.uniform(-6.0, 3.0, 200_000)  # U_T from 1 um/s to 1 km/s
     y = x * rng.uniform(-NEAR, NEAR, x.size)
@@ -47,14 +48,32 @@ def test_atan2_near_within_4_ulp_on_its_domain():
     assert out[2] == 0.0 and out[3] == 0.0
 
 
+def test_atan2_fast_within_4_ulp_in_every_quadrant():
+    """Reverse flow, large inflow angles, U_T <= 0, the wake's skew: every direction, magnitudes 1e-25..1e25, and the
+    edges of Cephes' reductions (|y| / |x| = 0.66 and tan(3 pi / 8) on either side, x = 0 with y of either sign)."""
+    rng = np.random.default_rng(23)
+    n = 400_000
+    phi = rng.uniform(-math.pi, math.pi, n)
+    r = 10.0 ** rng.uniform(-25.0, 25.0, n)
+    y = np.concatenate([r * np.sin(phi), rng.uniform(-1.0, 1.0, n)])
+    x = np.concatenate([r * np.cos(phi), rng.uniform(-1.0, 1.0, n)])
+    edges = np.array([NEAR, np.nextafter(NEAR, 1.0), T3P8, np.nextafter(T3P8, 0.0), np.nextafter(T3P8, 3.0), 1.0])
+    y = np.concatenate([y, edges, -edges, edges, -edges, [1.0, -1.0, 3e-30, -3e-30]])
+    x = np.concatenate([x, np.ones(6), np.ones(6), -np.ones(6), -np.ones(6), [0.0, 0.0, -0.0, 0.0]])
+    out = np.empty_like(x)
+    _atan2_all(y, x, out)
+    assert _ulps(out, np.arctan2(y, x)).max() <= 4.0
+    assert np.all(np.sign(out) == np.sign(np.arctan2(y, x)))  # the quadrant, and atan2's sign of zero's halves
+    assert out[-4] == math.pi / 2 and out[-3] == -math.pi / 2
+
+
 @pytest.mark.parametrize(
     "y, x",
-    [(1.0, 1.0), (-0.7, 1.0), (0.3, -1.0), (-0.3, -1.0), (1.0, 0.0), (0.0, -2.0), (-0.0, -2.0), (5.0, 1e-3),
-     (math.nan, 1.0), (1.0, math.nan), (math.inf, 1.0), (1.0, math.inf), (0.0, 0.0), (1e-32, 1e-31),
-     (1.0, 1e31)],
+    [(0.0, -2.0), (-0.0, -2.0), (0.0, 0.0), (-0.0, -0.0), (1e-32, 1e-31), (-1e-31, -1e-32), (1.0, 1e31), (1e30, -1.0),
+     (math.nan, 1.0), (1.0, math.nan), (math.inf, 1.0), (1.0, math.inf), (-math.inf, -math.inf)],
 )
-def test_atan2_near_is_the_library_outside_its_domain(y, x):
-    got = atan2_near(y, x)
+def test_atan2_fast_is_the_library_beyond_its_range(y, x):
+    got = atan2_fast(y, x)
     ref = math.atan2(y, x)
     assert (math.isnan(got) and math.isnan(ref)) or (got == ref and math.copysign(1.0, got) == math.copysign(1.0, ref))
 

@@ -1,18 +1,21 @@
-"""Cheaper ``atan2`` and ``sin``/``cos`` for the kernels' small angles (compiled, inlined where called).
+"""Cheaper ``atan2`` and ``sin``/``cos`` for the kernels (compiled, inlined where called).
 
 The inflow angle phi = atan2(U_P, U_T) of a blade section is the largest single cost of the station loop
 when the library's ``atan2`` computes it (a call that also makes the loop save every live floating-point
-register around it; docs/performance.md). Almost every station of a rotor in its flight envelope has
-U_T > 0 and |U_P| <= 0.66 U_T (an inflow angle within 33.4 deg); there :func:`atan2_near` evaluates
+register around it; docs/performance.md), and it was still called for the stations beyond 33 deg (1-2 % of a
+bell206 right-hand side at 30 m/s, measured with ``perf``). Almost every station of a rotor in its flight envelope has
+U_T > 0 and |U_P| <= 0.66 U_T (an inflow angle within 33.4 deg); there :func:`atan2_fast` evaluates
 
     atan(t) = t + t z P(z) / Q(z),    t = U_P / U_T,   z = t^2,
 
 Moshier's rational approximation of the Cephes library (``atan.c``: P of degree 4, Q of degree 5, its
 branch for |t| <= 0.66, peak relative error 2.2e-16 there; evaluated homogeneously in U_P^2 and U_T^2 with
-one division), and everywhere else (reverse flow, large inflow angles, U_T <= 0, inf, NaN) the library's
-``atan2`` itself. Measured against ``numpy.arctan2`` over 2,000,000 random points of the approximation's
-domain: at most 3 ulp apart (0.43 ulp on average), i.e. |error| <= 6.7e-16 |phi| <= 3.9e-16 rad
-(``tests/test_model_angles.py`` checks the bound).
+one division); everywhere else (reverse flow, large inflow angles, U_T <= 0: the inboard stations of a retreating
+blade, a surface in the rotor's wash, the wake's skew) :func:`atan2_fast` first applies Cephes' own argument
+reductions (``atan.c``, ``atan2.c``: tan(3 pi / 8), pi/4, the quadrant), so the library's ``atan2`` is called only
+for zeros, inf, NaN and magnitudes beyond 1e-30..5e29. Measured against ``numpy.arctan2`` over 2,000,000 random
+points of the direct domain: at most 3 ulp apart (0.43 ulp on average), i.e. |error| <= 6.7e-16 |phi| <= 3.9e-16
+rad; over every quadrant, within 3 ulp as well (``tests/test_model_angles.py`` checks both).
 
 :func:`cos_sin_near` gives cos and sin of an angle within pi/4 of zero (a blade's flap, the fuselage attitude)
 by the polynomial kernels of fdlibm (``k_cos.c``, ``k_sin.c``: Sun Microsystems, as in FreeBSD's libm; the
@@ -36,27 +39,57 @@ _Q1 = 1.650270098316988542046e2
 _Q2 = 4.328810604912902668951e2
 _Q3 = 4.853903996359136964868e2
 _Q4 = 1.945506571482613964425e2
-#: |y| / x up to which :func:`atan2_near` uses the rational approximation (Cephes' own bound for it).
+#: |y| / x up to which :func:`atan2_fast` uses the rational approximation (Cephes' own bound for it).
 NEAR = 0.66
 
 
+#: tan(3 pi / 8): above it, Cephes reduces atan(t) to pi/2 - atan(1/t); between NEAR and it, to pi/4 + atan((t-1)/(t+1)).
+T3P8 = 2.41421356237309504880
+_MOREBITS = 6.123233995736765886130e-17  # pi/2 - fl(pi/2) (Cephes)
+_PIO2 = 1.5707963267948966
+_PIO4 = 0.7853981633974483
+_PI = 3.141592653589793
+
+
 @njit(cache=True, fastmath={"contract", "nsz", "arcp"}, error_model="numpy", inline="always")
-def atan2_near(y, x):
-    """atan2(``y``, ``x``) [rad]: the rational approximation of the module docstring where 1e-30 <= x <= 1e30
-    and |y| <= 0.66 x (within 3 ulp of the library's), the library's ``atan2`` elsewhere (inf and NaN included)."""
+def _atan_ratio(n, d):
+    """atan(n / d) for |n| <= 0.66 d, 1e-30 <= d <= 1e30: t + t z P(z) / Q(z) with t = n / d, z = t^2, evaluated as
+    n (Q_h + u P_h) / (d Q_h) with the homogeneous P_h = v^4 P(u / v), Q_h = v^5 Q(u / v), u = n^2, v = d^2: one
+    division instead of two (a division costs as much as the rest); d within 1e-30..1e30 keeps d^10 finite and
+    normal."""
+    u = n * n
+    v = d * d
+    v2 = v * v
+    v3 = v2 * v
+    v4 = v2 * v2
+    ph = (((_P0 * u + _P1 * v) * u + _P2 * v2) * u + _P3 * v3) * u + _P4 * v4
+    qh = ((((u + _Q0 * v) * u + _Q1 * v2) * u + _Q2 * v3) * u + _Q3 * v4) * u + _Q4 * v4 * v
+    return n * (qh + u * ph) / (d * qh)
+
+
+@njit(cache=True, fastmath={"contract", "nsz", "arcp"}, error_model="numpy", inline="always")
+def atan2_fast(y, x):
+    """atan2(``y``, ``x``) [rad] in every quadrant, within 3 ulp of the library's (module docstring): the rational
+    approximation directly where 1e-30 <= x <= 1e30 and |y| <= 0.66 x (a blade section's inflow angle, almost
+    always), after Cephes' reductions elsewhere (pi/2 - atan(|x| / |y|) above tan(3 pi / 8), pi/4 + atan((|y| - |x|)
+    / (|y| + |x|)) between, pi minus the angle where x < 0, the sign of y). The library's ``atan2`` only where the
+    larger of |x|, |y| is below 1e-30 or above 5e29 (zeros, inf and NaN included)."""
     if 1e-30 <= x <= 1e30 and abs(y) <= NEAR * x:
-        # t + t z P(z)/Q(z) with z = u/v, u = y^2, v = x^2, as y (Q_h + u P_h) / (x Q_h) with the homogeneous
-        # P_h = v^4 P(u/v) and Q_h = v^5 Q(u/v): one division instead of two (a division costs as much as the
-        # rest); x within 1e-30..1e30 keeps x^10 from overflow and underflow
-        u = y * y
-        v = x * x
-        v2 = v * v
-        v3 = v2 * v
-        v4 = v2 * v2
-        ph = (((_P0 * u + _P1 * v) * u + _P2 * v2) * u + _P3 * v3) * u + _P4 * v4
-        qh = ((((u + _Q0 * v) * u + _Q1 * v2) * u + _Q2 * v3) * u + _Q3 * v4) * u + _Q4 * v4 * v
-        return y * (qh + u * ph) / (x * qh)
-    return math.atan2(y, x)
+        return _atan_ratio(y, x)
+    ax = abs(x)
+    ay = abs(y)
+    big = ax if ax > ay else ay
+    if not 1e-30 <= big <= 5e29:  # NaN fails the test too
+        return math.atan2(y, x)
+    if ay <= NEAR * ax:
+        a = _atan_ratio(ay, ax)
+    elif ay > T3P8 * ax:
+        a = _PIO2 + (_MOREBITS - _atan_ratio(ax, ay))
+    else:
+        a = _PIO4 + (0.5 * _MOREBITS + _atan_ratio(ay - ax, ay + ax))
+    if x < 0.0:
+        a = _PI + (2.0 * _MOREBITS - a)
+    return math.copysign(a, y)
 
 
 # fdlibm k_sin.c / k_cos.c: sin(x) = x + x^3 (S1 + x^2 R(x^2)), cos(x) = 1 - x^2/2 + x^4 C(x^2) for |x| <= pi/4

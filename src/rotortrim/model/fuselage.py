@@ -37,7 +37,7 @@ import math
 
 from rotortrim._jit import njit
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
-from rotortrim.model.angles import atan2_near
+from rotortrim.model.angles import atan2_fast
 from rotortrim.model.inflow import rotor_wash
 from rotortrim.model.layout import (
     F_FX,
@@ -100,10 +100,9 @@ def _body_loads(fpi, x, rp, vb, wb, rho, af_data, af_grid, r_f):
     if fpi[F_MODEL] > 0.5:
         s_ref = fpi[F_S]
         l_ref = fpi[F_L]
-        alpha = atan2_near(v[2], v[0])  # within 3 ulp of math.atan2 (model/angles.py)
-        # asin(v_y / |v|) as atan2(v_y, |v_xz|): the same angle, without the library's asin (to 3 ulp where
-        # within 33 deg, the library's atan2 beyond)
-        beta = atan2_near(v[1], math.sqrt(vxz2))
+        alpha = atan2_fast(v[2], v[0])  # within 3 ulp of math.atan2 (model/angles.py)
+        # asin(v_y / |v|) as atan2(v_y, |v_xz|): the same angle, without the library's asin (to 3 ulp)
+        beta = atan2_fast(v[1], math.sqrt(vxz2))
         cx, cz, cm = airfoil_coefficients(af_data, af_grid, int(fpi[F_TA]), alpha, 0.0)
         cy, cl, cn = airfoil_coefficients(af_data, af_grid, int(fpi[F_TB]), beta, 0.0)
         qa = 0.5 * rho * vxz2 * s_ref

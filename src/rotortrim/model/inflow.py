@@ -94,6 +94,7 @@ balance itself, for the starting inflow of a run.
 import math
 
 from rotortrim._jit import njit
+from rotortrim.model.angles import atan2_fast
 from rotortrim.model.layout import (
     PH_MAXC,
     PH_MAXS,
@@ -157,7 +158,7 @@ def disc_flow(vs, v0):
 def wake_skew(vxy, vd):
     """Wake skew angle chi [rad] from the shaft axis: atan2(V_xy, V_d) (90 deg and beyond in the windmill
     state, where the wake no longer leaves below the disc)."""
-    return math.atan2(vxy, vd)
+    return atan2_fast(vxy, vd)  # within 3 ulp of math.atan2 (model/angles.py)
 
 
 @njit(cache=True, inline="always")
@@ -302,7 +303,7 @@ def vortex_wash(tab, woff, chi, vs):
     i = int(ci)
     fi = ci - i
     vxy = math.sqrt(vs[0] * vs[0] + vs[1] * vs[1])
-    az = math.atan2(-vs[1], -vs[0]) if vxy > 1e-9 else 0.0
+    az = atan2_fast(-vs[1], -vs[0]) if vxy > 1e-9 else 0.0
     if az < 0.0:
         az += 2.0 * math.pi
     aj = az / _WK_DAZ

@@ -131,7 +131,7 @@ import math
 
 from rotortrim._jit import njit
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
-from rotortrim.model.angles import atan2_near, cos_sin_near, cos_sin_reduced
+from rotortrim.model.angles import atan2_fast, cos_sin_near, cos_sin_reduced
 from rotortrim.model.inflow import (
     inflow_rates,
     peters_he_blade_terms,
@@ -334,7 +334,7 @@ def blade_element_sums(
         scr[5 * k + 1] = up
         scr[5 * k + 2] = u2
         scr[5 * k + 3] = math.sqrt(u2)
-        scr[5 * k + 4] = theta + st_ib[j, S_TWIST] - atan2_near(up, ut)  # within 3 ulp of math.atan2 (angles.py)
+        scr[5 * k + 4] = theta + st_ib[j, S_TWIST] - atan2_fast(up, ut)  # within 3 ulp of math.atan2 (angles.py)
     for k in range(n):
         cl, cd, cm = airfoil_coefficients(af_data, af_grid, int(st_ib[j0 + k, S_AF]), scr[5 * k + 4],
                                           scr[5 * k + 3] * inv_a)
@@ -407,7 +407,7 @@ def blade_element_sums_ph(
         if u2 < 1e-12:
             continue
         umag = math.sqrt(u2)
-        alpha = theta + st_ib[j, S_TWIST] - atan2_near(up, ut)
+        alpha = theta + st_ib[j, S_TWIST] - atan2_fast(up, ut)
         cl, cd, cm = airfoil_coefficients(af_data, af_grid, int(st_ib[j, S_AF]), alpha, umag * inv_a)
         dcm = st_ib[j, S_DCM]
         if dcm != 0.0:

@@ -27,7 +27,7 @@ import math
 from rotortrim._jit import njit
 from rotortrim.atmosphere import RHO0_KG_M3
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
-from rotortrim.model.angles import atan2_near, cos_sin_near
+from rotortrim.model.angles import atan2_fast, cos_sin_near
 from rotortrim.model.inflow import rotor_wash
 from rotortrim.model.layout import (
     N_U,
@@ -120,7 +120,7 @@ def surface_frame_loads(spi, x, rp, vb, wb, rho, a_snd, af_data, af_grid, deflec
     if vxz2 < 1e-12:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     vm = math.sqrt(vxz2)
-    alpha = atan2_near(v[2], v[0])  # within 3 ulp of math.atan2 (model/angles.py)
+    alpha = atan2_fast(v[2], v[0])  # within 3 ulp of math.atan2 (model/angles.py)
     c_l, cd, cm = lifting_line_coefficients(af_data, af_grid, int(spi[P_AF]), alpha, vm / a_snd, spi[P_KALPHA])
     qs = 0.5 * rho * vxz2 * spi[P_AREA]
     lift = qs * c_l

@@ -48,6 +48,11 @@ KERNELS = {
     "twin_differenced": twin_kernels.twin_differenced,
     "twin_settle": twin_kernels.twin_settle,
 }
+#: The function numba.pycc compiles for an entry where it is not the kernel itself: pycc compiles an exported
+#: function with its own flags (reference counting on), not its dispatcher's, so a kernel whose ``_nrt=False``
+#: matters is exported through a forwarder that calls it (and the kernel compiles with its own options, as every
+#: kernel it calls does). run_chunk's stage rows cost 2-3 % of a run in NRT_incref / NRT_decref otherwise (perf).
+EXPORTED = {"run_chunk": kernels.run_chunk_forwarder}
 
 
 class BuildError(RuntimeError):
@@ -112,7 +117,7 @@ def build(verbose: bool = False, exemplars=None) -> Path:
                     continue
                 sig = tuple(numba.typeof(v) for v in args[name])
                 ret = dispatcher.overloads[sig].signature.return_type  # compiled by the exemplar's call
-                cc.export(name, ret(*sig))(dispatcher.py_func)
+                cc.export(name, ret(*sig))(EXPORTED.get(name, dispatcher).py_func)
             try:
                 cc.compile()
             except Exception as exc:  # distutils/compiler errors have no common base class

@@ -51,7 +51,9 @@ def rk_advance(x, u, en, hold, method, dt, model, k, xt, y, work):
     return n_stages - 1, True
 
 
-@njit(cache=True, error_model="numpy")
+# _nrt=False: no reference counting of the stage rows k[i] it hands to the right-hand side (2-3 % of a bell206 run
+# in NRT_incref / NRT_decref, measured with perf; docs/performance.md)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_end, model, y_sum, rec, k, xt, y,
               work):
     """Integrate ``x`` in place over steps ``step_begin`` to ``step_end - 1`` of a run of ``n_steps`` steps of
@@ -93,6 +95,15 @@ def run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_
         for j in range(ny):
             rec[n_steps, nx + j] = y[j]
     return n_rhs
+
+
+@njit(cache=True, error_model="numpy")
+def run_chunk_forwarder(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_end, model, y_sum, rec, k,
+                        xt, y, work):
+    """:func:`run_chunk` itself: what the compiled-ahead extension exports for it, so that run_chunk compiles with
+    its own options (``_nrt=False``; :data:`rotortrim.sim.aot_build.EXPORTED`)."""
+    return run_chunk(x, u_ctrl, en, hold, method, dt, n_steps, n_avg, step_begin, step_end, model, y_sum, rec, k, xt,
+                     y, work)
 
 
 @njit(cache=True, error_model="numpy")
