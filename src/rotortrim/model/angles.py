@@ -52,8 +52,9 @@ _PI = 3.141592653589793
 
 
 @njit(cache=True, fastmath={"contract", "nsz", "arcp"}, error_model="numpy", inline="always")
-def _atan_ratio(n, d):
-    """atan(n / d) for |n| <= 0.66 d, 1e-30 <= d <= 1e30: t + t z P(z) / Q(z) with t = n / d, z = t^2, evaluated as
+def atan_ratio(n, d):
+    """atan(n / d) for |n| <= 0.66 d, 1e-30 <= d <= 1e30 (:func:`atan2_fast`'s direct domain; elsewhere a finite
+    number or inf or NaN that means nothing, which a branch-free loop may compute and then replace): t + t z P(z) / Q(z) with t = n / d, z = t^2, evaluated as
     n (Q_h + u P_h) / (d Q_h) with the homogeneous P_h = v^4 P(u / v), Q_h = v^5 Q(u / v), u = n^2, v = d^2: one
     division instead of two (a division costs as much as the rest); d within 1e-30..1e30 keeps d^10 finite and
     normal."""
@@ -75,18 +76,18 @@ def atan2_fast(y, x):
     / (|y| + |x|)) between, pi minus the angle where x < 0, the sign of y). The library's ``atan2`` only where the
     larger of |x|, |y| is below 1e-30 or above 5e29 (zeros, inf and NaN included)."""
     if 1e-30 <= x <= 1e30 and abs(y) <= NEAR * x:
-        return _atan_ratio(y, x)
+        return atan_ratio(y, x)
     ax = abs(x)
     ay = abs(y)
     big = ax if ax > ay else ay
     if not 1e-30 <= big <= 5e29:  # NaN fails the test too
         return math.atan2(y, x)
     if ay <= NEAR * ax:
-        a = _atan_ratio(ay, ax)
+        a = atan_ratio(ay, ax)
     elif ay > T3P8 * ax:
-        a = _PIO2 + (_MOREBITS - _atan_ratio(ax, ay))
+        a = _PIO2 + (_MOREBITS - atan_ratio(ax, ay))
     else:
-        a = _PIO4 + (0.5 * _MOREBITS + _atan_ratio(ay - ax, ay + ax))
+        a = _PIO4 + (0.5 * _MOREBITS + atan_ratio(ay - ax, ay + ax))
     if x < 0.0:
         a = _PI + (2.0 * _MOREBITS - a)
     return math.copysign(a, y)

@@ -131,7 +131,7 @@ import math
 
 from rotortrim._jit import njit
 from rotortrim.model.airfoil_lookup import airfoil_coefficients
-from rotortrim.model.angles import atan2_fast, cos_sin_near, cos_sin_reduced
+from rotortrim.model.angles import NEAR, atan2_fast, atan_ratio, cos_sin_near, cos_sin_reduced
 from rotortrim.model.inflow import (
     inflow_rates,
     peters_he_blade_terms,
@@ -322,6 +322,7 @@ def blade_element_sums(
     inv_a = 1.0 / a_snd
     half_rho = 0.5 * rho
     n = j1 - j0
+    n_out = 0
     # scr: U_T, U_P, |U|^2, |U|, alpha (then cl) of station j0 + k at 5 k ..., its cd, cm at 5 n + 2 k ...
     for k in range(n):
         j = j0 + k
@@ -334,7 +335,17 @@ def blade_element_sums(
         scr[5 * k + 1] = up
         scr[5 * k + 2] = u2
         scr[5 * k + 3] = math.sqrt(u2)
-        scr[5 * k + 4] = theta + st_ib[j, S_TWIST] - atan2_fast(up, ut)  # within 3 ulp of math.atan2 (angles.py)
+        # the inflow angle's rational approximation for every station, branch-free (atan2_fast's direct domain);
+        # the stations outside it are counted and computed again below
+        scr[5 * k + 4] = theta + st_ib[j, S_TWIST] - atan_ratio(up, ut)
+        outside = (ut < 1e-30) | (ut > 1e30) | (abs(up) > NEAR * ut)
+        n_out += outside
+    if n_out > 0:
+        for k in range(n):
+            ut = scr[5 * k]
+            up = scr[5 * k + 1]
+            if (ut < 1e-30) | (ut > 1e30) | (abs(up) > NEAR * ut):
+                scr[5 * k + 4] = theta + st_ib[j0 + k, S_TWIST] - atan2_fast(up, ut)
     for k in range(n):
         cl, cd, cm = airfoil_coefficients(af_data, af_grid, int(st_ib[j0 + k, S_AF]), scr[5 * k + 4],
                                           scr[5 * k + 3] * inv_a)
