@@ -25,9 +25,10 @@ from rotortrim.aircraft.loader import load_aircraft_toml
 from rotortrim.aircraft.toml_writer import aircraft_to_toml
 from rotortrim.atmosphere import G0_M_S2
 from rotortrim.model import layout as L
+from rotortrim.model.aircraft import aircraft_rhs
 from rotortrim.model.pack import pack
 from rotortrim.sim.condition import FlightCondition
-from rotortrim.sim.simulator import Simulator
+from rotortrim.sim.simulator import Simulator, controls_array
 
 G = G0_M_S2
 
@@ -263,6 +264,101 @@ def test_a_stiff_lag_hinge_is_the_rotor_without_lag(rotor_aircraft):
     for k in ("thrust", "beta0", "beta1c", "beta1s"):
         assert lagged.average(f"main.{k}") == pytest.approx(plain.average(f"main.{k}"), rel=5e-3), k
     assert lagged.average("main.torque") == pytest.approx(plain.average("main.torque"), rel=1e-2)
+
+
+def _rhs(sim, x, u, fc, work=None):
+    """(xdot, y) of one right-hand side in hold mode (its scratch in ``work`` if given)."""
+    xdot, y = np.zeros(sim.n_states), np.zeros(sim.n_outputs)
+    aircraft_rhs(x, u, fc.environment(), True, sim.model, xdot, y, np.zeros(sim.n_work) if work is None else work)
+    return xdot, y
+
+
+@pytest.mark.parametrize("inflow", ["pitt_peters", "peters_he"])
+def test_a_lagging_blade_at_zero_lag_is_the_flapping_blade(rotor_aircraft, inflow):
+    """Coincident hinges, every blade at zeta = zeta' = 0 and without lag acceleration (each blade's lag spring
+    neutral set so that its spring cancels the lag moment there: zeta'' = 0): the lagging blade's kinematics, air
+    velocity, loads and flap equation are the flapping blade's, so the right-hand side is the rotor's without lag
+    to round-off, the inflow's derivatives included (with Peters-He: every mode's, the velocity at the stations
+    and the loads projected on the modes through lag_blade). A settled forward-flight state (flap and inflow
+    harmonics all non-zero)."""
+    extra = f'inflow = "{inflow}"' + ("\ninflow_harmonics = 4" if inflow == "peters_he" else "")
+    plain = rotor_aircraft(hub="articulated", n_blades=3, hinge_offset_m=0.25, twist_deg=-8.0, rotor_extra=extra)
+    spring = 2.0e4
+    lagged = lag_rotor(rotor_aircraft, e=0.25, spring=spring, twist_deg=-8.0, rotor_extra=extra)
+    fc = FlightCondition(speed_m_s=25.0)
+    u = controls_array({"collective": 8.0, "longitudinal_cyclic": 1.5, "lateral_cyclic": 0.5})
+    sp = Simulator(plain)
+    x = sp.run(sp.initial_state(fc, pitch_rad=-0.03), u, fc, revolutions=6).state
+    xdot, y = _rhs(sp, x, u, fc)
+
+    def lag_rhs(ac):
+        sl = Simulator(ac)
+        xl = np.array([x[sp.state_names.index(n)] if n in sp.state_names else 0.0 for n in sl.state_names])
+        assert np.count_nonzero([n not in sp.state_names for n in sl.state_names]) == 6  # the lags and their rates
+        xd, yl = _rhs(sl, xl, u, fc)
+        zdd = np.array([xd[sl.state_names.index(f"main.lag{k}_rate")] for k in range(3)])
+        return sl, xd, yl, zdd * sl.packed.bp[0, :3, L.B_I]  # the lag equations' moments
+
+    _, _, _, q = lag_rhs(lagged)
+    r = lagged.rotors[0]
+    blades = tuple(dataclasses.replace(b, lag_spring_neutral_deg=math.degrees(-qk / spring))
+                   for b, qk in zip(r.blades, q, strict=True))
+    sl, xd, yl, q0 = lag_rhs(dataclasses.replace(lagged, rotors=(dataclasses.replace(r, blades=blades),)))
+    assert np.abs(q0).max() < 1e-9 * np.abs(q).max()
+    names = sp.state_names
+    inflow_states = [n for n in names if n.startswith("main.inflow")]
+    assert len(inflow_states) == (15 if inflow == "peters_he" else 3)
+    for group in (inflow_states, [n for n in names if n.startswith("main.flap")], list(names[:L.N_FIXED_STATES])):
+        a = np.array([xd[sl.state_names.index(n)] for n in group])
+        b = np.array([xdot[names.index(n)] for n in group])
+        assert np.abs(b).max() > 0.0
+        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * np.abs(b).max(), err_msg=str(group))
+    for k in ("thrust", "torque", "fx", "fy", "fz", "mx", "my", "mz", "beta1c", "beta1s"):
+        a = yl[sl.output_names.index(f"main.{k}")]
+        b = y[sp.output_names.index(f"main.{k}")]
+        assert a == pytest.approx(b, rel=1e-9, abs=1e-12), k
+
+
+def test_three_state_peters_he_on_lagging_blades_is_pitt_peters_field(rotor_aircraft):
+    """Peters-He's three-state truncation (inflow_harmonics = 1) has the induced velocity field of Pitt-Peters'
+    states: its (r, j) = (1, 2) shape function is linear in r/R, so v = v_0 + (r/R)(v_1s sin psi + v_1c cos psi)
+    with v_1s, v_1c the outputs main.inflow_1s, _1c. On lagging blades (lag hinge outboard of the flap hinge,
+    zeta near 7 deg, coned) the Peters-He stations (blade_element_sums_ph through lag_blade: the velocity on w
+    and on the lagged in-plane direction tz, at r_perp = e + d cos(beta) + s cos(zeta) cos(beta)) and Pitt-Peters'
+    gradient folded in lag_blade's a_t, b_t, a_w, b_w give the same air velocities, so every load, the flap
+    and lag accelerations and the body's to round-off. And the forcing of the uniform mode is the thrust:
+    tau_1^0 = sqrt(3) / (2 pi) T (phi_1^0 = sqrt(3); the loads projected along -z_s, F_n w + F_t tz, are the
+    blade forces' thrust, the in-plane force's share sin(zeta) sin(beta) F_t included)."""
+    kw = dict(e=0.2, ez=0.45, spring=3.0e4, damper=300.0, twist_deg=-8.0,
+              blade_extra="lag_spring_neutral_deg = 15.0")
+    he = lag_rotor(rotor_aircraft, rotor_extra='inflow = "peters_he"\ninflow_harmonics = 1', **kw)
+    pp = lag_rotor(rotor_aircraft, rotor_extra='inflow = "pitt_peters"', **kw)
+    fc = FlightCondition(speed_m_s=25.0)
+    u = controls_array({"collective": 8.0, "longitudinal_cyclic": 1.5, "lateral_cyclic": 0.5})
+    sh, spp = Simulator(he), Simulator(pp)
+    x = sh.run(sh.initial_state(fc, pitch_rad=-0.03), u, fc, revolutions=6).state
+    work = np.zeros(sh.n_work)
+    xdot, y = _rhs(sh, x, u, fc, work)
+    out = dict(zip(sh.output_names, y, strict=True))
+    assert out["main.zeta0"] > 0.1 and out["main.beta0"] > 0.03  # lagged and coned [rad]
+    assert min(abs(out["main.inflow_1s"]), abs(out["main.inflow_1c"])) > 0.05  # both gradients [m/s]
+    names = sh.state_names
+    grad = {"main.inflow_1s": out["main.inflow_1s"], "main.inflow_1c": out["main.inflow_1c"]}
+    xp = np.array([grad[n] if n in grad else x[names.index(n)] for n in spp.state_names])
+    xdot_p, y_p = _rhs(spp, xp, u, fc)
+    same = [n for n in names if not n.startswith("main.inflow")]
+    a = np.array([xdot[names.index(n)] for n in same])
+    b = np.array([xdot_p[spp.state_names.index(n)] for n in same])
+    lag_rates = [same.index(f"main.lag{k}_rate") for k in range(3)]
+    assert np.abs(b[lag_rates]).min() > 0.1  # the lag equations are loaded
+    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * np.abs(b).max())
+    for k in ("thrust", "torque", "fx", "fy", "fz", "mx", "my", "mz", "beta0", "beta1c", "zeta0", "zeta1s"):
+        assert out[f"main.{k}"] == pytest.approx(y_p[spp.output_names.index(f"main.{k}")], rel=1e-9, abs=1e-12), k
+    # the forcing (rotor_loads' Peters-He scratch after the tip-loss weights: trig, poly, moments, then tau)
+    rp = sh.packed.rp[0]
+    nb = int(rp[L.R_NB])
+    tau0 = work[L.W_BLADE * nb + 2 * nb + int(rp[L.R_NST]) + 4 * L.PH_NPOLY]
+    assert tau0 == pytest.approx(math.sqrt(3.0) / (2.0 * math.pi) * out["main.thrust"], rel=1e-12)
 
 
 def test_hub_acceleration_acts_on_lagging_blades_like_gravity(rotor_aircraft, null_airfoil):

@@ -329,9 +329,11 @@ def test_loader_takes_and_refuses_harmonics(linear_airfoil):
                                           rotor_extra=f'inflow = "peters_he"\ninflow_harmonics = {bad}'))
     with pytest.raises(DefinitionError, match=r"inflow_harmonics = 3: has no effect with inflow = .pitt_peters."):
         load_aircraft_toml(rotor_toml(linear_airfoil.path, rotor_extra='inflow = "pitt_peters"\ninflow_harmonics = 3'))
-    with pytest.raises(DefinitionError, match=r'lead_lag = true: .*not available with inflow = "peters_he"'):
-        load_aircraft_toml(rotor_toml(linear_airfoil.path, hub="articulated", n_blades=4, hinge_offset_m=0.3,
-                                      rotor_extra='inflow = "peters_he"\nlead_lag = true'))
+    # with lead-lag (the lagging blades' stations see the modes and force them: tests/test_lead_lag.py)
+    lagging = load_aircraft_toml(rotor_toml(linear_airfoil.path, hub="articulated", n_blades=4, hinge_offset_m=0.3,
+                                            rotor_extra='inflow = "peters_he"\nlead_lag = true'))
+    assert (lagging.rotors[0].inflow, lagging.rotors[0].lead_lag) == ("peters_he", True)
+    assert load_aircraft_toml(aircraft_to_toml(lagging), lagging.source) == lagging
 
 
 # --------------------------------------------------------------------------------- the aircraft with it
@@ -364,3 +366,35 @@ def test_bo105_trims_with_peters_he_close_to_pitt_peters(speed):
     assert he.outputs["main.thrust_N"] == pytest.approx(pp.outputs["main.thrust_N"], rel=0.02)
     # non-uniform inflow costs induced power: more than Pitt-Peters' linear inflow at the same kappa
     assert 1.0 < he.outputs["main.power_W"] / pp.outputs["main.power_W"] < 1.1
+
+
+def _uh60a(inflow, **kw):
+    import dataclasses
+
+    from rotortrim.aircraft import load_aircraft
+
+    ac = load_aircraft("uh60a")
+    main = dataclasses.replace(ac.rotors[0], inflow=inflow, **kw)
+    return dataclasses.replace(ac, rotors=(main,) + ac.rotors[1:])
+
+
+@pytest.mark.parametrize("speed_kt", [0.0, 60.0, 120.0])
+def test_uh60a_with_lead_lag_trims_with_peters_he_close_to_pitt_peters(speed_kt):
+    # the uh60a (lead_lag = true) with inflow = "peters_he" (15 states, the default inflow_harmonics = 4) trims from
+    # zero within its limits; its trim is near the Pitt-Peters one (docs/validation.md section 12: at most 0.97 deg,
+    # the lateral cyclic at 60 kt). The bound, 2 deg, is the models' difference, not round-off: Peters-He's
+    # fore-aft gradient (64/45 of Pitt-Peters' at three states) and its harmonics up to 4/rev are its own, and
+    # the unlagged bo105 and bell206 differ by up to 0.7 deg; the exact checks of the lagging blades' Peters-He
+    # terms are in tests/test_lead_lag.py
+    import rotortrim
+
+    v = {"speed_m_s": speed_kt * 0.514444}
+    pp = rotortrim.trim(_uh60a("pitt_peters"), v)
+    he = rotortrim.trim(_uh60a("peters_he"), v)
+    assert pp.success and he.success and he.within_limits, he.message
+    assert he.residual_norm < 1e-3
+    assert max(abs(he.variables[k] - pp.variables[k]) for k in he.variables) < 2.0
+    assert he.outputs["main.thrust_N"] == pytest.approx(pp.outputs["main.thrust_N"], rel=0.02)
+    assert 1.0 < he.outputs["main.power_W"] / pp.outputs["main.power_W"] < 1.1
+    # the lag follows the torque: more induced power, more lag (hover: K (zeta_0 - neutral) ~ Q / N)
+    assert he.outputs["main.zeta0_deg"] > pp.outputs["main.zeta0_deg"]

@@ -552,10 +552,6 @@ def _read_lag(r: _Reader, hub: dict[str, Any], disc: dict[str, Any]) -> dict[str
     lag key may be given (it would do nothing)."""
     lead_lag = r.boolean("lead_lag", False)
     hinge = hub["hinge_offset_m"]
-    if lead_lag and disc["inflow"] == "peters_he":
-        r.fail("lead_lag", True, 'false with inflow = "peters_he"',
-               'is not available with inflow = "peters_he" (the lagging blade\'s loads are not projected on the '
-               'Peters-He modes): use inflow = "pitt_peters" or "uniform", or lead_lag = false')
     if not lead_lag:
         if "lag_hinge_offset_m" in r.data:
             r.fail("lag_hinge_offset_m", r.data["lag_hinge_offset_m"], "no lag_hinge_offset_m without lead_lag = true",

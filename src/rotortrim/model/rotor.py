@@ -375,14 +375,20 @@ def blade_element_sums(
 @njit(cache=True, error_model="numpy", fastmath={"contract", "nsz", "arcp"}, _nrt=False)
 def blade_element_sums_ph(
     j0, j1, st_ib, e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid, tl, inv_r, m, poly,
-    moments,
+    moments, r0, r1, kn, kt,
 ):
     """:func:`blade_element_sums` of a rotor with Peters-He inflow (``inflow = "peters_he"``): the induced velocity
-    along +z_s beyond the uniform mode (in ``a_w`` with the hub's) at a station of radius r_perp = e + s cos(beta),
+    along +z_s beyond the uniform mode (in ``a_w`` with the hub's) at a station of radius r_perp = ``r0`` + s ``r1``,
     v(r_perp / R) with ``poly`` its PH_NPOLY coefficients (:func:`rotortrim.model.inflow.peters_he_blade_terms`),
-    adds -cos(beta) v to U.w; and the stations' loads along the thrust, cos(beta) F_n, times (r_perp / R)^q for
-    q = 0..``m`` are added to ``moments`` (the Peters-He forcing, :func:`rotortrim.model.inflow.peters_he_project`).
-    ``inv_r`` = 1 / R [1/m]. Compiled on its own, so that rotors with the other inflow models keep their kernel."""
+    is added to the air velocity U; and the stations' loads along the thrust times (r_perp / R)^q for q = 0..``m``
+    are added to ``moments`` (the Peters-He forcing, :func:`rotortrim.model.inflow.peters_he_project`).
+    ``inv_r`` = 1 / R [1/m]. ``kn`` = k . n and ``kt`` = k . t are the thrust direction k = -z_s's components on
+    the section's normal n and tangential direction t (the directions of F_n and F_t; U.t = -U_T, U.n = -U_P):
+    U = ... + v z_s = ... - v k gives U_T += kt v, U_P += kn v, and the load along k is kn F_n + kt F_t. A
+    flapping blade (n = w, t = e_t in the shaft plane): r0 = e, r1 = kn = cos(beta), kt = 0, the load
+    cos(beta) F_n; a lagging one (:func:`lag_blade`: n = w, t = tz, s from the lag hinge): r0 = e + d cos(beta),
+    r1 = cos(zeta) cos(beta), kn = cos(beta), kt = -tz . z_s = sin(zeta) sin(beta). Compiled on its own, so that
+    rotors with the other inflow models keep their kernel."""
     sft = 0.0
     sfn = 0.0
     ssft = 0.0
@@ -393,7 +399,7 @@ def blade_element_sums_ph(
     for j in range(j0, j1):
         c = st_ib[j, S_CHORD]
         s = st_ib[j, S_R] - e
-        rr = (e + s * cb) * inv_r
+        rr = (r0 + s * r1) * inv_r
         if rr > 1.0:
             rr = 1.0
         elif rr < 0.0:
@@ -401,8 +407,8 @@ def blade_element_sums_ph(
         v = poly[PH_NPOLY - 1]
         for q in range(PH_NPOLY - 2, -1, -1):
             v = v * rr + poly[q]
-        ut = om * (e + s * cb) - a_t - s * b_t
-        up = -(a_w + s * (b_w - beta_dot)) + cb * v
+        ut = om * (e + s * cb) - a_t - s * b_t + kt * v
+        up = -(a_w + s * (b_w - beta_dot)) + kn * v
         u2 = ut * ut + up * up
         if u2 < 1e-12:
             continue
@@ -423,7 +429,7 @@ def blade_element_sums_ph(
         ssft += s * ft
         ssfn += s * fn
         smp += qc * c * cm
-        dt = cb * fn
+        dt = kn * fn + kt * ft
         for q in range(m + 1):
             moments[q] += dt
             dt *= rr
@@ -775,15 +781,16 @@ def quasi_static_sample(bpk, e, om, e_r, e_t, u, w, h, ws, wxu, ahub, gs, beta, 
 # _nrt=False: allocation-free, so no reference counting of its array views (docs/performance.md)
 @njit(cache=True, error_model="numpy", _nrt=False)
 def lag_blade(bpk, e, ez, om, dirn, cq, sq, beta, beta_dot, zeta, zeta_dot, theta, u0_hub, ws, gs, ahub, ahub_acc,
-              als, v1, m_stop, j0, j1, st_ib, rho, a_snd, af_data, af_grid, tl, scr):
+              als, v1, m_stop, j0, j1, st_ib, rho, a_snd, af_data, af_grid, tl, scr, ph, inv_r, ph_poly, ph_mom):
     """Steps 3-5 of a blade with lead-lag (rotors with ``R_LAG``; module docstring, "Lead-lag"): flap hinge at
     ``e``, lag hinge at ``ez`` >= e [m] along the flapped blade, flap ``beta`` and lag ``zeta`` (positive against
     the rotation) with their rates. Returns the aerodynamic force and moment about the hub centre (shaft frame),
     the flap equation's known moment [N m] and its inertia M_bb [kg m^2], the lag equation's known moment
     [N m] and inertia I_z [kg m^2], the blade's relative momentum rate without its beta'', zeta'' shares (force
     [N], moment [N m]), those shares (force and moment per unit beta'' and per unit zeta'') and the lag's
-    aerodynamic moment about the lag hinge [N m]. Compiled on its own, so that rotors without lag keep their
-    kernel as it was."""
+    aerodynamic moment about the lag hinge [N m]. With Peters-He inflow (``ph`` > 0, its highest harmonic) the
+    stations see its induced velocity from ``ph_poly`` and add their loads' projections to ``ph_mom``
+    (:func:`blade_element_sums_ph`). Compiled on its own, so that rotors without lag keep their kernel as it was."""
     d = ez - e
     bm = bpk[B_M]
     bs = bpk[B_S] - d * bm  # first and second mass moments about the lag hinge (the blade outboard of it)
@@ -811,9 +818,17 @@ def lag_blade(bpk, e, ez, om, dirn, cq, sq, beta, beta_dot, zeta, zeta_dot, thet
     a_w = dot(u0, w) + w[2] * v1 * r0
     b_w = dot(u1, w) + w[2] * v1 * r1
     # om = 0, beta' = 0: the sums take U.tz = a_t + s b_t and U.w = a_w + s b_w as they are, s = r - ez
-    sft, sfn, ssft, ssfn, smp = blade_element_sums(
-        j0, j1, st_ib, ez, theta, a_t, b_t, a_w, b_w, 0.0, 0.0, 0.0, rho, a_snd, af_data, af_grid, tl, scr
-    )
+    if ph > 0:
+        # Peters-He: its velocity along z_s at r_perp(s) enters U.w with w[2] = -cos(beta) and U.tz with
+        # tz[2] = -sin(zeta) sin(beta) (as v1's above); the thrust-direction load -z_s . (F_n w + F_t tz)
+        sft, sfn, ssft, ssfn, smp = blade_element_sums_ph(
+            j0, j1, st_ib, ez, theta, a_t, b_t, a_w, b_w, 0.0, 0.0, 0.0, rho, a_snd, af_data, af_grid, tl, inv_r, ph,
+            ph_poly, ph_mom, r0, r1, -w[2], -tz[2],
+        )
+    else:
+        sft, sfn, ssft, ssfn, smp = blade_element_sums(
+            j0, j1, st_ib, ez, theta, a_t, b_t, a_w, b_w, 0.0, 0.0, 0.0, rho, a_snd, af_data, af_grid, tl, scr
+        )
     f_blade, m_blade = blade_aero_loads(sft, sfn, ssft, ssfn, smp, 1.0, c, tz, bv, w, dirn)
     # 4. accelerations a(s) = a0 + t0 + s (a1 + t1) + beta'' (d w + s cz w) - zeta'' s tz
     a0 = add(
@@ -1035,10 +1050,17 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
             # a lagging blade: steps 3-5 in lag_blade; its flap and lag shares are applied after the loop
             zeta = x[loff + k]
             zeta_dot = x[loff + nb + k]
+            if ph > 0:  # Peters-He: as below, the lagged blade's stations in lag_blade
+                peters_he_blade_terms(rpi, x, soff, cq * ph_cw + sq * ph_sw, sq * ph_cw - cq * ph_sw, ph_trig, ph_poly)
+                for t in range(PH_NPOLY):
+                    ph_mom[t] = 0.0
             f_blade, m_blade, gen, m_bb, gen_z, i_z, f_rel, m_rel, sw, mv, sw_z, mv_z, q_lag = lag_blade(
                 bpk, e, ez, om, dirn, cq, sq, beta, beta_dot, zeta, zeta_dot, theta, u0_hub, ws, gs, ahub, ahub_acc,
-                als, v1, m_stop, n_in, n_st, st[i, kb], rho, a_snd, af_data, af_grid, tl, scr,
+                als, v1, m_stop, n_in, n_st, st[i, kb], rho, a_snd, af_data, af_grid, tl, scr, ph, inv_r, ph_poly,
+                ph_mom,
             )
+            if ph > 0:
+                peters_he_project(rpi, weight, ph_trig, ph_mom, ph_tau)
             zdd = gen_z / i_z
             xdot[loff + k] = zeta_dot
             xdot[loff + nb + k] = zdd
@@ -1058,7 +1080,7 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
                 ph_mom[t] = 0.0
             sft, sfn, ssft, ssfn, smp = blade_element_sums_ph(
                 n_in, n_st, st[i, kb], e, theta, a_t, b_t, a_w, b_w, om, cb, beta_dot, rho, a_snd, af_data, af_grid,
-                tl, inv_r, ph, ph_poly, ph_mom,
+                tl, inv_r, ph, ph_poly, ph_mom, e, cb, cb, 0.0,
             )
             peters_he_project(rpi, weight, ph_trig, ph_mom, ph_tau)
             f_blade, m_blade = blade_aero_loads(sft, sfn, ssft, ssfn, smp, e, e_r, e_t, u, w, dirn)
