@@ -10,7 +10,8 @@ against the best. Targets:
 * the same from zero guesses: <= 8,000 rhs evaluations per point on average;
 * 61 speeds with continuation: <= 3 main-rotor revolutions per point on average (issue 21);
 * 61 speeds x 9 altitudes x 3 masses (1,647 points) on the local cores: <= 3 s (issue 21; issue 10's was 30 s;
-  measured 4.2 s best on 2 cores at a load of 1.7, 8.0 s before the twin was compiled: docs/performance.md);
+  measured 2.9-3.1 s on 2 cores with the modules' bytecode installed, 4.0-4.8 s without, 8.0 s before the twin was
+  compiled: docs/performance.md);
 * ``rotortrim trim --speed 30`` as a whole process: <= 0.5 s (median; needs ``rotortrim compile``, which
   ``make setup`` runs: without the compiled-ahead kernels a process loads numba, about 1 s).
 """
