@@ -13,7 +13,15 @@ import numpy as np
 import pytest
 
 from rotortrim._jit import njit
-from rotortrim.model.angles import NEAR, QUARTER_PI, REDUCED_MAX, T3P8, atan2_fast, cos_sin_near, cos_sin_reduced
+from rotortrim.model.angles import (
+    NEAR,
+    QUARTER_PI,
+    REDUCED_MAX,
+    T3P8,
+    atan2_fast,
+    cos_sin_near,
+    cos_sin_reduced,
+)
 
 
 @njit(cache=False)
