@@ -164,10 +164,13 @@ def report_targets(data: dict, accuracy_rows: list[dict]) -> None:
     worst_rev = max(r["revolutions"] for r in conv)
     worst_rhs = max(r["rhs_evaluations"] for r in conv)
     ok = all(r["converged"] for r in level) and worst_rev <= TARGET_REVS and worst_rhs <= TARGET_RHS
+    beyond = [f"{r['aircraft']} {r['case']} ({r['revolutions']:.0f} revolutions)" for r in level
+              if r["status"] == "beyond_limits"]
     print(f"target: every bell206/bo105 level trim 0..70 m/s converged in <= {TARGET_REVS:g} revolutions and "
           f"<= {TARGET_RHS:,} rhs ({len(level) - len(conv)} not converged; the converged: most {worst_rev:.0f} "
-          f"revolutions, {worst_rhs:,} rhs): {_verdict(ok)}")
-    # only where the long-settled trim exists (bell206 has none at 70 m/s: no equilibrium of its model there)
+          f"revolutions, {worst_rhs:,} rhs; beyond the aircraft's limits: {', '.join(beyond) or 'none'}): "
+          f"{_verdict(ok)}")
+    # only where the long-settled trim exists
     accuracy_rows = [a for a in accuracy_rows if a.get("reference_converged", True)]
     d_ok = all(a["default_converged"] and a["default_error_deg"] <= TARGET_DEG_DEFAULT for a in accuracy_rows)
     t_ok = all(a["tight_converged"] and a["tight_error_deg"] <= TARGET_DEG_TIGHT for a in accuracy_rows)

@@ -200,7 +200,7 @@ def trim(
     for key, default in SOLVER_DEFAULTS.items():
         options.setdefault(key, default)
     options["callback"] = _with_jacobian_check(problem, options.get("callback"))
-    res, prediction = solve_predicted(problem, x0, options, epsilon=epsilon, max_iterations=max_iterations)
+    res, prediction, problem = solve_predicted(problem, x0, options, epsilon=epsilon, max_iterations=max_iterations)
     out = RotorcraftTrimResult(result=res, problem=problem, prediction=prediction)
     if raise_on_failure and not out.success:
         raise TrimFailure(out)
@@ -209,7 +209,34 @@ def trim(
 
 
 def solve_predicted(problem: RotorcraftTrim, x0: np.ndarray, options: dict, carried: dict | None = None,
-                    **kw) -> tuple[TrimResult, Prediction | None]:
+                    **kw) -> tuple[TrimResult, Prediction | None, RotorcraftTrim]:
+    """:func:`solve_from_prediction`, and a trim whose runs did not settle solved once more: where it fails with the
+    diagnosis ``not_settling`` (the averaged accelerations depend on where a run starts: a slow mode, a blade on
+    its stop), from its best iterate with the longer runs of :meth:`TrimSettings.settling`, the step an engineer
+    takes by hand (``--cold-revolutions`` ...). Its result is returned when it converged (within the limits or
+    beyond), else the first, with both solves' counters either way; the message says so. Returns the result, the
+    prediction and the problem whose runs gave the result (``problem`` itself, or the retry's)."""
+    res, prediction = solve_from_prediction(problem, x0, options, carried, **kw)
+    d = res.diagnosis
+    if res.success or d is None or d.kind != "not_settling" or not np.all(np.isfinite(res.x)):
+        return res, prediction, problem
+    longer = problem.with_settings(problem.settings.settling())
+    s = longer.settings
+    runs = (f"runs of {s.cold_revolutions} cold, {s.warm_revolutions} warm and {s.average_revolutions} averaged "
+            "revolutions")
+    opts = {k: v for k, v in options.items() if k not in ("prediction", "initial_state", "initial_jacobian")}
+    again = solve(longer, np.asarray(res.x, dtype=float), **opts, **kw)
+    if again.success:
+        return _both(again, res, f"{again.message} (solved again from the best iterate with {runs}: with "
+                                 f"{problem.settings.cold_revolutions}, {problem.settings.warm_revolutions} and "
+                                 f"{problem.settings.average_revolutions} the runs did not settle)"), \
+            prediction, longer
+    return _both(res, again, f"{res.message} (solved again from the best iterate with {runs}: ended "
+                             f"{again.reason} in {again.nit} iterations)"), prediction, problem
+
+
+def solve_from_prediction(problem: RotorcraftTrim, x0: np.ndarray, options: dict, carried: dict | None = None,
+                          **kw) -> tuple[TrimResult, Prediction | None]:
     """:func:`rotortrim.solver.solve` of ``problem`` from ``x0`` with ``options`` and ``kw``, started from the
     quasi-steady twin's prediction (:func:`rotortrim.problems.predictor.start_options`; the ``prediction``
     option). A trim that fails from a converged prediction, or converges beyond the aircraft's limits, is

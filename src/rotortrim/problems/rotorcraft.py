@@ -22,6 +22,8 @@ runs last at least ``descent_cold_revolutions`` and ``descent_warm_revolutions``
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import functools
 import math
 import weakref
@@ -284,6 +286,26 @@ class TrimSettings:
         """The settings as plain data."""
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
+    def settling(self) -> TrimSettings:
+        """The settings of a trim solved again because its runs did not settle (``not_settling``,
+        :func:`rotortrim.problems.front.solve_predicted`): every run length doubled, at least the cold, warm and
+        averaged revolutions these settings had before issue 21 shortened them (:data:`SETTLING_REVOLUTIONS`),
+        the short warm runs after a small step off; the integrator, its steps and the extrapolation kept."""
+        cold_min, warm_min, avg_min = SETTLING_REVOLUTIONS
+        cold = max(2 * self.cold_revolutions, cold_min)
+        warm = max(2 * self.warm_revolutions, warm_min)
+        average = min(max(2 * self.average_revolutions, avg_min), cold, warm)
+        return dataclasses.replace(self, cold_revolutions=cold, warm_revolutions=warm, average_revolutions=average,
+                                   stencil_revolutions=max(self.stencil_revolutions, average),
+                                   small_step_revolutions=warm)
+
+
+#: The least cold, warm and averaged revolutions of a trim solved again because its runs did not settle
+#: (:meth:`TrimSettings.settling`): the defaults before issue 21's shorter runs. Measured: bell206 at 70 m/s, its
+#: teetering tail rotor on its stops, ends not_settling after 20 iterations with the defaults (2, 2, 1) and
+#: converges, beyond the stops, with (2, 2, 2), (3, 3, 1), (4, 3, 2) and (6, 5, 2) in 13-19 iterations.
+SETTLING_REVOLUTIONS = (4, 3, 2)
+
 
 
 #: what a problem derives from its simulator's outputs and its residuals' names (:func:`_output_layout`), per
@@ -411,6 +433,20 @@ class RotorcraftTrim(TrimProblem):
         self.extrapolating = ex == "on" or (
             ex == "auto" and slow_mode_revolutions(self.simulator.packed) > SLOW_MODE_REVOLUTIONS)
         self._state_weights = self._dimensionless_state_scales() if self.extrapolating else None
+
+    def with_settings(self, settings: TrimSettings) -> RotorcraftTrim:
+        """This problem with other run lengths (``settings`` with this one's integrator and steps per
+        revolution: the same simulator serves); everything else shared."""
+        if settings.integrator != self.settings.integrator or settings.steps_per_rev != self.settings.steps_per_rev:
+            raise ValueError("with_settings: the integrator and steps_per_rev must stay as they are")
+        new = copy.copy(self)
+        new.settings = settings
+        new.small_steps = False
+        ex = settings.extrapolation
+        new.extrapolating = ex == "on" or (
+            ex == "auto" and slow_mode_revolutions(self.simulator.packed) > SLOW_MODE_REVOLUTIONS)
+        new._state_weights = new._dimensionless_state_scales() if new.extrapolating else None
+        return new
 
     @property
     def warnings(self) -> list[str]:

@@ -290,7 +290,7 @@ class _Runner(PointRunner):
             x0 = initial_vector(problem.axes, dict(ctx.initial) or None, sim.packed.omega_ref_rad_s)
         # the quasi-steady prediction from the guess (the continued one: the twin stays on the neighbour's
         # branch), the neighbour's state and Jacobian where there is none
-        res, prediction = solve_predicted(problem, x0, dict(ctx.solver), carried)
+        res, prediction, problem = solve_predicted(problem, x0, dict(ctx.solver), carried)
         return RotorcraftTrimResult(result=res, problem=problem, prediction=prediction)
 
     def same_branch(self, values, result: RotorcraftTrimResult, same: np.ndarray) -> tuple[bool | None, int]:
