@@ -57,19 +57,32 @@ def test_no_fold_before_the_failing_value_passes_it():
     assert a[-1] < 0.5 <= b[-1]
 
 
+def _no_settling_retry(mp):
+    """The trims without the second solve of a trim whose runs did not settle (rotortrim.problems.front.
+    solve_predicted: TrimSettings.settling giving the same settings leaves the failure as it was)."""
+    from rotortrim.problems.rotorcraft import TrimSettings
+
+    mp.setattr(TrimSettings, "settling", lambda self: self)
+
+
 @pytest.fixture(scope="module")
 def past_the_fold():
     pytest.importorskip("xarray")
     import rotortrim
 
-    return rotortrim.sweep("bell206", speed_m_s=[60.0, 63.0, 66.0, 69.0, 72.0])
+    with pytest.MonkeyPatch.context() as mp:
+        _no_settling_retry(mp)
+        return rotortrim.sweep("bell206", speed_m_s=[60.0, 63.0, 66.0, 69.0, 72.0])
 
 
-def test_a_sweep_reports_where_its_branch_stops(past_the_fold):
-    """bell206 towards 72 m/s: at 66.4 m/s its tail rotor reaches its +-10 deg teeter stops. The arclength walk
-    past the last trim (66 m/s) cannot follow the branch over the stop's kink and says where it stops, between
-    the last trimmed speed and the failing one (69 m/s), naming the variable moving there (the pedal); the
-    72 m/s point, continued, rests on the stops: converged beyond the aircraft's limits, tail.flapping named."""
+def test_a_sweep_reports_where_its_branch_stops(past_the_fold, monkeypatch):
+    """bell206 towards 72 m/s: at 66.4 m/s its tail rotor reaches its +-10 deg teeter stops. With the default runs
+    and no second solve with longer ones (the next test has it), the 69 m/s point fails (its runs do not settle,
+    the tail rotor striking its stops), and the arclength walk past the last trim (66 m/s) cannot follow the
+    branch over the stop's kink and says where it stops, between the last trimmed speed and the failing one,
+    naming the variable moving there (the pedal); the 72 m/s point, continued, rests on the stops: converged
+    beyond the aircraft's limits, tail.flapping named."""
+    _no_settling_retry(monkeypatch)
     ds = past_the_fold
     speeds = [float(v) for v in ds["speed_m_s"].values]
     status = dict(zip(speeds, (str(s) for s in ds["status"].values), strict=True))
@@ -90,3 +103,17 @@ def test_a_sweep_reports_where_its_branch_stops(past_the_fold):
 
     alone = rotortrim.trim("bell206", speed_m_s=69.0)
     assert int(ds["simulations"].values[speeds.index(69.0)]) > 3 * alone.nfev
+
+
+def test_with_longer_runs_the_point_past_the_stop_is_an_equilibrium_beyond_it():
+    """The same sweep as it runs: the 69 m/s point's trim, not settling with the default runs, is solved again with
+    longer ones and converges with its tail rotor beyond the stops (the message says so); no walk is needed."""
+    pytest.importorskip("xarray")
+    import rotortrim
+
+    ds = rotortrim.sweep("bell206", speed_m_s=[66.0, 69.0])
+    status = [str(v) for v in ds["status"].values]
+    assert status == ["converged", "beyond_limits"]
+    assert "tail.flapping" in str(ds["limits"].values[1])
+    assert "solved again from the best iterate" in str(ds["message"].values[1])
+    assert json.loads(ds.attrs["folds"]) == []

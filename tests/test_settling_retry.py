@@ -32,6 +32,12 @@ def test_settling_doubles_every_run_and_keeps_the_integrator():
     s = base.settling()
     assert (s.cold_revolutions, s.warm_revolutions, s.average_revolutions, s.stencil_revolutions) == (10, 6, 4, 4)
     assert (s.integrator, s.steps_per_rev, s.extrapolation, s.extrapolation_degree) == ("rk4", 48, "on", 2)
+    # never beyond a run's longest (limits.INPUTS["trim_revolutions"]): there the settings stay as they are
+    s = TrimSettings(cold_revolutions=9000, warm_revolutions=6000, average_revolutions=5000).settling()
+    assert (s.cold_revolutions, s.warm_revolutions, s.average_revolutions) == (10000, 10000, 10000)
+    top = TrimSettings(cold_revolutions=10000, warm_revolutions=10000, average_revolutions=10000,
+                       stencil_revolutions=10000, small_step_revolutions=10000)
+    assert top.settling() == top
 
 
 def test_a_trim_whose_runs_do_not_settle_is_solved_again_and_converges_beyond_its_stops():

@@ -220,8 +220,10 @@ def solve_predicted(problem: RotorcraftTrim, x0: np.ndarray, options: dict, carr
     d = res.diagnosis
     if res.success or d is None or d.kind != "not_settling" or not np.all(np.isfinite(res.x)):
         return res, prediction, problem
-    longer = problem.with_settings(problem.settings.settling())
-    s = longer.settings
+    s = problem.settings.settling()
+    if s == problem.settings:  # runs as long as they may be already
+        return res, prediction, problem
+    longer = problem.with_settings(s)
     runs = (f"runs of {s.cold_revolutions} cold, {s.warm_revolutions} warm and {s.average_revolutions} averaged "
             "revolutions")
     opts = {k: v for k, v in options.items() if k not in ("prediction", "initial_state", "initial_jacobian")}

@@ -292,8 +292,9 @@ class TrimSettings:
         averaged revolutions these settings had before issue 21 shortened them (:data:`SETTLING_REVOLUTIONS`),
         the short warm runs after a small step off; the integrator, its steps and the extrapolation kept."""
         cold_min, warm_min, avg_min = SETTLING_REVOLUTIONS
-        cold = max(2 * self.cold_revolutions, cold_min)
-        warm = max(2 * self.warm_revolutions, warm_min)
+        most = int(limits.INPUTS["trim_revolutions"].hi)  # a run's longest: settings there stay as they are
+        cold = min(max(2 * self.cold_revolutions, cold_min), most)
+        warm = min(max(2 * self.warm_revolutions, warm_min), most)
         average = min(max(2 * self.average_revolutions, avg_min), cold, warm)
         return dataclasses.replace(self, cold_revolutions=cold, warm_revolutions=warm, average_revolutions=average,
                                    stencil_revolutions=max(self.stencil_revolutions, average),
