@@ -59,6 +59,9 @@ def test_a_trim_that_converges_is_not_solved_again():
 
 
 def test_a_second_failure_keeps_the_first_result_and_counts_both(monkeypatch):
+    monkeypatch.setattr(rc.TrimSettings, "settling", lambda self: self)  # no second solve: the first alone
+    first = rotortrim.trim("bell206", speed_m_s=70.0)
+    assert not first.success and "solved again" not in first.message
     # a retry with shorter runs still (1 revolution each) does not settle either
     monkeypatch.setattr(rc.TrimSettings, "settling", lambda self: dataclasses.replace(
         self, cold_revolutions=1, warm_revolutions=1, average_revolutions=1, small_step_revolutions=1))
@@ -67,9 +70,9 @@ def test_a_second_failure_keeps_the_first_result_and_counts_both(monkeypatch):
     assert "solved again from the best iterate with runs of 1 cold, 1 warm and 1 averaged revolutions: ended" \
         in res.message
     assert res.problem.settings == TrimSettings()
-    assert res.result.nit == 20  # the first solve's result, kept
-    assert res.result.nrev > 2 * 400  # both solves' 20 iterations counted
-    assert np.all(np.isfinite(res.x))
+    assert res.result.nit == first.result.nit == 20  # the first solve's result, kept
+    np.testing.assert_array_equal(res.x, first.x)
+    assert res.result.nrev > first.result.nrev and res.result.nsim > first.result.nsim  # both solves counted
 
 
 @pytest.mark.parametrize("flag", ["--json"])
