@@ -17,6 +17,7 @@ import pytest
 
 import rotortrim
 from rotortrim.cli.main import main
+from rotortrim.problems import front
 from rotortrim.problems import rotorcraft as rc
 from rotortrim.problems.rotorcraft import SETTLING_REVOLUTIONS, TrimSettings
 from rotortrim.solver.verdict import STATUS_BEYOND_LIMITS
@@ -62,9 +63,17 @@ def test_a_second_failure_keeps_the_first_result_and_counts_both(monkeypatch):
     monkeypatch.setattr(rc.TrimSettings, "settling", lambda self: self)  # no second solve: the first alone
     first = rotortrim.trim("bell206", speed_m_s=70.0)
     assert not first.success and "solved again" not in first.message
-    # a retry with shorter runs still (1 revolution each) does not settle either
+    # a retry that cannot converge: runs of 1 revolution, one iteration to an epsilon no trim reaches
     monkeypatch.setattr(rc.TrimSettings, "settling", lambda self: dataclasses.replace(
         self, cold_revolutions=1, warm_revolutions=1, average_revolutions=1, small_step_revolutions=1))
+    real_solve = front.solve
+
+    def solve(problem, x0, **kw):
+        if problem.settings.cold_revolutions == 1:
+            kw = {**kw, "max_iterations": 1, "epsilon": 1e-12}
+        return real_solve(problem, x0, **kw)
+
+    monkeypatch.setattr(front, "solve", solve)
     res = rotortrim.trim("bell206", speed_m_s=70.0)
     assert not res.success and res.diagnosis.kind == "not_settling"
     assert "solved again from the best iterate with runs of 1 cold, 1 warm and 1 averaged revolutions: ended" \
