@@ -53,11 +53,11 @@ _PI = 3.141592653589793
 
 @njit(cache=True, fastmath={"contract", "nsz", "arcp"}, error_model="numpy", inline="always")
 def atan_ratio(n, d):
-    """atan(n / d) for |n| <= 0.66 d, 1e-30 <= d <= 1e30 (:func:`atan2_fast`'s direct domain; elsewhere a finite
-    number or inf or NaN that means nothing, which a branch-free loop may compute and then replace): t + t z P(z) / Q(z) with t = n / d, z = t^2, evaluated as
-    n (Q_h + u P_h) / (d Q_h) with the homogeneous P_h = v^4 P(u / v), Q_h = v^5 Q(u / v), u = n^2, v = d^2: one
-    division instead of two (a division costs as much as the rest); d within 1e-30..1e30 keeps d^10 finite and
-    normal."""
+    """atan(n / d) for |n| <= 0.66 d, 1e-30 <= d <= 1e30 (:func:`atan2_fast`'s direct domain; elsewhere a number, inf
+    or NaN that means nothing, which a branch-free loop may compute and then replace): t + t z P(z) / Q(z) with
+    t = n / d, z = t^2, evaluated as n (Q_h + u P_h) / (d Q_h) with the homogeneous P_h = v^4 P(u / v),
+    Q_h = v^5 Q(u / v), u = n^2, v = d^2: one division instead of two (a division costs as much as the rest);
+    d within 1e-30..1e30 keeps d^10 finite and normal."""
     u = n * n
     v = d * d
     v2 = v * v

@@ -288,9 +288,9 @@ class TrimSettings:
 
     def settling(self) -> TrimSettings:
         """The settings of a trim solved again because its runs did not settle (``not_settling``,
-        :func:`rotortrim.problems.front.solve_predicted`): every run length doubled, at least the cold, warm and
-        averaged revolutions these settings had before issue 21 shortened them (:data:`SETTLING_REVOLUTIONS`),
-        the short warm runs after a small step off; the integrator, its steps and the extrapolation kept."""
+        :func:`rotortrim.problems.front.solve_predicted`): every run length doubled, and at least the defaults
+        before issue 21 shortened them (:data:`SETTLING_REVOLUTIONS`), at most a run's longest; no shorter warm
+        runs after a small step; the integrator, its steps and the extrapolation kept."""
         cold_min, warm_min, avg_min = SETTLING_REVOLUTIONS
         most = int(limits.INPUTS["trim_revolutions"].hi)  # a run's longest: settings there stay as they are
         cold = min(max(2 * self.cold_revolutions, cold_min), most)
@@ -306,7 +306,6 @@ class TrimSettings:
 #: teetering tail rotor on its stops, ends not_settling after 20 iterations with the defaults (2, 2, 1) and
 #: converges, beyond the stops, with (2, 2, 2), (3, 3, 1), (4, 3, 2) and (6, 5, 2) in 13-19 iterations.
 SETTLING_REVOLUTIONS = (4, 3, 2)
-
 
 
 #: what a problem derives from its simulator's outputs and its residuals' names (:func:`_output_layout`), per
@@ -429,7 +428,11 @@ class RotorcraftTrim(TrimProblem):
         #: state and sensitivity are those of the very point; a trim from a guess runs as it always did
         self.small_steps = False
         self._warnings: list[str] | None = None
-        #: whether every run's periodic state is extrapolated from its transient (TrimSettings.extrapolation)
+        self._set_extrapolation()
+
+    def _set_extrapolation(self) -> None:
+        """Whether every run's periodic state is extrapolated from its transient (``extrapolating``, from
+        TrimSettings.extrapolation and the rotor's slowest mode), and the states' weights for it."""
         ex = self.settings.extrapolation
         self.extrapolating = ex == "on" or (
             ex == "auto" and slow_mode_revolutions(self.simulator.packed) > SLOW_MODE_REVOLUTIONS)
@@ -443,10 +446,7 @@ class RotorcraftTrim(TrimProblem):
         new = copy.copy(self)
         new.settings = settings
         new.small_steps = False
-        ex = settings.extrapolation
-        new.extrapolating = ex == "on" or (
-            ex == "auto" and slow_mode_revolutions(self.simulator.packed) > SLOW_MODE_REVOLUTIONS)
-        new._state_weights = new._dimensionless_state_scales() if new.extrapolating else None
+        new._set_extrapolation()
         return new
 
     @property
