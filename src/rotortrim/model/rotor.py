@@ -291,6 +291,23 @@ def blade_pitch(coll, a_s, a_c, pitch0, kp, flap, cp, sp):
 # ------------------------------------------------------------------------------------ 3. section aerodynamics
 
 
+@njit(cache=True, error_model="numpy", fastmath={"contract", "nsz", "arcp"}, inline="always")
+def section_loads(ut, up, umag, cl, cd, cm, chord, dr, wlift, dcm, inv_a, half_rho):
+    """(F_t, F_n, M_p) of one blade station [N, N, N m]: its tangential and normal force and pitching moment from
+    the air velocity's components ``ut``, ``up`` and magnitude ``umag`` [m/s], the section coefficients, the
+    ``chord`` and annulus width ``dr`` [m], the lift's tip-loss weight ``wlift``, a trim tab's moment increment
+    ``dcm`` (:func:`rotortrim.model.pack.tab_increments`: Prandtl-Glauert up to Mach 0.95), 1 / a [s/m] and
+    rho / 2 [kg/m^3]. With q = rho |U|^2 / 2: F_t = q c dr (-w c_l U_P - c_d U_T) / |U|, F_n = q c dr (w c_l U_T -
+    c_d U_P) / |U|, M_p = q c^2 dr c_m, written with rho |U| c dr / 2 so that no division remains. Both station
+    loops (:func:`blade_element_sums`, :func:`blade_element_sums_ph`) inline it."""
+    if dcm != 0.0:
+        mach = umag * inv_a
+        cm += dcm / math.sqrt(max(1.0 - mach * mach, 0.0975))
+    qu = half_rho * umag * chord * dr
+    clt = cl * wlift
+    return qu * (-clt * up - cd * ut), qu * (clt * ut - cd * up), qu * umag * chord * cm
+
+
 # _nrt=False: allocation-free, so no reference counting of its array views (docs/performance.md)
 @njit(cache=True, error_model="numpy", fastmath={"contract", "nsz", "arcp"}, _nrt=False)
 def blade_element_sums(
@@ -321,6 +338,7 @@ def blade_element_sums(
     smp = 0.0
     inv_a = 1.0 / a_snd
     half_rho = 0.5 * rho
+    j0 = max(j0, 0)  # known non-negative: the station reads need no negative-index wraparound
     n = j1 - j0
     n_out = 0
     # scr: U_T, U_P, |U|^2, |U|, alpha (then cl) of station j0 + k at 5 k ..., its cd, cm at 5 n + 2 k ...
@@ -363,22 +381,14 @@ def blade_element_sums(
         cl = scr[5 * k + 4]
         cd = scr[5 * n + 2 * k]
         cm = scr[5 * n + 2 * k + 1]
-        c = st_ib[j, S_CHORD]
         s = st_ib[j, S_R] - e
-        dcm = st_ib[j, S_DCM]
-        if dcm != 0.0:  # a trim tab's moment (pack.tab_increments), Prandtl-Glauert up to Mach 0.95
-            mach = umag * inv_a
-            cm += dcm / math.sqrt(max(1.0 - mach * mach, 0.0975))
-        qc = half_rho * u2 * c * st_ib[j, S_DR]
-        lift = qc * cl * tl[j]
-        drag = qc * cd
-        ft = (-lift * up - drag * ut) / umag
-        fn = (lift * ut - drag * up) / umag
+        ft, fn, mp = section_loads(ut, up, umag, cl, cd, cm, st_ib[j, S_CHORD], st_ib[j, S_DR], tl[j], st_ib[j, S_DCM],
+                                   inv_a, half_rho)
         sft += ft
         sfn += fn
         ssft += s * ft
         ssfn += s * fn
-        smp += qc * c * cm
+        smp += mp
     return sft, sfn, ssft, ssfn, smp
 
 
@@ -408,7 +418,6 @@ def blade_element_sums_ph(
     inv_a = 1.0 / a_snd
     half_rho = 0.5 * rho
     for j in range(j0, j1):
-        c = st_ib[j, S_CHORD]
         s = st_ib[j, S_R] - e
         rr = (r0 + s * r1) * inv_r
         if rr > 1.0:
@@ -426,20 +435,13 @@ def blade_element_sums_ph(
         umag = math.sqrt(u2)
         alpha = theta + st_ib[j, S_TWIST] - atan2_fast(up, ut)
         cl, cd, cm = airfoil_coefficients(af_data, af_grid, int(st_ib[j, S_AF]), alpha, umag * inv_a)
-        dcm = st_ib[j, S_DCM]
-        if dcm != 0.0:
-            mach = umag * inv_a
-            cm += dcm / math.sqrt(max(1.0 - mach * mach, 0.0975))
-        qc = half_rho * u2 * c * st_ib[j, S_DR]
-        lift = qc * cl * tl[j]
-        drag = qc * cd
-        ft = (-lift * up - drag * ut) / umag
-        fn = (lift * ut - drag * up) / umag
+        ft, fn, mp = section_loads(ut, up, umag, cl, cd, cm, st_ib[j, S_CHORD], st_ib[j, S_DR], tl[j], st_ib[j, S_DCM],
+                                   inv_a, half_rho)
         sft += ft
         sfn += fn
         ssft += s * ft
         ssfn += s * fn
-        smp += qc * c * cm
+        smp += mp
         dt = kn * fn + kt * ft
         for q in range(m + 1):
             moments[q] += dt
