@@ -2,15 +2,17 @@
 TrimSettings.settling): the step an engineer takes by hand after the diagnosis ``not_settling``.
 
 The case: bell206 at 70 m/s (136 kt, beyond a 206B's never-exceed speed), whose teetering tail rotor flaps into its
-+-10 deg stops. With the default runs (2 cold, 2 warm, 1 averaged revolution) the trim ends not_settling after 20
-iterations; with longer runs it converges to the model's equilibrium, the tail rotor flapping about 14 deg, beyond
-its stops: the honest answer is "converged beyond the limits", not a failure.
++-10 deg stops. With the default runs (2 cold, 2 warm, 1 averaged revolution) the norm stalls and the solver's settling
+check (solve(settle_window=4), tests/test_settle_window.py) stops the trim not_settling; with longer runs it converges
+to the model's equilibrium, the tail rotor flapping about 14 deg, beyond its stops: the honest answer is "converged
+beyond the limits", not a failure.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import re
 
 import numpy as np
 import pytest
@@ -48,9 +50,12 @@ def test_a_trim_whose_runs_do_not_settle_is_solved_again_and_converges_beyond_it
     assert res.problem.settings == TrimSettings().settling()
     tail = [lim for lim in res.verdict.limits if lim.name == "tail.flapping"]
     assert tail and all(abs(lim.value) > 10.0 for lim in tail), res.verdict.text  # beyond the +-10 deg stops
-    # both solves counted: the first's 20 iterations of 2-revolution runs alone take hundreds of revolutions
-    # (RK3, 36 steps a revolution: 108 right-hand sides each, the twin's counted apart)
-    assert res.result.nrev > 400 and res.result.nrhs == res.result.nrev * 108
+    # the first solve stopped by the settling check, before its 20 iterations and with no fallback solve
+    m = re.search(r"the runs did not settle, not_settling after (\d+) iterations\)", res.message)
+    assert m and int(m.group(1)) < 20 and "after 'broyden'" not in res.message, res.message
+    # both solves counted: more than the retry's own (RK3, 36 steps a revolution: 108 right-hand sides each, the
+    # twin's counted apart)
+    assert res.result.nrev > res.result.history[-1].nrev and res.result.nrhs == res.result.nrev * 108
 
 
 def test_a_trim_that_converges_is_not_solved_again():
@@ -62,7 +67,7 @@ def test_a_trim_that_converges_is_not_solved_again():
 def test_a_second_failure_keeps_the_first_result_and_counts_both(monkeypatch):
     monkeypatch.setattr(rc.TrimSettings, "settling", lambda self: self)  # no second solve: the first alone
     first = rotortrim.trim("bell206", speed_m_s=70.0)
-    assert not first.success and "solved again" not in first.message
+    assert not first.success and "solved again" not in first.message and first.result.reason == "not_settling"
     # a retry that cannot converge: runs of 1 revolution, one iteration to an epsilon no trim reaches
     monkeypatch.setattr(rc.TrimSettings, "settling", lambda self: dataclasses.replace(
         self, cold_revolutions=1, warm_revolutions=1, average_revolutions=1, small_step_revolutions=1))
@@ -79,7 +84,7 @@ def test_a_second_failure_keeps_the_first_result_and_counts_both(monkeypatch):
     assert "solved again from the best iterate with runs of 1 cold, 1 warm and 1 averaged revolutions: ended" \
         in res.message
     assert res.problem.settings == TrimSettings()
-    assert res.result.nit == first.result.nit == 20  # the first solve's result, kept
+    assert res.result.nit == first.result.nit < 20  # the first solve's result, kept
     np.testing.assert_array_equal(res.x, first.x)
     assert res.result.nrev > first.result.nrev and res.result.nsim > first.result.nsim  # both solves counted
 

@@ -212,7 +212,8 @@ def solve_predicted(problem: RotorcraftTrim, x0: np.ndarray, options: dict, carr
                     **kw) -> tuple[TrimResult, Prediction | None, RotorcraftTrim]:
     """:func:`solve_from_prediction`, and a trim whose runs did not settle solved once more: where it fails with the
     diagnosis ``not_settling`` (the averaged accelerations depend on where a run starts: a slow mode, a blade on
-    its stop), from its best iterate with the longer runs of :meth:`TrimSettings.settling`, the step an engineer
+    its stop; usually stopped early by the solver's settling check, ``settle_window`` in :data:`SOLVER_DEFAULTS`),
+    from its best iterate with the longer runs of :meth:`TrimSettings.settling`, the step an engineer
     takes by hand (``--cold-revolutions`` ...). Its result is returned when it converged (within the limits or
     beyond), else the first, with both solves' counters either way; the message says so. Returns the result, the
     prediction and the problem whose runs gave the result (``problem`` itself, or the retry's)."""
@@ -226,13 +227,16 @@ def solve_predicted(problem: RotorcraftTrim, x0: np.ndarray, options: dict, carr
     longer = problem.with_settings(s)
     runs = (f"runs of {s.cold_revolutions} cold, {s.warm_revolutions} warm and {s.average_revolutions} averaged "
             "revolutions")
-    opts = {k: v for k, v in options.items() if k not in ("prediction", "initial_state", "initial_jacobian")}
+    # the last resort, with no settling check of its own: its stalls are left to run their iterations (bell206 at
+    # 70 m/s: with the check the retry stopped again after 4 iterations, without it converged in 8)
+    opts = {**{k: v for k, v in options.items() if k not in ("prediction", "initial_state", "initial_jacobian")},
+            "settle_window": 0}
     again = solve(longer, np.asarray(res.x, dtype=float), **opts, **kw)
     if again.success:
         return _both(again, res, f"{again.message} (solved again from the best iterate with {runs}: with "
                                  f"{problem.settings.cold_revolutions}, {problem.settings.warm_revolutions} and "
-                                 f"{problem.settings.average_revolutions} the runs did not settle)"), \
-            prediction, longer
+                                 f"{problem.settings.average_revolutions} the runs did not settle, {res.reason} "
+                                 f"after {res.nit} iterations)"), prediction, longer
     return _both(res, again, f"{res.message} (solved again from the best iterate with {runs}: ended "
                              f"{again.reason} in {again.nit} iterations)"), prediction, problem
 

@@ -72,7 +72,7 @@ from rotortrim.solver.jacobian import Stencil
 #   scripts/population.py converged only with the paper's path); a failure costs both iterations.
 SOLVER_DEFAULTS = {"warm_start": True, "limiter": "box", "probe_convergence": True, "probe_failure": True,
                    "jacobian_update": "broyden", "max_jacobian_age": 10, "refresh_ratio": 0.9,
-                   "fallback_update": "none"}
+                   "fallback_update": "none", "settle_window": 4}
 
 #: ``TrimSettings.extrapolation``'s choices.
 EXTRAPOLATIONS = ("auto", "on", "off")

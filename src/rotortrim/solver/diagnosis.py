@@ -43,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["DIAGNOSES", "Diagnosis", "diagnose"]
+__all__ = ["DIAGNOSES", "Diagnosis", "diagnose", "settling"]
 
 #: The kinds, in the order they are tried.
 DIAGNOSES = ("not_settling", "no_equilibrium", "fold", "limiter_cycle", "still_converging", "stagnated")
@@ -113,7 +113,10 @@ def _cycle(history: Sequence[Any], xs: np.ndarray) -> tuple[int, int] | None:
     return None
 
 
-def _settling(r, probe, r_scale, epsilon, residual_names) -> Diagnosis | None:
+def settling(r, probe, r_scale, epsilon, residual_names) -> Diagnosis | None:
+    """The ``not_settling`` diagnosis where the residuals ``probe`` of a run continued from the end state of the
+    run that gave ``r`` differ from ``r`` by more than :data:`SETTLE_FRACTION` of its scaled norm and by more
+    than ``epsilon``; else None."""
     rs_norm = float(np.linalg.norm(r / r_scale))
     if probe is None or not np.all(np.isfinite(probe)):
         return None
@@ -257,7 +260,7 @@ def diagnose(
     """
     x = np.asarray(x, dtype=float)
     r = np.asarray(r, dtype=float)
-    found = _settling(r, probe, r_scale, epsilon, residual_names)
+    found = settling(r, probe, r_scale, epsilon, residual_names)
     if found is None and J is not None and np.all(np.isfinite(J)):
         Js = np.asarray(J, dtype=float) * x_scale[None, :] / r_scale[:, None]
         b = r / r_scale

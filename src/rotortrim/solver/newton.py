@@ -54,7 +54,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .bvls import bvls
-from .diagnosis import Diagnosis, diagnose
+from .diagnosis import Diagnosis, diagnose, settling
 from .jacobian import (
     JACOBIAN_UPDATES,
     JacobianStrategy,
@@ -93,7 +93,10 @@ NORMS = ("raw", "scaled")
 _SINGULAR_PROGRESS = 1e-3
 #: Statuses of a failed trim that :func:`~rotortrim.solver.diagnosis.diagnose` explains.
 _DIAGNOSED = frozenset({TrimStatus.MAX_ITERATIONS, TrimStatus.LIMITER_ACTIVE, TrimStatus.SINGULAR_JACOBIAN,
-                        TrimStatus.BOUNDS, TrimStatus.STALLED, TrimStatus.NAN})
+                        TrimStatus.BOUNDS, TrimStatus.STALLED, TrimStatus.NAN, TrimStatus.NOT_SETTLING})
+#: ``settle_window``: the norm has stalled when its best has not fallen below this fraction of its best
+#: ``settle_window`` iterations earlier (a Newton iteration on settled runs halves it in far fewer).
+STALL_RATIO = 0.5
 #: Diagnoses that add nothing to a non-finite step's own message.
 _NAN_SAYS_WHY = frozenset({"still_converging", "stagnated"})
 #: Weight above which a residual or variable is named in a singular-Jacobian message.
@@ -610,6 +613,8 @@ class _Solver:
         self.cur: Point | None = None
         self.best: tuple[int, Point] | None = None
         self.initial_jacobian: np.ndarray | None = None
+        self.probe: tuple[int, np.ndarray] | None = None  # (iterate, residuals) of its run continued, once run
+        self.settle_checked = 0  # the iteration of the last settling check
 
     def set_initial_jacobian(self, J: Any) -> None:
         """Start from the Jacobian ``J`` (shape (m, n), finite; see ``solve(initial_jacobian=...)``)."""
@@ -812,6 +817,29 @@ class _Solver:
             raise TrimStop(TrimStatus.CALLBACK, f"stopped by the callback at iterate {k}")
         if k >= self.o["max_iterations"]:
             raise TrimStop(*self._limit_reason(k))
+        self.check_settling(k)
+
+    def check_settling(self, k: int):
+        """With ``settle_window`` w > 0: once the best norm has not fallen below :data:`STALL_RATIO` of the best
+        w iterations earlier (and w iterations after the last check), run the best iterate once more from its own
+        end state; if its residuals change as :func:`~rotortrim.solver.diagnosis.settling` defines, the runs do not
+        settle and more iterations on them cannot converge: stop with ``not_settling``."""
+        w = self.o["settle_window"]
+        if w <= 0 or k < w or k < self.settle_checked + w or self.best is None:
+            return
+        norms = [h.norm for h in self.history]
+        if not np.all(np.isfinite(norms)) or min(norms) < STALL_RATIO * min(norms[: k + 1 - w]):
+            return
+        self.settle_checked = k
+        best_k, pt = self.best
+        if pt.state is None or not np.all(np.isfinite(pt.r)):
+            return
+        R, _, _ = self.run_batch(pt.x[None, :], pt.state)
+        self.probe = (best_k, R[0].copy())
+        found = settling(pt.r, R[0], self.rs, self.o["epsilon"], self.rnames)
+        if found is not None:
+            raise TrimStop(TrimStatus.NOT_SETTLING, f"the norm stalled for {w} iterations (best {pt.norm:.3e} at "
+                                                    f"iterate {best_k}) and {found.text}")
 
     # ------------------------------------------------------------------ evaluation
     def norm(self, r: np.ndarray) -> float:
@@ -1037,7 +1065,9 @@ class _Solver:
         rec = self.history[best_k] if best_k < len(self.history) else None
         J = rec.jacobian if rec is not None and rec.jacobian is not None else self.last_jac
         probe = None
-        if self.o["probe_failure"] and pt.state is not None and np.all(np.isfinite(pt.r)):
+        if self.probe is not None and self.probe[0] == best_k:  # the settling check ran it already
+            probe = self.probe[1]
+        elif self.o["probe_failure"] and pt.state is not None and np.all(np.isfinite(pt.r)):
             try:
                 R, _, _ = self.run_batch(pt.x[None, :], pt.state)
                 probe = R[0]
@@ -1157,6 +1187,7 @@ def solve(
     initial_jacobian=None,
     probe_failure: bool = False,
     fallback_update: str | None = None,
+    settle_window: int = 0,
 ) -> TrimResult:
     """Trim a problem with the limited Newton method of Friedman & Rand.
 
@@ -1249,6 +1280,14 @@ def solve(
         ``jacobian_update``, it is solved once more from ``x0`` with this update instead (e.g. ``"none"``, the
         paper's Jacobian at every iterate, after a failed Broyden iteration); the counters add up, the message
         says so, and the second solve's result is returned. Default None: no second solve.
+    settle_window : int, optional
+        When > 0 (iterations): once the norm's best has not fallen below :data:`STALL_RATIO` (half) of its best
+        ``settle_window`` iterations earlier, run the best iterate once more, continued from its own end state (one
+        simulation, counted; at most once per window); if its residuals change by more than
+        :data:`~rotortrim.solver.diagnosis.SETTLE_FRACTION` of their norm (and more than ``epsilon``), the model
+        has not settled within its runs and further iterations on them cannot converge: the trim stops with
+        ``not_settling`` (diagnosed, with that probe), and no ``fallback_update`` solve follows (another Jacobian
+        update does not make the runs settle). Default 0: no check (the paper's procedure).
 
     Returns
     -------
@@ -1273,6 +1312,7 @@ def solve(
     max_jacobian_age = _check_int("max_jacobian_age", max_jacobian_age, 1)
     refresh_ratio = _check_real("refresh_ratio", refresh_ratio, "a number in (0, 1]", lambda v: 0 < v <= 1)
     max_backtracks = _check_int("max_backtracks", max_backtracks, 0)
+    settle_window = _check_int("settle_window", settle_window, 0)
     rcond = _check_real("rcond", rcond, "a finite number >= 0", lambda v: v >= 0)
     if callback is not None and not callable(callback):
         raise TypeError(f"callback must be callable or None; got {callback!r} ({_type_name(callback)})")
@@ -1302,13 +1342,15 @@ def solve(
         "probe_convergence": _check_bool("probe_convergence", probe_convergence),
         "probe_failure": _check_bool("probe_failure", probe_failure),
         "fallback_update": fallback_update,
+        "settle_window": settle_window,
         "jacobian": strategy.name or type(strategy).__name__,
     }
     solver = _Solver(problem, x0, opts, strategy, initial_state)
     if initial_jacobian is not None:
         solver.set_initial_jacobian(initial_jacobian)
     res = solver.run(callback)
-    if fallback_update is None or fallback_update == jacobian_update or res.status not in _DIAGNOSED:
+    if (fallback_update is None or fallback_update == jacobian_update or res.status not in _DIAGNOSED
+            or res.status == TrimStatus.NOT_SETTLING):
         return res
     return _fall_back(res, problem, x0, {**opts, "jacobian_update": fallback_update}, strategy, initial_state,
                       initial_jacobian, callback)

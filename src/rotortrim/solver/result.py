@@ -32,7 +32,12 @@ class TrimStatus(IntEnum):
     ``CALLBACK`` (6)          the callback asked to stop
     ``BOUNDS`` (7)            the step is blocked (or, at the limit, still held) by bounds
     ``STALLED`` (8)           the step no longer changes ``x`` (round-off floor)
+    ``NOT_SETTLING`` (10)     the norm stopped falling and the best iterate's run,
+                              continued, changed its residuals: the runs are too
+                              short for the model to settle (``settle_window``)
     ========================  ===================================================
+
+    (9 is a rotorcraft trim's ``beyond_limits``, :data:`rotortrim.solver.verdict.STATUS_BEYOND_LIMITS`.)
     """
 
     CONVERGED = 0
@@ -44,6 +49,7 @@ class TrimStatus(IntEnum):
     CALLBACK = 6
     BOUNDS = 7
     STALLED = 8
+    NOT_SETTLING = 10
 
     @property
     def reason(self) -> str:

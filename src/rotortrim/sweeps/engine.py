@@ -57,6 +57,8 @@ from rotortrim import _jit, limits
 from rotortrim import signals as S
 from rotortrim._checks import as_float, is_real
 from rotortrim._longrun import Terminated
+from rotortrim.solver.result import TrimStatus
+from rotortrim.solver.verdict import REASON_BEYOND_LIMITS
 from rotortrim.sweeps.plan import SweepPlan
 
 __all__ = [
@@ -82,9 +84,9 @@ __all__ = [
 
 #: Executors by name (any :class:`concurrent.futures.Executor` is accepted too).
 EXECUTORS = ("serial", "processes")
-#: Statuses of a point that is finished (kept by a resume); every other point is run again.
-DONE_STATUSES = frozenset({"converged", "beyond_limits", "max_iterations", "limiter_active", "singular_jacobian", "bounds",
-                           "stalled", "nan", "error", "callback"})
+#: Statuses of a point that is finished (kept by a resume): every status of the solver and ``beyond_limits``; a
+#: point of any other (``missing``) is run again.
+DONE_STATUSES = frozenset({s.reason for s in TrimStatus} | {REASON_BEYOND_LIMITS})
 #: Statuses of a point whose trim converged (the residual norm below epsilon): within the aircraft's limits,
 #: or beyond one (:mod:`rotortrim.problems.verdict`).
 CONVERGED_STATUSES = frozenset({"converged", "beyond_limits"})
