@@ -57,12 +57,14 @@ def test_no_fold_before_the_failing_value_passes_it():
     assert a[-1] < 0.5 <= b[-1]
 
 
-def _no_settling_retry(mp):
-    """The trims without the second solve of a trim whose runs did not settle (rotortrim.problems.front.
+def _no_settling_check_nor_retry(mp):
+    """The trims without the solver's settling check (``settle_window`` 0: a stall on unsettled runs runs on to its
+    iteration limit) and without the second solve of a trim whose runs did not settle (rotortrim.problems.front.
     solve_predicted: TrimSettings.settling giving the same settings leaves the failure as it was)."""
-    from rotortrim.problems.rotorcraft import TrimSettings
+    from rotortrim.problems.rotorcraft import SOLVER_DEFAULTS, TrimSettings
 
     mp.setattr(TrimSettings, "settling", lambda self: self)
+    mp.setitem(SOLVER_DEFAULTS, "settle_window", 0)
 
 
 @pytest.fixture(scope="module")
@@ -71,18 +73,18 @@ def past_the_fold():
     import rotortrim
 
     with pytest.MonkeyPatch.context() as mp:
-        _no_settling_retry(mp)
+        _no_settling_check_nor_retry(mp)
         return rotortrim.sweep("bell206", speed_m_s=[60.0, 63.0, 66.0, 69.0, 72.0])
 
 
 def test_a_sweep_reports_where_its_branch_stops(past_the_fold, monkeypatch):
     """bell206 towards 72 m/s: at 66.4 m/s its tail rotor reaches its +-10 deg teeter stops. With the default runs
-    and no second solve with longer ones (the next test has it), the 69 m/s point fails (its runs do not settle,
+    and neither the settling check nor a second solve with longer runs (the next test has them), the 69 m/s point fails (its runs do not settle,
     the tail rotor striking its stops), and the arclength walk past the last trim (66 m/s) cannot follow the
     branch over the stop's kink and says where it stops, between the last trimmed speed and the failing one,
     naming the variable moving there (the pedal); the 72 m/s point, continued, rests on the stops: converged
     beyond the aircraft's limits, tail.flapping named."""
-    _no_settling_retry(monkeypatch)
+    _no_settling_check_nor_retry(monkeypatch)
     ds = past_the_fold
     speeds = [float(v) for v in ds["speed_m_s"].values]
     status = dict(zip(speeds, (str(s) for s in ds["status"].values), strict=True))

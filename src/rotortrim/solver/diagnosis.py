@@ -115,8 +115,9 @@ def _cycle(history: Sequence[Any], xs: np.ndarray) -> tuple[int, int] | None:
 
 def settling(r, probe, r_scale, epsilon, residual_names) -> Diagnosis | None:
     """The ``not_settling`` diagnosis where the residuals ``probe`` of a run continued from the end state of the
-    run that gave ``r`` differ from ``r`` by more than :data:`SETTLE_FRACTION` of its scaled norm and by more
-    than ``epsilon``; else None."""
+    run that gave ``r`` differ from ``r`` by more than :data:`SETTLE_FRACTION` of its norm scaled by ``r_scale``
+    (both in the residuals' units) and by more than ``epsilon``; else None. ``residual_names`` name the residuals
+    in its text."""
     rs_norm = float(np.linalg.norm(r / r_scale))
     if probe is None or not np.all(np.isfinite(probe)):
         return None
