@@ -7,10 +7,13 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-import bench_model  # noqa: E402
-
 
 def main() -> None:
+    # every import inside main(): the envelope's workers (multiprocessing's spawn) run this module's top level
+    # again, and the benchmark measures the library's workers, not this harness's imports (bench_model's numba
+    # import cost each worker 0.2 s, the envelope 0.3-0.4 s of its 3)
+    import bench_model
+
     print("== model (right-hand side: bell206 uniform and Pitt-Peters, bo105; runs: bell206)")
     bench_model.main()
     try:

@@ -674,6 +674,9 @@ def sweep(
         Split the chains into pieces of at most this many points (more parallel work, more zero starts).
     executor : "serial", "processes" or concurrent.futures.Executor, optional
         What runs the chains (default ``"serial"``; see :func:`run_sweep`). The results do not depend on it.
+        ``"processes"`` starts its workers with multiprocessing's spawn: each runs the calling script's top level
+        again, its imports included, so a script calls ``sweep`` under ``if __name__ == "__main__":`` and keeps
+        its top-level imports to what it needs everywhere.
     workers : int, optional
         Processes of ``"processes"`` (default the local cores).
     settings : TrimSettings, optional
