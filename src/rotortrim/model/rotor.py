@@ -669,7 +669,7 @@ def stop_moment(bpk, beta):
 
 
 @njit(cache=True, inline="always")
-def quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bi, om, rho, k_stop, xdot):
+def quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bi, om, rho, ks, xdot):
     """Relax the quasi-static flap harmonics (beta_0, beta_1c, beta_1s about the precone, at ``x[qoff:]``)
     towards the periodic solution of the flap equation, by a Newton step in pseudo-time.
 
@@ -678,23 +678,72 @@ def quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bi, om, rho, k_sto
     nu, Lock number gamma) their derivatives are d(res_1c, res_1s)/d(beta_1c, beta_1s) =
     -I Omega^2 [[nu^2 - 1, gamma/8], [-gamma/8, nu^2 - 1]] and d res_0/d beta_0 = -I Omega^2 nu^2; the states
     move by -J^-1 res per relaxation time tau. The fixed point, res = 0, does not depend on J or tau.
-    Where samples of the disc rest on a flap stop, its spring adds ``k_stop`` [N m/rad] (the stop stiffness
-    averaged over the samples) to the stiffness: nu^2 grows by k_stop / (I Omega^2), so that the relaxation
-    keeps its step on the stop (with the hover nu^2 alone it overshoots by the stop's 10 I Omega^2 and diverges).
-    """
+    Where samples of the disc rest on a flap stop, their springs K_k add -S to J, S the stops' stiffness in
+    harmonic coordinates: the residual harmonics' projections (1, 2 cos psi_k, 2 sin psi_k) / n of the samples'
+    d(moment)/d(beta) = -K_k times beta's own derivatives (1, cos psi_k, sin psi_k) along the harmonics. ``ks``
+    holds its sums over the samples past a stop, (sum K, K c, K s, K c^2, K c s, K s^2) / n [N m/rad]. A stop
+    that holds part of the disc stiffens the harmonics unevenly (a tail rotor pinned at beta_1c = -10 deg by
+    samples near psi = 0 and pi: stiff in beta_1c, free in beta_1s); the mean stiffness on every harmonic
+    alike, taken before, left beta_1s a step too short by that stiffness over its own and a transient of tens
+    of revolutions (bell206 tail rotor at 70 m/s). Without a sample on a stop the step is the hover one."""
     tau = rpi[R_QSTAU]
     i_om2 = bi * om * om
-    a = rpi[R_QSNU2] + (k_stop / i_om2 if i_om2 > 0.0 else 0.0)
+    a = rpi[R_QSNU2]
     g = rpi[R_QSG] * rho / 8.0
-    den = i_om2 * (a * a + g * g) * tau
-    if den <= 0.0:
+    teeter = rpi[R_TEETER] > 0.5
+    if i_om2 <= 0.0 or tau <= 0.0:
         xdot[qoff] = 0.0
         xdot[qoff + 1] = 0.0
         xdot[qoff + 2] = 0.0
         return
-    xdot[qoff] = 0.0 if rpi[R_TEETER] > 0.5 else res0 / (i_om2 * (a + 1.0) * tau)
-    xdot[qoff + 1] = (a * res1c - g * res1s) / den
-    xdot[qoff + 2] = (g * res1c + a * res1s) / den
+    s00, s0c, s0s, scc, scs, sss = ks
+    if s00 == 0.0:
+        den = i_om2 * (a * a + g * g) * tau
+        if den <= 0.0:
+            xdot[qoff] = 0.0
+            xdot[qoff + 1] = 0.0
+            xdot[qoff + 2] = 0.0
+            return
+        xdot[qoff] = 0.0 if teeter else res0 / (i_om2 * (a + 1.0) * tau)
+        xdot[qoff + 1] = (a * res1c - g * res1s) / den
+        xdot[qoff + 2] = (g * res1c + a * res1s) / den
+        return
+    # A = -J = I Omega^2 [[nu^2, 0, 0], [0, nu^2 - 1, g], [0, -g, nu^2 - 1]] + S, rows (res_0, res_1c, res_1s),
+    # columns (beta_0, beta_1c, beta_1s); the rates A^-1 res / tau (Cramer's rule; the teetering rotor's
+    # coning is no state: its 2 x 2 block alone)
+    a11 = i_om2 * a + 2.0 * scc
+    a12 = i_om2 * g + 2.0 * scs
+    a21 = -i_om2 * g + 2.0 * scs
+    a22 = i_om2 * a + 2.0 * sss
+    if teeter:
+        det = a11 * a22 - a12 * a21
+        if det == 0.0:
+            xdot[qoff] = 0.0
+            xdot[qoff + 1] = 0.0
+            xdot[qoff + 2] = 0.0
+            return
+        xdot[qoff] = 0.0
+        xdot[qoff + 1] = (a22 * res1c - a12 * res1s) / (det * tau)
+        xdot[qoff + 2] = (a11 * res1s - a21 * res1c) / (det * tau)
+        return
+    a00 = i_om2 * (a + 1.0) + s00
+    a01 = s0c
+    a02 = s0s
+    a10 = 2.0 * s0c
+    a20 = 2.0 * s0s
+    c00 = a11 * a22 - a12 * a21
+    c01 = a12 * a20 - a10 * a22
+    c02 = a10 * a21 - a11 * a20
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    if det == 0.0:
+        xdot[qoff] = 0.0
+        xdot[qoff + 1] = 0.0
+        xdot[qoff + 2] = 0.0
+        return
+    # the inverse's rows from the cofactors (A^-1 = adj(A) / det)
+    xdot[qoff] = (c00 * res0 + (a02 * a21 - a01 * a22) * res1c + (a01 * a12 - a02 * a11) * res1s) / (det * tau)
+    xdot[qoff + 1] = (c01 * res0 + (a00 * a22 - a02 * a20) * res1c + (a02 * a10 - a00 * a12) * res1s) / (det * tau)
+    xdot[qoff + 2] = (c02 * res0 + (a01 * a20 - a00 * a21) * res1c + (a00 * a11 - a01 * a10) * res1s) / (det * tau)
 
 
 # --------------------------------------------------------------------------------------- 6. thrust and inflow
@@ -1016,7 +1065,14 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
     res0 = 0.0  # quasi-static flap residual harmonics
     res1c = 0.0
     res1s = 0.0
-    k_stop = 0.0  # the stop springs' stiffness over the disc samples past a stop [N m/rad], mean
+    # the stop springs' stiffness in the flap harmonics over the disc samples past a stop [N m/rad]: sums of K,
+    # K cos, K sin, K cos^2, K cos sin, K sin^2 over the samples, / n (quasi_static_flap_rates)
+    ks00 = 0.0
+    ks0c = 0.0
+    ks0s = 0.0
+    kscc = 0.0
+    kscs = 0.0
+    ksss = 0.0
     # the body's own acceleration at the hub (zero in hold mode), the same for every blade
     ahub_acc, als = hub_acceleration(rpi, acc_b, r_h)
     # cos/sin of the blade azimuths az0 + 2 pi k / n_pos by the angle-addition recurrence from the first blade's
@@ -1157,7 +1213,13 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
             res1c += 2.0 * res * cp / n_pos
             res1s += 2.0 * res * sp / n_pos
             if past > 0.0:  # on a stop: the stop spring stiffens the flap equation there
-                k_stop += bpk[B_KSTOP] / n_pos
+                kn = bpk[B_KSTOP] / n_pos
+                ks00 += kn
+                ks0c += kn * cp
+                ks0s += kn * sp
+                kscc += kn * cp * cp
+                kscs += kn * cp * sp
+                ksss += kn * sp * sp
             fin = sub(fin, scale(weight, f_rel))
             mi = sub(mi, scale(weight, m_rel))
 
@@ -1166,7 +1228,8 @@ def rotor_loads(i, x, xdot, y, u_ctrl, vb, wb, gb, rho, a_snd, omega_d, az_d, rp
         solve_flap(work, gen_off, nq, soff + ni - 1, x, xdot)
         fin, mi = flap_acceleration_loads(work, gen_off, nb, fin, mi)
     elif qsf:
-        quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bp[i, 0, B_I], om, rho, k_stop, xdot)
+        quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bp[i, 0, B_I], om, rho,
+                                (ks00, ks0c, ks0s, kscc, kscs, ksss), xdot)
 
     # 6. thrust and inflow
     thrust = rotor_thrust(fa)
