@@ -43,8 +43,8 @@ def test_layout_columns_fit():
     assert L.R_LAG == L.R_MIXT + 2 * 3 * L.N_U and L.P_SCHN == L.P_MIXN + 1
     assert L.R_WVORTEX == L.R_LAG + 2 and L.P_WVORTEX == L.P_SCHT + L.SCHEDULE_POINTS**2
     assert L.R_PHM == L.R_BLKV + 1 and L.R_BLK == L.R_WTAB + L.N_WAKE_TABLE and L.N_SP == L.P_WTAB + L.N_WAKE_TABLE
-    # the Peters-He block closes the row: its matrices' columns end it
-    assert L.N_RP == L.R_PHGS + L.PH_MAXS**2 and L.R_PHGS == L.R_PHGC + L.PH_MAXC**2
+    # the Peters-He block, then the quasi-static relaxation's stop flag (R_QSISO), close the row
+    assert L.N_RP == L.R_PHGS + L.PH_MAXS**2 + 1 and L.R_QSISO == L.N_RP - 1 and L.R_PHGS == L.R_PHGC + L.PH_MAXC**2
     rp = pack(BELL).rp
     # identity rows of the main rotor (one term each), the pedal on the tail rotor's collective, no offsets, no
     # rotor wash

@@ -182,3 +182,31 @@ def test_the_sweeps_periodic_branch_check_asks_the_twin_first():
     ds = rotortrim.sweep("bell206", speed=np.arange(20.0, 31.0), executor="serial")
     revs = np.asarray(ds["revolutions"].values)
     assert (ds["converged"].values).all() and revs.max() <= 4, revs
+
+
+def test_twin_relaxes_flapping_with_the_stops_mean_stiffness():
+    """The twin's rotors relax their flap harmonics with the stops' mean stiffness on every harmonic
+    (layout.R_QSISO), the dynamic model's quasi-steady rotors with the stiffness in harmonic coordinates: on a stop
+    the twin's rates are the hover step's with nu^2 raised by the mean (bounded as a sample reaches the stop, which
+    its implicit settling needs: the UH-1H tutorial's teetering rotor on its stops)."""
+    from rotortrim.model.rotor import quasi_static_flap_rates
+    from rotortrim.problems.predictor import _twin_of
+
+    problem = RotorcraftTrim(load_aircraft("bell206"), FlightCondition(speed_m_s=10.0))
+    _, sim = _twin_of(problem)
+    assert np.all(sim.packed.rp[:, L.R_QSISO] == 1.0)
+    assert np.all(problem.simulator.packed.rp[:, L.R_QSISO] == 0.0)
+    rpi = np.zeros(L.N_RP)
+    rpi[L.R_QSTAU], rpi[L.R_QSNU2], rpi[L.R_QSG] = 0.1, 0.05, 6.0
+    bi, om, rho, tau = 2.0, 40.0, 1.2, 0.1
+    ks = (3000.0, 2000.0, 500.0, 1500.0, 300.0, 400.0)  # sums over the samples past a stop, / n [N m/rad]
+    x, harmonic, mean = np.zeros(3), np.zeros(3), np.zeros(3)
+    quasi_static_flap_rates(rpi, x, 0, 10.0, 20.0, -5.0, bi, om, rho, ks, harmonic)
+    rpi[L.R_QSISO] = 1.0
+    quasi_static_flap_rates(rpi, x, 0, 10.0, 20.0, -5.0, bi, om, rho, ks, mean)
+    i_om2 = bi * om * om
+    a, g = 0.05 + ks[0] / i_om2, 6.0 * rho / 8.0
+    den = i_om2 * (a * a + g * g) * tau
+    assert np.allclose(mean, [10.0 / (i_om2 * (a + 1.0) * tau), (a * 20.0 + g * 5.0) / den,
+                              (g * 20.0 - a * 5.0) / den], rtol=1e-13, atol=0.0)
+    assert not np.allclose(harmonic, mean)

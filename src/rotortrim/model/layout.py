@@ -135,7 +135,11 @@ R_PHK = R_PHR + PH_MAXC
 R_PHP = R_PHK + PH_MAXC
 R_PHGC = R_PHP + PH_MAXC * PH_NPOLY
 R_PHGS = R_PHGC + PH_MAXC * PH_MAXC
-N_RP = R_PHGS + PH_MAXS * PH_MAXS
+# the quasi-static flap relaxation's stop stiffness (model/rotor.py quasi_static_flap_rates): 0 the stops' stiffness
+# in harmonic coordinates (the default), 1 its mean on every harmonic (the quasi-steady twin of
+# problems/predictor.py, whose implicit settling needs rates that stay bounded as a sample reaches a stop)
+R_QSISO = R_PHGS + PH_MAXS * PH_MAXS
+N_RP = R_QSISO + 1
 
 # --- per-blade parameters BP[n_rotors, max_blades, N_BP] ------------------------------------------------
 B_I = 0  # flap inertia about the hinge [kg m^2]

@@ -189,6 +189,7 @@ from rotortrim.model.layout import (
     R_QS,
     R_QSF,
     R_QSG,
+    R_QSISO,
     R_QSNU2,
     R_QSTAU,
     R_RADIUS,
@@ -685,7 +686,12 @@ def quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bi, om, rho, ks, x
     that holds part of the disc stiffens the harmonics unevenly (a tail rotor pinned at beta_1c = -10 deg by
     samples near psi = 0 and pi: stiff in beta_1c, free in beta_1s); the mean stiffness on every harmonic
     alike, taken before, left beta_1s a step too short by that stiffness over its own and a transient of tens
-    of revolutions (bell206 tail rotor at 70 m/s). Without a sample on a stop the step is the hover one."""
+    of revolutions (bell206 tail rotor at 70 m/s). Without a sample on a stop the step is the hover one. A rotor
+    with ``R_QSISO`` set (the quasi-steady twin's, problems/predictor.py) takes that mean, ``ks[0]``, on every
+    harmonic instead: its rates then stay of the residual's size as a sample reaches a stop, which the twin's
+    implicit settling, a monotone descent of the rates, needs (with S, a teetering disc pinned in beta_1c has
+    nu^2 - 1 ~ 0 and beta_1s moves by 2 S_cc / (I Omega^2 gamma/8)^2 times res_1s: a jump at the stop that the
+    settling does not cross)."""
     tau = rpi[R_QSTAU]
     i_om2 = bi * om * om
     a = rpi[R_QSNU2]
@@ -697,7 +703,8 @@ def quasi_static_flap_rates(rpi, x, qoff, res0, res1c, res1s, bi, om, rho, ks, x
         xdot[qoff + 2] = 0.0
         return
     s00, s0c, s0s, scc, scs, sss = ks
-    if s00 == 0.0:
+    if s00 == 0.0 or rpi[R_QSISO] > 0.5:
+        a += s00 / i_om2  # R_QSISO: the stops' mean stiffness on every harmonic alike (zero off the stops)
         den = i_om2 * (a * a + g * g) * tau
         if den <= 0.0:
             xdot[qoff] = 0.0

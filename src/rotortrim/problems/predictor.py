@@ -63,6 +63,7 @@ import numpy as np
 from rotortrim.aircraft import load_aircraft
 from rotortrim.aircraft.definition import Aircraft
 from rotortrim.model import layout as L
+from rotortrim.model.pack import pack
 from rotortrim.problems.rotorcraft import RotorcraftTrim, SettledState
 from rotortrim.sim import entries
 from rotortrim.sim.condition import FlightCondition
@@ -154,7 +155,14 @@ def _twin_of(problem: RotorcraftTrim) -> tuple[Aircraft, Simulator]:
     if hit is not None and hit[0] is problem.aircraft:
         return hit[1], hit[2]
     ac = quasi_steady_twin(problem.aircraft)
-    sim = Simulator(ac, method=s.integrator, steps_per_rev=s.steps_per_rev)
+    packed = pack(ac)
+    # its flap relaxation with the stops' mean stiffness on every harmonic (layout.R_QSISO): the settling's implicit
+    # steps need rates that stay of the residual's size as a sample reaches a stop; the stops' stiffness in harmonic
+    # coordinates, the dynamic model's, multiplies a teetering disc's residual in its free harmonic by the stop's
+    # stiffness over the aerodynamic damping's, and the settling, a monotone descent of the rates, stalls at the stop
+    rp = packed.rp.copy()
+    rp[:, L.R_QSISO] = 1.0
+    sim = Simulator(dataclasses.replace(packed, rp=rp), method=s.integrator, steps_per_rev=s.steps_per_rev)
     if len(_TWINS) >= _MAX_TWINS:
         _TWINS.clear()
     _TWINS[key] = (problem.aircraft, ac, sim)
