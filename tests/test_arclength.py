@@ -57,59 +57,45 @@ def test_no_fold_before_the_failing_value_passes_it():
     assert a[-1] < 0.5 <= b[-1]
 
 
-def _no_settling_check_nor_retry(mp):
-    """The trims without the solver's settling check (``settle_window`` 0: a stall on unsettled runs runs on to its
-    iteration limit) and without the second solve of a trim whose runs did not settle (rotortrim.problems.front.
-    solve_predicted: TrimSettings.settling giving the same settings leaves the failure as it was)."""
-    from rotortrim.problems.rotorcraft import SOLVER_DEFAULTS, TrimSettings
-
-    mp.setattr(TrimSettings, "settling", lambda self: self)
-    mp.setitem(SOLVER_DEFAULTS, "settle_window", 0)
-
-
 @pytest.fixture(scope="module")
 def past_the_fold():
     pytest.importorskip("xarray")
     import rotortrim
 
-    with pytest.MonkeyPatch.context() as mp:
-        _no_settling_check_nor_retry(mp)
-        return rotortrim.sweep("bell206", speed_m_s=[60.0, 63.0, 66.0, 69.0, 72.0])
+    return rotortrim.sweep("bell206", speed_m_s=[66.0, 70.0, 74.0, 78.0])
 
 
-def test_a_sweep_reports_where_its_branch_stops(past_the_fold, monkeypatch):
-    """bell206 towards 72 m/s: at 66.4 m/s its tail rotor reaches its +-10 deg teeter stops. With the default runs
-    and neither the settling check nor a second solve with longer runs (the next test has them), the 69 m/s point fails (its runs do not settle,
-    the tail rotor striking its stops), and the arclength walk past the last trim (66 m/s) cannot follow the
-    branch over the stop's kink and says where it stops, between the last trimmed speed and the failing one,
-    naming the variable moving there (the pedal); the 72 m/s point, continued, rests on the stops: converged
-    beyond the aircraft's limits, tail.flapping named."""
-    _no_settling_check_nor_retry(monkeypatch)
+def test_a_sweep_reports_where_its_branch_turns(past_the_fold):
+    """bell206 towards 78 m/s: past 66.4 m/s its tail rotor rests on its +-10 deg teeter stops (70 m/s converges
+    there, beyond the aircraft's limits), and near 73 m/s the branch of equilibria turns back, the pedal the variable
+    moving along it (the tail rotor's authority used up): the 74 and 78 m/s points fail, and the arclength walk past
+    the last trim (70 m/s) finds the turning point between it and the failing speed and says so."""
     ds = past_the_fold
     speeds = [float(v) for v in ds["speed_m_s"].values]
     status = dict(zip(speeds, (str(s) for s in ds["status"].values), strict=True))
-    assert [status[v] for v in (60.0, 63.0, 66.0)] == ["converged"] * 3
-    assert status[69.0] not in ("converged", "beyond_limits")
+    assert status[66.0] == "converged" and status[70.0] == "beyond_limits"
+    assert "tail.flapping" in str(ds["limits"].values[speeds.index(70.0)])
+    assert all(status[v] not in ("converged", "beyond_limits") for v in (74.0, 78.0))
     folds = json.loads(ds.attrs["folds"])
-    assert len(folds) == 1 and folds[0]["axis"] == "speed" and folds[0]["kind"] in ("fold", "end")
-    assert 66.0 < folds[0]["value"] < 69.0
+    assert len(folds) == 1 and folds[0]["axis"] == "speed" and folds[0]["kind"] == "fold"
+    assert 70.0 < folds[0]["value"] < 74.0
     assert max(folds[0]["near_null"], key=lambda k: abs(folds[0]["near_null"][k])) == "pedal"
-    msg = str(ds["message"].values[speeds.index(69.0)])
+    msg = str(ds["message"].values[speeds.index(74.0)])
     assert "continued by arclength in (variables, speed)" in msg
-    assert json.loads(str(ds["fold"].values[speeds.index(69.0)])) == folds[0]
-    assert all(str(f) == "" for v, f in zip(speeds, ds["fold"].values, strict=True) if v != 69.0)
-    assert status[72.0] == "beyond_limits" and "tail.flapping" in str(ds["limits"].values[speeds.index(72.0)])
-    # the walk's runs are the failing point's cost: far more than its trim from zero alone (measured 1,462
-    # simulations against 156)
+    assert all(json.loads(str(ds["fold"].values[speeds.index(v)])) == folds[0] for v in (74.0, 78.0))
+    assert all(str(f) == "" for v, f in zip(speeds, ds["fold"].values, strict=True) if v < 74.0)
+    # the walk's runs are the failing point's cost: more than its trim from zero alone
     import rotortrim
 
-    alone = rotortrim.trim("bell206", speed_m_s=69.0)
-    assert int(ds["simulations"].values[speeds.index(69.0)]) > 3 * alone.nfev
+    alone = rotortrim.trim("bell206", speed_m_s=74.0)
+    assert not alone.success
+    assert int(ds["simulations"].values[speeds.index(74.0)]) > alone.nfev
 
 
-def test_with_longer_runs_the_point_past_the_stop_is_an_equilibrium_beyond_it():
-    """The same sweep as it runs: the 69 m/s point's trim, not settling with the default runs, is solved again with
-    longer ones and converges with its tail rotor beyond the stops (the message says so); no walk is needed."""
+def test_past_the_stop_the_sweep_converges_beyond_it_without_a_walk():
+    """Between 66 and 69 m/s the tail rotor reaches its stops: the 69 m/s point, continued, converges with the tail
+    rotor beyond them (its quasi-static flap harmonics settle on the stops within the default runs), no second
+    solve with longer runs and no walk."""
     pytest.importorskip("xarray")
     import rotortrim
 
@@ -117,5 +103,5 @@ def test_with_longer_runs_the_point_past_the_stop_is_an_equilibrium_beyond_it():
     status = [str(v) for v in ds["status"].values]
     assert status == ["converged", "beyond_limits"]
     assert "tail.flapping" in str(ds["limits"].values[1])
-    assert "solved again from the best iterate" in str(ds["message"].values[1])
+    assert "solved again" not in str(ds["message"].values[1])
     assert json.loads(ds.attrs["folds"]) == []

@@ -2,16 +2,19 @@
 stalls, the best iterate's run continued from its own end state tells a model that has not settled within its runs
 from one that converges slowly or has no root; more iterations on unsettled runs cannot converge, so the trim stops
 there (status ``not_settling``), and a rotorcraft trim is solved again with longer runs
-(:func:`rotortrim.problems.front.solve_predicted`) without the second solve the fallback Jacobian update would take."""
+(:func:`rotortrim.problems.front.solve_predicted`) without the second solve the fallback Jacobian update would take.
+Also here: the bell206 past its tail rotor's stops, whose quasi-static flap harmonics no longer creep there."""
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 import pytest
 from test_diagnosis import Rows
 
 import rotortrim
-from rotortrim.problems.rotorcraft import SOLVER_DEFAULTS
+from rotortrim.problems.rotorcraft import SOLVER_DEFAULTS, TrimSettings
 from rotortrim.solver import TrimStatus, Variable, solve
 from rotortrim.solver.newton import STALL_RATIO
 from rotortrim.solver.verdict import STATUS_BEYOND_LIMITS
@@ -79,10 +82,24 @@ def test_bad_windows_are_refused(value, error):
         solve(_kicked(), [0.0, 0.0], settle_window=value)
 
 
-def test_bell206_at_67_m_s_converges_beyond_its_stops():
-    """The teetering tail rotor on its stops: before the check the first solve ran 20 Broyden and 20 fallback
-    iterations on unsettled runs and the retry from that iterate did not converge (1,813 revolutions)."""
-    res = rotortrim.trim("bell206", speed_m_s=67.0)
+def test_a_lagging_rotor_without_extrapolation_stops_early_and_is_solved_again():
+    """The uh60a at 60 kt with the periodic-state extrapolation off: its lag mode (e-folding in about 16
+    revolutions) leaves 2-revolution runs unsettled; the check stops the first solve, no fallback solve follows,
+    and the longer runs converge."""
+    res = rotortrim.trim("uh60a", speed_m_s=60.0 * 0.514444, settings=TrimSettings(extrapolation="off"))
+    assert res.success and res.status == 0, res.message
+    m = re.search(r"the runs did not settle, not_settling after (\d+) iterations\)", res.message)
+    assert m and int(m.group(1)) < 20 and "after 'broyden'" not in res.message, res.message
+
+
+@pytest.mark.parametrize("speed", [67.0, 70.0])
+def test_bell206_past_its_tail_rotor_stops_settles_without_a_retry(speed):
+    """The teetering tail rotor on its +-10 deg stops: its quasi-static flap harmonics relax with the stops'
+    stiffness in harmonic coordinates (rotortrim.model.rotor.quasi_static_flap_rates), so the default runs settle
+    and the trim converges, beyond the stops, with no second solve (with the stops' mean stiffness on every harmonic
+    the beta_1s harmonic crept for about 30 revolutions: 67 m/s failed after 1,813 revolutions, 70 m/s took 809)."""
+    res = rotortrim.trim("bell206", speed_m_s=speed)
     assert res.success and res.status == STATUS_BEYOND_LIMITS, res.message
-    assert "the runs did not settle, not_settling after" in res.message
-    assert "after 'broyden'" not in res.message
+    assert "solved again" not in res.message and "after 'broyden'" not in res.message, res.message
+    tail = [lim for lim in res.verdict.limits if lim.name == "tail.flapping"]
+    assert tail and all(abs(lim.value) > 10.0 for lim in tail), res.verdict.text

@@ -1,11 +1,11 @@
 """A trim whose runs do not settle is solved once more with longer runs (rotortrim.problems.front.solve_predicted,
 TrimSettings.settling): the step an engineer takes by hand after the diagnosis ``not_settling``.
 
-The case: bell206 at 70 m/s (136 kt, beyond a 206B's never-exceed speed), whose teetering tail rotor flaps into its
-+-10 deg stops. With the default runs (2 cold, 2 warm, 1 averaged revolution) the norm stalls and the solver's settling
-check (solve(settle_window=4), tests/test_settle_window.py) stops the trim not_settling; with longer runs it converges
-to the model's equilibrium, the tail rotor flapping about 14 deg, beyond its stops: the honest answer is "converged
-beyond the limits", not a failure.
+The case: the uh60a in hover with the periodic-state extrapolation turned off (``TrimSettings(extrapolation="off")``).
+Its lag dampers let the blades' lag mode e-fold in about 16 main-rotor revolutions (GenHel's damper; docs/model.md),
+so runs of 2 cold, 2 warm and 1 averaged revolution do not settle: the norm stalls and the solver's settling check
+(solve(settle_window=4), tests/test_settle_window.py) stops the trim not_settling; with runs twice as long it
+converges, within the limits.
 """
 
 from __future__ import annotations
@@ -22,7 +22,6 @@ from rotortrim.cli.main import main
 from rotortrim.problems import front
 from rotortrim.problems import rotorcraft as rc
 from rotortrim.problems.rotorcraft import SETTLING_REVOLUTIONS, TrimSettings
-from rotortrim.solver.verdict import STATUS_BEYOND_LIMITS
 
 
 def test_settling_doubles_every_run_and_keeps_the_integrator():
@@ -43,13 +42,14 @@ def test_settling_doubles_every_run_and_keeps_the_integrator():
     assert top.settling() == top
 
 
-def test_a_trim_whose_runs_do_not_settle_is_solved_again_and_converges_beyond_its_stops():
-    res = rotortrim.trim("bell206", speed_m_s=70.0)
-    assert res.success and res.status == STATUS_BEYOND_LIMITS, res.message
+UNSETTLED = {"speed_m_s": 0.0, "settings": TrimSettings(extrapolation="off")}
+
+
+def test_a_trim_whose_runs_do_not_settle_is_solved_again_and_converges():
+    res = rotortrim.trim("uh60a", **UNSETTLED)
+    assert res.success and res.status == 0, res.message
     assert "solved again from the best iterate with runs of 4 cold, 4 warm and 2 averaged revolutions" in res.message
-    assert res.problem.settings == TrimSettings().settling()
-    tail = [lim for lim in res.verdict.limits if lim.name == "tail.flapping"]
-    assert tail and all(abs(lim.value) > 10.0 for lim in tail), res.verdict.text  # beyond the +-10 deg stops
+    assert res.problem.settings == TrimSettings(extrapolation="off").settling()
     # the first solve stopped by the settling check, before its 20 iterations and with no fallback solve
     m = re.search(r"the runs did not settle, not_settling after (\d+) iterations\)", res.message)
     assert m and int(m.group(1)) < 20 and "after 'broyden'" not in res.message, res.message
@@ -66,7 +66,7 @@ def test_a_trim_that_converges_is_not_solved_again():
 
 def test_a_second_failure_keeps_the_first_result_and_counts_both(monkeypatch):
     monkeypatch.setattr(rc.TrimSettings, "settling", lambda self: self)  # no second solve: the first alone
-    first = rotortrim.trim("bell206", speed_m_s=70.0)
+    first = rotortrim.trim("uh60a", **UNSETTLED)
     assert not first.success and "solved again" not in first.message and first.result.reason == "not_settling"
     # a retry that cannot converge: runs of 1 revolution, one iteration to an epsilon no trim reaches
     monkeypatch.setattr(rc.TrimSettings, "settling", lambda self: dataclasses.replace(
@@ -79,11 +79,11 @@ def test_a_second_failure_keeps_the_first_result_and_counts_both(monkeypatch):
         return real_solve(problem, x0, **kw)
 
     monkeypatch.setattr(front, "solve", solve)
-    res = rotortrim.trim("bell206", speed_m_s=70.0)
+    res = rotortrim.trim("uh60a", **UNSETTLED)
     assert not res.success and res.diagnosis.kind == "not_settling"
     assert "solved again from the best iterate with runs of 1 cold, 1 warm and 1 averaged revolutions: ended" \
         in res.message
-    assert res.problem.settings == TrimSettings()
+    assert res.problem.settings == TrimSettings(extrapolation="off")
     assert res.result.nit == first.result.nit < 20  # the first solve's result, kept
     np.testing.assert_array_equal(res.x, first.x)
     assert res.result.nrev > first.result.nrev and res.result.nsim > first.result.nsim  # both solves counted
@@ -91,9 +91,9 @@ def test_a_second_failure_keeps_the_first_result_and_counts_both(monkeypatch):
 
 @pytest.mark.parametrize("flag", ["--json"])
 def test_the_command_line_reports_the_runs_that_gave_the_trim(flag, capsys):
-    code = main(["trim", "--aircraft", "bell206", "--speed", "70", flag, "-"])
+    code = main(["trim", "--aircraft", "uh60a", "--speed", "0", "--extrapolation", "off", flag, "-"])
     out = json.loads(capsys.readouterr().out)
-    assert code == 3  # converged beyond the limits (rotortrim.solver.verdict)
-    assert out["status"] == "beyond_limits"
+    assert code == 0, out["message"]
+    assert out["status"] == "converged"
     runs = {k: out["integrator"][k] for k in ("cold_revolutions", "warm_revolutions", "average_revolutions")}
     assert runs == {"cold_revolutions": 4, "warm_revolutions": 4, "average_revolutions": 2}
