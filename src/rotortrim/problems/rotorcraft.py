@@ -302,10 +302,11 @@ class TrimSettings:
 
 
 #: The least cold, warm and averaged revolutions of a trim solved again because its runs did not settle
-#: (:meth:`TrimSettings.settling`): the defaults before issue 21's shorter runs. Measured: bell206 at 70 m/s, its
-#: teetering tail rotor on its stops, ends not_settling with the defaults (2, 2, 1: after 20 iterations, or 10 with
-#: the settling check of SOLVER_DEFAULTS) and converges, beyond the stops, with (2, 2, 2), (3, 3, 1), (4, 3, 2) and
-#: (6, 5, 2) in 13-19 iterations.
+#: (:meth:`TrimSettings.settling`): the defaults before issue 21's shorter runs. Measured (before the quasi-static
+#: flap relaxation took the stops' harmonic stiffness): bell206 at 70 m/s, its teetering tail rotor on its stops,
+#: ended not_settling with the defaults (2, 2, 1) and converged, beyond the stops, with (2, 2, 2), (3, 3, 1),
+#: (4, 3, 2) and (6, 5, 2) in 13-19 iterations; now the uh60a in hover without extrapolation (its lag mode):
+#: not_settling after 9 iterations of (2, 2, 1), converged in 13 with (4, 4, 2).
 SETTLING_REVOLUTIONS = (4, 3, 2)
 
 
