@@ -57,6 +57,36 @@ def test_no_fold_before_the_failing_value_passes_it():
     assert a[-1] < 0.5 <= b[-1]
 
 
+def test_a_step_that_jumps_off_the_branch_is_taken_again_shorter():
+    """A corrector that converges far from its step (on the hyperplane, at another part of the solution set) left
+    the branch: the walk takes that step again at a quarter of its length and never puts the far point on its path,
+    so the fold is still found where it is. Here the first step's solve is made to land 1.5 away (a point of the
+    curve x^2 = 1 - lam, on the hyperplane's far side), beyond ARC_JUMP times its length."""
+    from types import SimpleNamespace
+
+    from rotortrim.sweeps.arclength import ARC_JUMP
+
+    inner = Parabola()
+    scale = np.array([0.1, 0.1])
+    steps = []
+
+    def solve_augmented(z_pred, tangent, ds, state):
+        steps.append(ds)
+        if len(steps) == 1:
+            far = np.array([-math.sqrt(1.0 - 0.2), 0.2])
+            assert np.linalg.norm((far - z_pred) / scale) > ARC_JUMP * ds
+            return SimpleNamespace(success=True, x=far, state=None)
+        z0 = z_pred - ds * tangent * scale
+        return solve(ArclengthProblem(inner, z0, tangent, ds), z_pred, epsilon=1e-12, limiter="none")
+
+    lam1, lam2 = 0.8, 0.9
+    fold = trace_fold(solve_augmented, np.array([math.sqrt(1 - lam1), lam1]), np.array([math.sqrt(1 - lam2), lam2]),
+                      scale, 1.05)
+    assert steps[1] == pytest.approx(steps[0] / 4)  # the jumped step again, a quarter as long
+    assert fold.found and fold.value == pytest.approx(1.0, abs=2e-3)
+    assert all(lam > 0.5 for lam, _ in fold.path)  # the far point is not on the walk's path
+
+
 @pytest.fixture(scope="module")
 def past_the_fold():
     pytest.importorskip("xarray")
@@ -105,3 +135,22 @@ def test_past_the_stop_the_sweep_converges_beyond_it_without_a_walk():
     assert "tail.flapping" in str(ds["limits"].values[1])
     assert "solved again" not in str(ds["message"].values[1])
     assert json.loads(ds.attrs["folds"]) == []
+
+
+def test_the_fold_of_the_bell206_tail_rotor_is_found_before_the_failing_speed():
+    """bell206 from 66.2 and 66.3 m/s towards 66.4: its tail rotor's flapping grows without bound in pedal there and
+    the branch turns back at 66.39 m/s (pedal 6.8 deg); the 66.4 m/s point fails. The walk's first step past the
+    turn converged 0.45 m/s back and 4 deg of pedal away, on the stopped tail rotor's branch, and put the fold at
+    66.48 m/s, beyond the failing point the report says it lies beyond; taken again shorter, the walk goes round
+    the fold and finds it between the last trim and the failing speed."""
+    pytest.importorskip("xarray")
+    import rotortrim
+
+    ds = rotortrim.sweep("bell206", speed_m_s=[66.2, 66.3, 66.4])
+    assert [str(v) for v in ds["status"].values][:2] == ["converged", "converged"]
+    assert str(ds["status"].values[2]) not in ("converged", "beyond_limits")
+    folds = json.loads(ds.attrs["folds"])
+    assert len(folds) == 1 and folds[0]["kind"] == "fold"
+    assert 66.3 < folds[0]["value"] <= 66.4
+    assert max(folds[0]["near_null"], key=lambda k: abs(folds[0]["near_null"][k])) == "pedal"
+    assert "beyond the fold of the branch at speed = 66.3" in str(ds["message"].values[2])

@@ -129,3 +129,62 @@ def test_the_built_in_model_says_why_in_its_message():
     assert not res.success and res.diagnosis is not None and res.diagnosis.kind == "no_equilibrium", res.message
     assert "diagnosis (no_equilibrium)" in res.message and "collective" in res.message
     assert res.to_dict()["diagnosis"]["kind"] == "no_equilibrium"
+
+
+def _history(xs, norms, residuals=None):
+    """Iterates as the diagnosis reads them (``x``, ``norm``, ``residuals``, ``limited``, ``condition``)."""
+    from types import SimpleNamespace
+
+    res = residuals if residuals is not None else [[n, 0.0] for n in norms]
+    return [SimpleNamespace(x=np.asarray(x, dtype=float), norm=float(n), residuals=np.asarray(r, dtype=float),
+                            limited=None, condition=10.0) for x, n, r in zip(xs, norms, res, strict=True)]
+
+
+_PLAIN = dict(x_scale=np.ones(2), r_scale=np.ones(2), lower=np.full(2, -9.0), upper=np.full(2, 9.0),
+              variable_names=("a", "b"), variable_units=("", ""), residual_names=("ra", "rb"), epsilon=1e-6)
+
+
+def test_a_norm_falling_again_after_a_jump_is_not_still_converging():
+    """Two steps that each cut the norm by 5, but to above what an earlier iterate reached: the iteration wanders
+    (the bell206 at 66.5 m/s, past its tail rotor's fold, was told "allow more iterations"); from the lowest norm
+    yet, the same two steps are still converging."""
+    xs = [[0.1 * k, 0.01 * k * k] for k in range(6)]
+    wandering = [1.0, 0.1, 0.01, 2.0, 0.4, 0.08]
+    d = diagnose(_history(xs, wandering), np.asarray(xs[2]), np.array([0.01, 0.0]), None, **_PLAIN)
+    assert d.kind == "stagnated", d
+    falling = [1.0, 0.5, 2.0, 0.4, 0.08, 0.016]
+    d = diagnose(_history(xs, falling), np.asarray(xs[-1]), np.array([0.016, 0.0]), None, **_PLAIN)
+    assert d.kind == "still_converging", d
+
+
+def test_a_five_cycle_is_a_cycle():
+    """The iterates repeat with period 5 (the paper's Newton steps at the bell206's tail-rotor fold, 66.4 m/s): a
+    cycle, not a wandering iteration, up to MAX_PERIOD; residuals of opposite signs at its last two iterates:
+    the steps overshoot a root."""
+    from rotortrim.solver.diagnosis import MAX_PERIOD
+
+    assert MAX_PERIOD >= 5
+    ring = [[0.0, 0.0], [1.0, 0.2], [0.4, 1.0], [-0.6, 0.7], [-0.5, -0.4]]
+    xs = [[3.0, 3.0], [2.0, 2.5], *(ring * 3)]
+    norms = [5.0, 3.0, *([0.5, 0.3, 0.4, 0.6, 0.35] * 3)]
+    res = [[n, 0.0] for n in norms]
+    res[-1] = [-0.35, 0.0]
+    d = diagnose(_history(xs, norms, res), np.asarray(ring[1]), np.array([0.3, 0.0]), None, **_PLAIN)
+    assert d.kind == "limiter_cycle" and d.details["period"] == 5, d
+
+
+def test_past_the_fold_of_its_tail_rotor_the_bell206_says_no_equilibrium_is_near():
+    """bell206 at 66.5 m/s: its tail rotor's flapping grows without bound in pedal near 6.8 deg (the branch of
+    equilibria folds at 66.39 m/s, tests/test_arclength.py), so from a zero guess the paper's Newton steps stall
+    at a nonzero minimum of the residual norm with a Jacobian singular in pedal: the diagnosis says so, not
+    "still converging". The equilibrium that does exist there lies on another branch: from 11 deg of pedal the
+    trim converges with the tail rotor flapping 14 deg against its 10 deg stops, beyond the aircraft's limits."""
+    import rotortrim
+
+    r = rotortrim.trim("bell206", speed_m_s=66.5)
+    assert not r.success and r.diagnosis is not None and r.diagnosis.kind == "no_equilibrium", r.message
+    assert "+pedal" in r.diagnosis.text and r.diagnosis.details["singular_ratio"] < FOLD_RATIO
+    assert "allow more iterations" not in r.message
+    other = rotortrim.trim("bell206", speed_m_s=66.5, initial={"collective": 12.0, "pedal": 11.0}, prediction="none")
+    assert other.success and not other.within_limits and "tail.flapping" in other.message, other.message
+    assert other.variables["pedal_deg"] > r.variables["pedal_deg"] + 3.0

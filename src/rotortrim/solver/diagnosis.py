@@ -20,14 +20,15 @@ run continued from its own end state. The first that applies is the diagnosis (i
     near a turning point of the equilibrium branch, where the Newton step along the near-null direction (named
     variables) is unbounded.
 ``limiter_cycle``
-    The iterates repeat with period 2 or 3 (the distance between ``x_k`` and ``x_{k-p}`` below
+    The iterates repeat with a period of 2 to :data:`MAX_PERIOD` (the distance between ``x_k`` and ``x_{k-p}`` below
     :data:`CYCLE_FRACTION` of the steps between them) without the norm falling, their residuals on opposite
     sides (cosine below :data:`SAME_SIDE`): the limited (or, with no limiter, the full) Newton step overshoots
     a root back and forth. A cycle whose residuals point the same way crosses a nonzero minimum of the norm
     instead (no root between its ends): ``no_equilibrium``.
 ``still_converging``
-    The norm fell by a factor of at least 1/:data:`CONVERGING_RATIO` over each of the last iterations: more
-    iterations would converge.
+    The norm fell by a factor of at least 1/:data:`CONVERGING_RATIO` over each of the last iterations, to the
+    lowest of the whole iteration: more iterations would converge. (A norm falling again after a jump, to above an
+    earlier iterate's, is the iteration wandering: ``stagnated``.)
 ``stagnated``
     None of the above: the norm stopped falling (or wanders) without a cycle, a bound or a singular Jacobian.
 
@@ -51,9 +52,12 @@ DIAGNOSES = ("not_settling", "no_equilibrium", "fold", "limiter_cycle", "still_c
 #: A probe residual differing from the best iterate's by more than this fraction of its (scaled) norm: the
 #: model has not settled.
 SETTLE_FRACTION = 0.25
-#: Smallest over largest singular value of the scaled Jacobian below this: nearly singular (a turning point;
-#: well-posed trims of the built-in model stay above 1e-3, the condition numbers of their histories below 1e3).
-FOLD_RATIO = 1e-4
+#: Smallest over largest singular value of the scaled Jacobian below this: nearly singular (a turning point).
+#: Measured (session 13): the final Jacobians of 246 converged trims of the seven built-ins (0..70 m/s by 5, level,
+#: 5 m/s of descent and 10 deg of sideslip) stay above 3.0e-3 (the least: coaxial in a 20 m/s descent; tandem at
+#: 60-70 m/s 2.2e-2), while the bell206 at 66.5 m/s, past the fold of its tail rotor's flapping, stalls at 5.9e-4
+#: (1e-4 called that "still converging").
+FOLD_RATIO = 1e-3
 #: The part of the scaled residual the variables cannot reach, as a fraction of it, beyond which the
 #: least-squares minimum is not zero.
 OUTSIDE_FRACTION = 0.5
@@ -63,6 +67,9 @@ CYCLE_FRACTION = 0.2
 SAME_SIDE = 0.5
 #: Each of the last iterations reduced the norm by at least this factor: still converging.
 CONVERGING_RATIO = 0.7
+#: The longest period of a repeating tail of iterates looked for (the bell206 at 66.4 m/s, at the fold of its tail
+#: rotor's flapping: a 5-cycle of the paper's Newton steps, the same five iterates to 4 digits).
+MAX_PERIOD = 6
 #: A component of a singular vector at least this fraction of its largest is named.
 _NAMED = 0.3
 
@@ -98,7 +105,7 @@ def _cycle(history: Sequence[Any], xs: np.ndarray) -> tuple[int, int] | None:
     """``(period, iterations in the cycle)`` of a repeating tail of the history, else None."""
     X = [np.asarray(h.x, dtype=float) / xs for h in history]
     N = [float(h.norm) for h in history]
-    for p in (2, 3):
+    for p in range(2, MAX_PERIOD + 1):
         if len(X) < 2 * p + 1:
             continue
         reps = 0
@@ -274,7 +281,8 @@ def diagnose(
     if found is not None:
         return found
     norms = [float(h.norm) for h in history]
-    if len(norms) >= 3 and all(b < CONVERGING_RATIO * a for a, b in zip(norms[-3:-1], norms[-2:], strict=True)):
+    if (len(norms) >= 3 and all(b < CONVERGING_RATIO * a for a, b in zip(norms[-3:-1], norms[-2:], strict=True))
+            and norms[-1] <= min(norms)):
         rate = norms[-1] / norms[-2]
         return Diagnosis("still_converging", (
             f"still converging (the norm fell by a factor {rate:.2g} in the last iteration, to {norms[-1]:.3g}): "

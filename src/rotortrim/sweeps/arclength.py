@@ -32,6 +32,12 @@ __all__ = ["ARC_STEPS", "ArclengthProblem", "Fold", "trace_fold"]
 #: Most arclength steps taken from a chain's last solution, and the halvings of a step that fails.
 ARC_STEPS = 24
 ARC_HALVINGS = 6
+#: A step whose solution lies farther from the last one than this many times the step's length (scaled) left the
+#: branch: the corrector, free on the hyperplane t . (z - z_k) = ds, ran to another part of the solution set (the
+#: bell206 at 66.4 m/s: a step of 0.11 to the branch's fold landed 0.45 m/s back and 4 deg of pedal away, on the
+#: stopped tail rotor's branch, and the parabola through it put the fold 0.09 m/s beyond the farthest point reached).
+#: It is taken again at a quarter of the length (a step that failed, at half).
+ARC_JUMP = 3.0
 #: A walk that cannot go on where the parameter's share of its tangent has fallen below this fraction of the
 #: first step's is at a fold it could not go round (d lambda / ds -> 0 there).
 TURNING = 0.25
@@ -132,14 +138,17 @@ def trace_fold(solve_augmented: Callable[[np.ndarray, np.ndarray, float, Any], A
         res = None
         if ds < ds0 / 2**ARC_HALVINGS:  # crawling: the steps that succeed no longer move along the branch
             break
+        jumped = False
         for _halving in range(ARC_HALVINGS + 1):
             pred = (cur / scale + ds * t) * scale
             res = solve_augmented(pred, t, ds, state)
             runs.append(res)
-            if res.success:
+            jumped = bool(res.success) and float(np.linalg.norm(np.asarray(res.x, dtype=float) / scale - cur / scale)) \
+                > ARC_JUMP * ds
+            if res.success and not jumped:
                 break
-            ds *= 0.5
-        if res is None or not res.success or ds < ds0 / 2**ARC_HALVINGS:
+            ds *= 0.25 if jumped else 0.5
+        if res is None or not res.success or jumped or ds < ds0 / 2**ARC_HALVINGS:
             break
         new = np.asarray(res.x, dtype=float)
         step = new / scale - cur / scale
