@@ -97,8 +97,23 @@ def _direction(vec: np.ndarray, names: Sequence[str]) -> str:
     return ", ".join(f"{'+' if lead * vec[i] >= 0 else '-'}{names[i]} ({lead * vec[i]:+.2f})" for i in idx)
 
 
+def _quantity(value: float, unit: str, fmt: str = ".4g") -> str:
+    """``value`` with its unit, an angle in rad shown in degrees (the display unit of every angle here)."""
+    if unit == "rad":
+        return f"{math.degrees(value):{fmt}} deg"
+    return f"{value:{fmt}}{' ' + unit if unit else ''}"
+
+
 def _values(vec: np.ndarray, names: Sequence[str], units: Sequence[str]) -> str:
-    return ", ".join(f"{n} {v:+.3g}{' ' + u if u else ''}" for n, v, u in zip(names, vec, units, strict=True))
+    return ", ".join(f"{n} {_quantity(v, u, '+.3g')}" for n, v, u in zip(names, vec, units, strict=True))
+
+
+def _span(history: Sequence[Any], p: int, x_scale: np.ndarray) -> tuple[int, float, float]:
+    """The variable that moves most (in its scale) over the last ``p`` iterates, and its least and greatest value
+    there."""
+    X = np.array([np.asarray(h.x, dtype=float) for h in history[-p:]])
+    j = int(np.argmax((X.max(axis=0) - X.min(axis=0)) / x_scale))
+    return j, float(X[:, j].min()), float(X[:, j].max())
 
 
 def _cycle(history: Sequence[Any], xs: np.ndarray) -> tuple[int, int] | None:
@@ -199,12 +214,10 @@ def _cycling(history, x_scale, r_scale, names, units, residual_names) -> Diagnos
         # the residuals of the last two iterates point the same way: between them |r| has a nonzero minimum
         # (where the Jacobian is singular), not a root the steps overshoot
         k = int(np.argmax(np.abs(ra + rb)))
-        xa, xb = (np.asarray(h.x, dtype=float) for h in history[-2:])
-        j = int(np.argmax(np.abs(xb - xa) / x_scale))
+        j, lo, hi = _span(history, p, x_scale)
         return Diagnosis("no_equilibrium", (
             f"no equilibrium reached from this start: the iteration cycles with period {p} across a fold ({names[j]} "
-            "between "
-            f"{xa[j]:.4g} and {xb[j]:.4g}{' ' + units[j] if units[j] else ''}), its residuals on the same side at "
+            f"between {_quantity(lo, units[j])} and {_quantity(hi, units[j])}), its residuals on the same side at "
             f"both ends (cosine {cos:.2f}; {residual_names[k]} {history[-2].residuals[k]:+.3g} and "
             f"{history[-1].residuals[k]:+.3g}): the residual norm has a nonzero minimum between them and the "
             f"balance of {residual_names[k]} cannot be met there; another branch is not ruled out (a sweep from "
@@ -214,13 +227,12 @@ def _cycling(history, x_scale, r_scale, names, units, residual_names) -> Diagnos
             {"period": p, "repeats": reps, "residual_cosine": cos, "variable": names[j]})
     lim = [np.asarray(h.limited, dtype=bool) for h in history[-reps:] if h.limited is not None]
     limited = np.flatnonzero(np.sum(lim, axis=0) >= max(1, len(lim) // 2)) if lim else np.array([], int)
-    a, b = np.asarray(history[-1].x, dtype=float), np.asarray(history[-2].x, dtype=float)
-    k = int(np.argmax(np.abs(a - b) / x_scale))
+    k, lo, hi = _span(history, p, x_scale)
     who = (f"the limiter clipped {', '.join(names[i] for i in limited)} on most of its steps"
            if limited.size else "the full Newton steps overshoot")
     return Diagnosis("limiter_cycle", (
-        f"the iteration cycles with period {p} ({reps} repeating iterates; {names[k]} between {b[k]:.4g} and "
-        f"{a[k]:.4g}{' ' + units[k] if units[k] else ''}) at a norm near {float(history[-1].norm):.3g}: {who}; "
+        f"the iteration cycles with period {p} ({reps} repeating iterates; {names[k]} between "
+        f"{_quantity(lo, units[k])} and {_quantity(hi, units[k])}) at a norm near {float(history[-1].norm):.3g}: {who}; "
         "try --limiter none or uniform, a smaller --max-step, --globalization backtracking, or a start from a "
         "neighbouring trim"), {"period": p, "repeats": reps, "limited": [names[i] for i in limited]})
 
