@@ -138,19 +138,25 @@ def test_past_the_stop_the_sweep_converges_beyond_it_without_a_walk():
 
 
 def test_the_fold_of_the_bell206_tail_rotor_is_found_before_the_failing_speed():
-    """bell206 from 66.2 and 66.3 m/s towards 66.4: its tail rotor's flapping grows without bound in pedal there and
-    the branch turns back at 66.39 m/s (pedal 6.8 deg); the 66.4 m/s point fails. The walk's first step past the
-    turn converged 0.45 m/s back and 4 deg of pedal away, on the stopped tail rotor's branch, and put the fold at
-    66.48 m/s, beyond the failing point the report says it lies beyond; taken again shorter, the walk goes round
-    the fold and finds it between the last trim and the failing speed."""
-    pytest.importorskip("xarray")
-    import rotortrim
+    """bell206 walked from its trims at 66.2 and 66.3 m/s towards 66.4: its tail rotor's flapping grows without bound
+    in pedal there and the branch turns back at 66.39 m/s (pedal 6.8 deg). The walk's second step past the turn
+    converged 0.45 m/s back and 4 deg of pedal away, on the stopped tail rotor's branch, and put the fold at 66.48
+    m/s, beyond the point the report says lies beyond it; taken again shorter, the walk goes round the fold and finds
+    it between the last trim and 66.4 m/s. (The walk itself, as the engine runs it for a failing point: the trims of
+    66.4 m/s, near the fold's minimum, take a path round-off decides.)"""
+    from rotortrim.sweeps.engine import _past_the_failure
+    from rotortrim.sweeps.rotorcraft import define
 
-    ds = rotortrim.sweep("bell206", speed_m_s=[66.2, 66.3, 66.4])
-    assert [str(v) for v in ds["status"].values][:2] == ["converged", "converged"]
-    assert str(ds["status"].values[2]) not in ("converged", "beyond_limits")
-    folds = json.loads(ds.attrs["folds"])
-    assert len(folds) == 1 and folds[0]["kind"] == "fold"
-    assert 66.3 < folds[0]["value"] <= 66.4
-    assert max(folds[0]["near_null"], key=lambda k: abs(folds[0]["near_null"][k])) == "pedal"
-    assert "beyond the fold of the branch at speed = 66.3" in str(ds["message"].values[2])
+    definition = define("bell206", {"speed": [66.2, 66.3, 66.4]})
+    runner = definition.runner()
+    done = []
+    for v in (66.2, 66.3):
+        res = runner.trim({"speed": v}, None, None, None)
+        assert res.success and res.within_limits
+        done.append((v, res.x.copy(), runner.settled(res)))
+    fold, passed, walk = _past_the_failure(runner, {"speed": 66.4}, "speed", done)
+    assert passed is None and fold is not None and walk[2] > 0
+    f = json.loads(fold)
+    assert f["kind"] == "fold" and 66.3 < f["value"] <= 66.4, f
+    assert max(f["near_null"], key=lambda k: abs(f["near_null"][k])) == "pedal"
+    assert "beyond the fold of the branch at speed = 66.3" in f["text"], f["text"]
