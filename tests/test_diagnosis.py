@@ -172,9 +172,9 @@ def test_a_five_cycle_is_a_cycle():
     d = diagnose(_history(xs, norms, res), np.asarray(ring[1]), np.array([0.3, 0.0]), None, **_PLAIN)
     assert d.kind == "limiter_cycle" and d.details["period"] == 5, d
     assert "a between -0.6 and 1" in d.text  # the span of the cycle's five iterates, not of its last two
-    # an angle is named in degrees
+    # in the unit a variable is shown in (Variable.display_unit, display_factor: an angle in rad shown in deg)
     d = diagnose(_history(xs, norms, res), np.asarray(ring[1]), np.array([0.3, 0.0]), None,
-                 **{**_PLAIN, "variable_units": ("rad", "rad")})
+                 **{**_PLAIN, "variable_units": ("deg", "deg")}, variable_factors=(180.0 / math.pi, 180.0 / math.pi))
     assert f"a between {math.degrees(-0.6):.4g} deg and {math.degrees(1.0):.4g} deg" in d.text, d.text
 
 

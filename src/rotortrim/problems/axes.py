@@ -174,12 +174,14 @@ def axis_variables(axes: Sequence[TrimAxis], max_step_deg: float = 5.0,
                 raise ValueError(f"trim axis {a.variable!r}: a rotor-speed axis needs the reference rotor speed")
             f = {k: v * float(rotor_speed_rad_s) for k, v in ROTOR_SPEED_SETTINGS.items()}
             out.append(Variable(a.variable, unit=sig.unit, scale=f["scale"], perturbation=f["perturbation"],
-                                max_step=f["max_step"], lower=f["lower"], upper=f["upper"]))
+                                max_step=f["max_step"], lower=f["lower"], upper=f["upper"],
+                                display_unit=sig.display_unit, display_factor=sig.display_factor))
             continue
         scale, h, bound = _VARIABLE_SETTINGS[sig.unit]
         lim = max_step_deg * DEG if sig.unit == "rad" else (max_step_deg if sig.unit == "deg" else 5.0 * scale)
         out.append(Variable(a.variable, unit=sig.unit, scale=scale, perturbation=h, max_step=lim,
-                            lower=-bound, upper=bound))
+                            lower=-bound, upper=bound, display_unit=sig.display_unit,
+                            display_factor=sig.display_factor))
     return tuple(out)
 
 

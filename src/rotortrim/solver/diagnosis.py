@@ -98,9 +98,7 @@ def _direction(vec: np.ndarray, names: Sequence[str]) -> str:
 
 
 def _quantity(value: float, unit: str, fmt: str = ".4g") -> str:
-    """``value`` with its unit, an angle in rad shown in degrees (the display unit of every angle here)."""
-    if unit == "rad":
-        return f"{math.degrees(value):{fmt}} deg"
+    """A shown value with its unit."""
     return f"{value:{fmt}}{' ' + unit if unit else ''}"
 
 
@@ -108,11 +106,11 @@ def _values(vec: np.ndarray, names: Sequence[str], units: Sequence[str]) -> str:
     return ", ".join(f"{n} {_quantity(v, u, '+.3g')}" for n, v, u in zip(names, vec, units, strict=True))
 
 
-def _span(history: Sequence[Any], p: int, x_scale: np.ndarray) -> tuple[int, float, float]:
+def _span(history: Sequence[Any], p: int, x_scale: np.ndarray, factors: np.ndarray) -> tuple[int, float, float]:
     """The variable that moves most (in its scale) over the last ``p`` iterates, and its least and greatest value
-    there."""
-    X = np.array([np.asarray(h.x, dtype=float) for h in history[-p:]])
-    j = int(np.argmax((X.max(axis=0) - X.min(axis=0)) / x_scale))
+    there (shown: times its ``factors``)."""
+    X = np.array([np.asarray(h.x, dtype=float) for h in history[-p:]]) * factors
+    j = int(np.argmax((X.max(axis=0) - X.min(axis=0)) / (x_scale * factors)))
     return j, float(X[:, j].min()), float(X[:, j].max())
 
 
@@ -157,7 +155,7 @@ def settling(r, probe, r_scale, epsilon, residual_names) -> Diagnosis | None:
         {"probe_residuals": np.asarray(probe, dtype=float).tolist(), "change_scaled": dn})
 
 
-def _bounded(x, Js, b, held, names, units, residual_names) -> Diagnosis | None:
+def _bounded(x, Js, b, held, names, units, residual_names, factors) -> Diagnosis | None:
     if not (held.any() and (~held).any()):
         return None
     free = Js[:, ~held]
@@ -166,7 +164,7 @@ def _bounded(x, Js, b, held, names, units, residual_names) -> Diagnosis | None:
     if not frac > OUTSIDE_FRACTION:
         return None
     idx = np.flatnonzero(held)
-    at = _values(x[held], [names[i] for i in idx], [units[i] for i in idx])
+    at = _values((x * factors)[held], [names[i] for i in idx], [units[i] for i in idx])
     return Diagnosis("no_equilibrium", (
         f"no equilibrium within the bounds: {at} held at its bound, the other variables cannot balance "
         f"{_direction(outside, residual_names)} ({frac:.0%} of the residual is out of their reach): "
@@ -203,7 +201,7 @@ def _singular(Js, b, names, residual_names) -> Diagnosis | None:
         "branch turns"), details)
 
 
-def _cycling(history, x_scale, r_scale, names, units, residual_names) -> Diagnosis | None:
+def _cycling(history, x_scale, r_scale, names, units, residual_names, factors) -> Diagnosis | None:
     cyc = _cycle(history, x_scale)
     if cyc is None:
         return None
@@ -214,7 +212,7 @@ def _cycling(history, x_scale, r_scale, names, units, residual_names) -> Diagnos
         # the residuals of the last two iterates point the same way: between them |r| has a nonzero minimum
         # (where the Jacobian is singular), not a root the steps overshoot
         k = int(np.argmax(np.abs(ra + rb)))
-        j, lo, hi = _span(history, p, x_scale)
+        j, lo, hi = _span(history, p, x_scale, factors)
         return Diagnosis("no_equilibrium", (
             f"no equilibrium reached from this start: the iteration cycles with period {p} across a fold ({names[j]} "
             f"between {_quantity(lo, units[j])} and {_quantity(hi, units[j])}), its residuals on the same side at "
@@ -227,7 +225,7 @@ def _cycling(history, x_scale, r_scale, names, units, residual_names) -> Diagnos
             {"period": p, "repeats": reps, "residual_cosine": cos, "variable": names[j]})
     lim = [np.asarray(h.limited, dtype=bool) for h in history[-reps:] if h.limited is not None]
     limited = np.flatnonzero(np.sum(lim, axis=0) >= max(1, len(lim) // 2)) if lim else np.array([], int)
-    k, lo, hi = _span(history, p, x_scale)
+    k, lo, hi = _span(history, p, x_scale, factors)
     who = (f"the limiter clipped {', '.join(names[i] for i in limited)} on most of its steps"
            if limited.size else "the full Newton steps overshoot")
     return Diagnosis("limiter_cycle", (
@@ -252,6 +250,7 @@ def diagnose(
     residual_names: Sequence[str],
     epsilon: float,
     probe: np.ndarray | None = None,
+    variable_factors: Sequence[float] | None = None,
 ) -> Diagnosis:
     """The diagnosis of a failed trim (see the module's docstring for the kinds and their tests).
 
@@ -268,11 +267,14 @@ def diagnose(
     lower, upper : ndarray
         The variables' bounds.
     variable_names, variable_units, residual_names : sequence of str
-        Names (and units) for the text.
+        Names (and units) for the text; ``variable_units`` the units the variables are shown in.
     epsilon : float
         The convergence threshold (of the residual norm).
     probe : ndarray or None
         The residuals of the best iterate's run continued from its own end state (None: not run).
+    variable_factors : sequence of float, optional
+        Each variable's shown value over its value (:attr:`Variable.display_factor`: 180/pi for an angle in rad
+        shown in deg). Default 1 each.
 
     Returns
     -------
@@ -280,6 +282,7 @@ def diagnose(
     """
     x = np.asarray(x, dtype=float)
     r = np.asarray(r, dtype=float)
+    factors = np.ones(x.size) if variable_factors is None else np.asarray(variable_factors, dtype=float)
     found = settling(r, probe, r_scale, epsilon, residual_names)
     if found is None and J is not None and np.all(np.isfinite(J)):
         Js = np.asarray(J, dtype=float) * x_scale[None, :] / r_scale[:, None]
@@ -287,9 +290,9 @@ def diagnose(
         span = upper - lower
         tol = np.where(np.isfinite(span), 1e-9 * span, 0.0)
         held = (x <= lower + tol) | (x >= upper - tol)
-        found = (_bounded(x, Js, b, held, variable_names, variable_units, residual_names)
+        found = (_bounded(x, Js, b, held, variable_names, variable_units, residual_names, factors)
                  or _singular(Js, b, variable_names, residual_names))
-    found = found or _cycling(history, x_scale, r_scale, variable_names, variable_units, residual_names)
+    found = found or _cycling(history, x_scale, r_scale, variable_names, variable_units, residual_names, factors)
     if found is not None:
         return found
     norms = [float(h.norm) for h in history]

@@ -1075,7 +1075,8 @@ class _Solver:
                 probe = None
         return diagnose(self.history, pt.x, pt.r, J, x_scale=self.xs, r_scale=self.rs, lower=self.lower,
                         upper=self.upper, variable_names=self.vnames,
-                        variable_units=tuple(v.unit for v in self.variables), residual_names=self.rnames,
+                        variable_units=tuple(v.shown_unit for v in self.variables),
+                        variable_factors=tuple(v.display_factor for v in self.variables), residual_names=self.rnames,
                         epsilon=self.o["epsilon"], probe=probe)
 
 

@@ -51,6 +51,11 @@ class Variable:
         > 0). The paper uses about 5 deg for angles. Default ``inf`` (no limit).
     lower, upper : float, optional
         Bounds; iterates and perturbed runs stay inside ``[lower, upper]``.
+    display_unit : str, optional
+        The unit the variable's values are shown in where the solver writes them in words (a failure's
+        diagnosis), e.g. ``"deg"`` for a variable in rad. Default None: ``unit``.
+    display_factor : float, optional
+        The shown value over the value (finite, > 0; 180/pi from rad to deg). Default 1.
     """
 
     name: str
@@ -60,6 +65,8 @@ class Variable:
     max_step: float = math.inf
     lower: float = -math.inf
     upper: float = math.inf
+    display_unit: str | None = None
+    display_factor: float = 1.0
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
@@ -78,6 +85,15 @@ class Variable:
             raise ValueError(
                 f"Variable {self.name!r}: bounds must satisfy lower <= upper, got [{self.lower!r}, {self.upper!r}]"
             )
+        if not (math.isfinite(self.display_factor) and self.display_factor > 0):
+            raise ValueError(
+                f"Variable {self.name!r}: display_factor must be finite and > 0, got {self.display_factor!r}"
+            )
+
+    @property
+    def shown_unit(self) -> str:
+        """The unit its values are shown in: ``display_unit``, else ``unit``."""
+        return self.unit if self.display_unit is None else self.display_unit
 
 
 @dataclass(frozen=True)
