@@ -198,3 +198,21 @@ def test_past_the_fold_of_its_tail_rotor_the_bell206_says_no_equilibrium_is_near
     other = rotortrim.trim("bell206", speed_m_s=66.5, initial={"collective": 12.0, "pedal": 11.0}, prediction="none")
     assert other.success and not other.within_limits and "tail.flapping" in other.message, other.message
     assert other.variables["pedal_deg"] > 10.0  # the stopped branch: 11.0 deg (the fold's minimum near 6.9)
+
+
+def test_a_variable_says_how_its_values_are_shown():
+    """Variable.display_unit and display_factor: the built-in model's angles (rad) are shown in deg, from the one
+    table of display units (rotortrim.signals.DISPLAY_UNITS); a factor that is not finite and positive is refused,
+    by name."""
+    import pytest
+
+    from rotortrim.problems.axes import default_variables
+    from rotortrim.signals import DISPLAY_UNITS
+
+    for v in default_variables():
+        assert v.unit == "rad" and v.shown_unit == DISPLAY_UNITS["rad"][0] == "deg"
+        assert v.display_factor == DISPLAY_UNITS["rad"][1]
+    assert Variable("x", unit="m").shown_unit == "m"
+    for bad in (0.0, -1.0, math.inf, math.nan):
+        with pytest.raises(ValueError, match="display_factor"):
+            Variable("x", display_factor=bad)
