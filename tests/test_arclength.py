@@ -160,3 +160,38 @@ def test_the_fold_of_the_bell206_tail_rotor_is_found_before_the_failing_speed():
     assert f["kind"] == "fold" and 66.3 < f["value"] <= 66.4, f
     assert max(f["near_null"], key=lambda k: abs(f["near_null"][k])) == "pedal"
     assert "beyond the fold of the branch at speed = 66.3" in f["text"], f["text"]
+
+
+def test_a_sweep_says_where_its_trims_leave_the_limits_with_a_jump():
+    """bell206 by 1 m/s from 65 to 68: the 66 m/s trim is within the limits (pedal 6.2 deg); the 67 m/s one,
+    continued, jumps 4.6 deg of pedal from its neighbours' prediction onto the tail rotor's stops, beyond the limits,
+    and the trim from a zero guess agrees, so no point fails and no walk runs: the point's message says that the
+    trims leave the limits between 66 and 67 m/s (the branch within them folds at 66.39 m/s); the points after it,
+    continued along the stopped branch, say nothing more."""
+    pytest.importorskip("xarray")
+    import rotortrim
+
+    ds = rotortrim.sweep("bell206", speed_m_s=[65.0, 66.0, 67.0, 68.0])
+    status = [str(v) for v in ds["status"].values]
+    assert status == ["converged", "converged", "beyond_limits", "beyond_limits"]
+    msgs = [str(m) for m in ds["message"].values]
+    assert "the trims leave the aircraft's limits with a jump between speed 66 and 67" in msgs[2], msgs[2]
+    assert "in pedal" in msgs[2] and "the trim from a zero guess agrees" in msgs[2]
+    assert all("leave the aircraft's limits" not in m for m in (msgs[0], msgs[1], msgs[3]))
+
+
+def test_the_jump_out_of_the_limits_is_told_across_a_segment_boundary():
+    """The chain's last status travels with its continuation from one segment to the next (engine.SEGMENT = 8
+    points): bell206 from 59 to 68 m/s by 1, the jump out of the limits at 67 m/s the first point of the second
+    segment; the pool's messages are the serial run's, the note in both."""
+    pytest.importorskip("xarray")
+    import rotortrim
+    from rotortrim.sweeps.engine import SEGMENT
+
+    speeds = [59.0 + k for k in range(10)]
+    assert speeds.index(67.0) == SEGMENT
+    serial = rotortrim.sweep("bell206", speed_m_s=speeds, executor="serial")
+    pool = rotortrim.sweep("bell206", speed_m_s=speeds, executor="processes", workers=2)
+    a, b = ([str(m) for m in ds["message"].values] for ds in (serial, pool))
+    assert a == b
+    assert "leave the aircraft's limits with a jump between speed 66 and 67" in a[SEGMENT], a[SEGMENT]

@@ -20,7 +20,9 @@ ModelSweep`); everything else is done here, once, for every definition:
   points; when the two differ by more than :data:`BRANCH_SAME` (0.1 deg
   for an angle), the trim from a zero guess is kept, the point's start is ``zero_branch_check``, its
   message says where the continued trim went, and the chain continues from it. The check's runs count in
-  the point's ``simulations``.
+  the point's ``simulations``. Where a continued trim jumped from a neighbour within the aircraft's limits to an
+  equilibrium beyond them and the trim from zero agrees, no point fails and no walk runs, so the point's message
+  says that the trims leave the limits there, with the jump (:func:`_leaving_note`).
 * **Executors** (:func:`run_sweep`): ``"serial"`` (this process), ``"processes"`` (a pool of local processes,
   threads shared out so that processes and kernel threads do not oversubscribe the cores) or any
   :class:`concurrent.futures.Executor` (a Dask ``Client.get_executor()``). Chains go out in segments of
@@ -306,6 +308,7 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
     sensitivity, last_jac = carry["sensitivity"], carry["jac"]
     since = int(carry.get("since_check", 0))  # continued points since the last check of the branch
     fold = carry.get("fold")  # the turning point this chain's branch met (JSON text), once found
+    last_status = carry.get("last_status")  # the status of the chain's last converged point (within limits or not)
     out = []
     for flat in chain:
         values = pl.values(flat)
@@ -314,14 +317,17 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
             if saved is not None and runner is not None:  # the chain's own state after it: bit for bit
                 c = carry_from_json(saved, runner)
                 done, sensitivity, last_jac = c["done"], c["sensitivity"], c["jac"]
-                since, fold = c["since_check"], c["fold"]
+                since, fold, last_status = c["since_check"], c["fold"], c["last_status"]
             else:
                 done = definition.continue_after_kept(done, kept[flat], values[axis0])
+                if kept[flat].status in ("converged", "beyond_limits"):
+                    last_status = kept[flat].status
             continue
         assert runner is not None  # made above: this point is not kept
         t0 = time.perf_counter()
         start, x0, state, jac = _predict(definition, runner, done, values[axis0], sensitivity, last_jac)
         check, walk = None, (0, 0, 0)
+        last_step = np.zeros(0)
         try:
             res = runner.trim(values, x0, state, jac)
             if not res.success and start == "continued" and definition.retry_from_zero:
@@ -360,6 +366,13 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
         if fold is not None and not res.success:
             point.fold = fold
             point.message = f"{point.message}; {json.loads(fold)['text']}"
+        if (check is not None and not check[1] and x0 is not None and last_status == "converged"
+                and point.status == "beyond_limits"):
+            note = _leaving_note(definition, axis0, done, values[axis0], res.x, x0, last_step)
+            if note:
+                point.message = f"{point.message}; {note}"
+        if res.success:
+            last_status = point.status
         if check is not None:  # the check's runs are this point's cost too
             sims, rhs, revs = check[2]
             point.simulations += max(sims, 0)
@@ -370,7 +383,8 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
             if check[1]:
                 point.message = f"{point.message}; {check[1]}"
         out.append(point)
-    return out, {"done": done, "sensitivity": sensitivity, "jac": last_jac, "since_check": since, "fold": fold}
+    return out, {"done": done, "sensitivity": sensitivity, "jac": last_jac, "since_check": since, "fold": fold,
+                 "last_status": last_status}
 
 
 def _predict(definition: SweepDefinition, runner: PointRunner, done: Sequence[tuple], value: float,
@@ -411,6 +425,26 @@ BRANCH_CHECK_EVERY = 8
 BRANCH_SAME = {"rad": math.radians(0.1), "deg": 0.1, "m/s": 0.05, "rad/s": 0.05, "m": 1.0}
 BRANCH_SAME_OTHER = 1e-3  # any other unit (a normalised control, say)
 BRANCH_JUMP = 10.0
+
+
+def _leaving_note(definition: SweepDefinition, axis: str, done: Sequence[tuple], value: float, x: np.ndarray,
+                  x0: np.ndarray, last_step: np.ndarray) -> str:
+    """The text for a continued trim that jumped (:data:`BRANCH_JUMP`, as :func:`_check_branch` tells one) from a
+    neighbour within the aircraft's limits to an equilibrium beyond them, the trim from a zero guess agreeing (the
+    bell206 swept by 1 m/s: pedal 6.2 deg at 66 m/s, 11.2 deg at 67 with its tail rotor on its stops, past the fold
+    of its branch at 66.39 m/s): where the trims within the limits end, which no point's status says; else empty.
+    ``done[-2]`` is the neighbour the jump left (``done`` already holds this point), values in their units."""
+    sigs = definition.variable_signals
+    same = np.array([BRANCH_SAME.get(sig.unit, BRANCH_SAME_OTHER) for sig in sigs])
+    moved = np.abs(np.asarray(x, dtype=float) - x0)
+    if len(done) < 2 or not np.any(moved > np.maximum(BRANCH_JUMP * same, 0.5 * last_step)):
+        return ""
+    j = int(np.argmax(moved / same))
+    factor, unit = (180.0 / math.pi, "deg") if sigs[j].unit == "rad" else (1.0, sigs[j].unit)
+    return (f"the trims leave the aircraft's limits with a jump between {axis} {done[-2][0]:.4g} and {value:.4g}: "
+            f"continued from its neighbours, this trim moved {moved[j] * factor:.3g} {unit} in {sigs[j].name} from "
+            "their prediction (the trim from a zero guess agrees): the branch within the limits ends between them "
+            "(a fold of it, or a stop reached), or the continuation left it there")
 
 
 def _check_branch(definition: SweepDefinition, runner: PointRunner, flat: int, values: Mapping[str, float],
@@ -468,7 +502,8 @@ def carry_to_json(carry: dict) -> dict:
 
     return {"done": [[float(v), arr(x), settled(st)] for v, x, st in carry.get("done", [])],
             "sensitivity": arr(carry.get("sensitivity")), "jac": arr(carry.get("jac")),
-            "since_check": int(carry.get("since_check", 0)), "fold": carry.get("fold")}
+            "since_check": int(carry.get("since_check", 0)), "fold": carry.get("fold"),
+            "last_status": carry.get("last_status")}
 
 
 def carry_from_json(data: dict, runner: PointRunner) -> dict:
@@ -484,7 +519,7 @@ def carry_from_json(data: dict, runner: PointRunner) -> dict:
 
     return {"done": [(float(v), arr(x), settled(st)) for v, x, st in data["done"]],
             "sensitivity": arr(data["sensitivity"]), "jac": arr(data["jac"]),
-            "since_check": int(data["since_check"]), "fold": data["fold"]}
+            "since_check": int(data["since_check"]), "fold": data["fold"], "last_status": data.get("last_status")}
 
 
 def _past_the_failure(runner: PointRunner, values: Mapping[str, float], axis: str, done: Sequence[tuple]):
