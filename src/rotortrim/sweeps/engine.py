@@ -358,28 +358,16 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
             done = [*done[-1:], (values[axis0], res.x.copy(), st)]
             last_jac = None if res.jac is None else np.array(res.jac)
         point = runner.point(flat, res, start, time.perf_counter() - t0)
-        point.simulations += walk[0]  # the arclength walk's runs are this point's cost too
-        if point.rhs_evaluations >= 0:
-            point.rhs_evaluations += walk[1]
-        if point.revolutions >= 0:
-            point.revolutions += walk[2]
+        _add_cost(point, *walk)  # the arclength walk's runs are this point's cost too
         if fold is not None and not res.success:
             point.fold = fold
             point.message = f"{point.message}; {json.loads(fold)['text']}"
-        if (check is not None and not check[1] and x0 is not None and last_status == "converged"
-                and point.status == "beyond_limits"):
-            note = _leaving_note(definition, axis0, done, values[axis0], res.x, x0, last_step)
-            if note:
-                point.message = f"{point.message}; {note}"
+        if check is not None and not check[1] and last_status == "converged" and point.status == "beyond_limits":
+            point.message += _leaving_note(definition, axis0, done, values[axis0], res.x, x0, last_step)
         if res.success:
             last_status = point.status
         if check is not None:  # the check's runs are this point's cost too
-            sims, rhs, revs = check[2]
-            point.simulations += max(sims, 0)
-            if point.rhs_evaluations >= 0 and rhs >= 0:
-                point.rhs_evaluations += rhs
-            if point.revolutions >= 0 and revs >= 0:
-                point.revolutions += revs
+            _add_cost(point, *check[2])
             if check[1]:
                 point.message = f"{point.message}; {check[1]}"
         out.append(point)
@@ -427,21 +415,34 @@ BRANCH_SAME_OTHER = 1e-3  # any other unit (a normalised control, say)
 BRANCH_JUMP = 10.0
 
 
+def _add_cost(point: PointResult, simulations: int, rhs_evaluations: int, revolutions: int) -> None:
+    """Add runs made for ``point`` besides its trim (its arclength walk's, its branch check's) to its counters; a
+    counter that is not counted (-1) on either side stays so."""
+    point.simulations += max(simulations, 0)
+    if point.rhs_evaluations >= 0 and rhs_evaluations >= 0:
+        point.rhs_evaluations += rhs_evaluations
+    if point.revolutions >= 0 and revolutions >= 0:
+        point.revolutions += revolutions
+
+
 def _leaving_note(definition: SweepDefinition, axis: str, done: Sequence[tuple], value: float, x: np.ndarray,
-                  x0: np.ndarray, last_step: np.ndarray) -> str:
+                  x0: np.ndarray | None, last_step: np.ndarray) -> str:
     """The text for a continued trim that jumped (:data:`BRANCH_JUMP`, as :func:`_check_branch` tells one) from a
     neighbour within the aircraft's limits to an equilibrium beyond them, the trim from a zero guess agreeing (the
     bell206 swept by 1 m/s: pedal 6.2 deg at 66 m/s, 11.2 deg at 67 with its tail rotor on its stops, past the fold
-    of its branch at 66.39 m/s): where the trims within the limits end, which no point's status says; else empty.
-    ``done[-2]`` is the neighbour the jump left (``done`` already holds this point), values in their units."""
+    of its branch at 66.39 m/s): where the trims within the limits end, which no point's status says, as "; "
+    and the text to append to its message; else empty. ``done[-2]`` is the neighbour the jump left (``done`` already
+    holds this point), ``x0`` the trim's predictor, values in their units."""
     sigs = definition.variable_signals
     same = np.array([BRANCH_SAME.get(sig.unit, BRANCH_SAME_OTHER) for sig in sigs])
+    if x0 is None or len(done) < 2:
+        return ""
     moved = np.abs(np.asarray(x, dtype=float) - x0)
-    if len(done) < 2 or not np.any(moved > np.maximum(BRANCH_JUMP * same, 0.5 * last_step)):
+    if not np.any(moved > np.maximum(BRANCH_JUMP * same, 0.5 * last_step)):
         return ""
     j = int(np.argmax(moved / same))
     factor, unit = (180.0 / math.pi, "deg") if sigs[j].unit == "rad" else (1.0, sigs[j].unit)
-    return (f"the trims leave the aircraft's limits with a jump between {axis} {done[-2][0]:.4g} and {value:.4g}: "
+    return (f"; the trims leave the aircraft's limits with a jump between {axis} {done[-2][0]:.4g} and {value:.4g}: "
             f"continued from its neighbours, this trim moved {moved[j] * factor:.3g} {unit} in {sigs[j].name} from "
             "their prediction (the trim from a zero guess agrees): the branch within the limits ends between them "
             "(a fold of it, or a stop reached), or the continuation left it there")
