@@ -308,7 +308,7 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
     sensitivity, last_jac = carry["sensitivity"], carry["jac"]
     since = int(carry.get("since_check", 0))  # continued points since the last check of the branch
     fold = carry.get("fold")  # the turning point this chain's branch met (JSON text), once found
-    last_status = carry.get("last_status")  # the status of the chain's last converged point (within limits or not)
+    last_within = carry.get("last_within")  # whether the chain's last converged point is within the limits
     out = []
     for flat in chain:
         values = pl.values(flat)
@@ -317,11 +317,11 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
             if saved is not None and runner is not None:  # the chain's own state after it: bit for bit
                 c = carry_from_json(saved, runner)
                 done, sensitivity, last_jac = c["done"], c["sensitivity"], c["jac"]
-                since, fold, last_status = c["since_check"], c["fold"], c["last_status"]
+                since, fold, last_within = c["since_check"], c["fold"], c["last_within"]
             else:
                 done = definition.continue_after_kept(done, kept[flat], values[axis0])
-                if kept[flat].status in ("converged", "beyond_limits"):
-                    last_status = kept[flat].status
+                if kept[flat].converged:
+                    last_within = kept[flat].within_limits
             continue
         assert runner is not None  # made above: this point is not kept
         t0 = time.perf_counter()
@@ -362,17 +362,17 @@ def run_chain(definition: SweepDefinition, chain: Sequence[int], carry: dict | N
         if fold is not None and not res.success:
             point.fold = fold
             point.message = f"{point.message}; {json.loads(fold)['text']}"
-        if check is not None and not check[1] and last_status == "converged" and point.status == "beyond_limits":
+        if check is not None and not check[1] and last_within and point.converged and not point.within_limits:
             point.message += _leaving_note(definition, axis0, done, values[axis0], res.x, x0, last_step)
-        if res.success:
-            last_status = point.status
+        if point.converged:
+            last_within = point.within_limits
         if check is not None:  # the check's runs are this point's cost too
             _add_cost(point, *check[2])
             if check[1]:
                 point.message = f"{point.message}; {check[1]}"
         out.append(point)
     return out, {"done": done, "sensitivity": sensitivity, "jac": last_jac, "since_check": since, "fold": fold,
-                 "last_status": last_status}
+                 "last_within": last_within}
 
 
 def _predict(definition: SweepDefinition, runner: PointRunner, done: Sequence[tuple], value: float,
@@ -415,6 +415,19 @@ BRANCH_SAME_OTHER = 1e-3  # any other unit (a normalised control, say)
 BRANCH_JUMP = 10.0
 
 
+def _same(definition: SweepDefinition) -> np.ndarray:
+    """:data:`BRANCH_SAME` of each trim variable of ``definition`` (its unit)."""
+    return np.array([BRANCH_SAME.get(sig.unit, BRANCH_SAME_OTHER) for sig in definition.variable_signals])
+
+
+def _jump(definition: SweepDefinition, x: np.ndarray, x0: np.ndarray, last_step: np.ndarray) -> np.ndarray:
+    """Which variables of a continued trim ``x`` moved from its predictor ``x0`` by more than :data:`BRANCH_JUMP`
+    times :data:`BRANCH_SAME` and half the chain's last step ``last_step`` (a jump: on a smooth branch the secant's
+    correction is of second order in the step); the variables' units."""
+    moved = np.abs(np.asarray(x, dtype=float) - x0)
+    return moved > np.maximum(BRANCH_JUMP * _same(definition), 0.5 * last_step)
+
+
 def _add_cost(point: PointResult, simulations: int, rhs_evaluations: int, revolutions: int) -> None:
     """Add runs made for ``point`` besides its trim (its arclength walk's, its branch check's) to its counters; a
     counter that is not counted (-1) on either side stays so."""
@@ -427,20 +440,17 @@ def _add_cost(point: PointResult, simulations: int, rhs_evaluations: int, revolu
 
 def _leaving_note(definition: SweepDefinition, axis: str, done: Sequence[tuple], value: float, x: np.ndarray,
                   x0: np.ndarray | None, last_step: np.ndarray) -> str:
-    """The text for a continued trim that jumped (:data:`BRANCH_JUMP`, as :func:`_check_branch` tells one) from a
+    """The text for a continued trim that jumped (:func:`_jump`, as :func:`_check_branch` tells one) from a
     neighbour within the aircraft's limits to an equilibrium beyond them, the trim from a zero guess agreeing (the
     bell206 swept by 1 m/s: pedal 6.2 deg at 66 m/s, 11.2 deg at 67 with its tail rotor on its stops, past the fold
     of its branch at 66.39 m/s): where the trims within the limits end, which no point's status says, as "; "
     and the text to append to its message; else empty. ``done[-2]`` is the neighbour the jump left (``done`` already
     holds this point), ``x0`` the trim's predictor, values in their units."""
     sigs = definition.variable_signals
-    same = np.array([BRANCH_SAME.get(sig.unit, BRANCH_SAME_OTHER) for sig in sigs])
-    if x0 is None or len(done) < 2:
+    if x0 is None or len(done) < 2 or not np.any(_jump(definition, x, x0, last_step)):
         return ""
     moved = np.abs(np.asarray(x, dtype=float) - x0)
-    if not np.any(moved > np.maximum(BRANCH_JUMP * same, 0.5 * last_step)):
-        return ""
-    j = int(np.argmax(moved / same))
+    j = int(np.argmax(moved / _same(definition)))
     factor, unit = (180.0 / math.pi, "deg") if sigs[j].unit == "rad" else (1.0, sigs[j].unit)
     return (f"; the trims leave the aircraft's limits with a jump between {axis} {done[-2][0]:.4g} and {value:.4g}: "
             f"continued from its neighbours, this trim moved {moved[j] * factor:.3g} {unit} in {sigs[j].name} from "
@@ -461,9 +471,9 @@ def _check_branch(definition: SweepDefinition, runner: PointRunner, flat: int, v
     cheap check first (:meth:`PointRunner.same_branch`), and trims from zero only where it cannot vouch for
     the branch. Values in the variables' units."""
     sigs = definition.variable_signals
-    same = np.array([BRANCH_SAME.get(sig.unit, BRANCH_SAME_OTHER) for sig in sigs])
+    same = _same(definition)
     x = np.asarray(res.x, dtype=float)
-    jump = np.abs(x - x0) > np.maximum(BRANCH_JUMP * same, 0.5 * last_step)
+    jump = _jump(definition, x, x0, last_step)
     if not (due or bool(np.any(jump))):
         return None
     cheap_rhs = 0
@@ -504,7 +514,7 @@ def carry_to_json(carry: dict) -> dict:
     return {"done": [[float(v), arr(x), settled(st)] for v, x, st in carry.get("done", [])],
             "sensitivity": arr(carry.get("sensitivity")), "jac": arr(carry.get("jac")),
             "since_check": int(carry.get("since_check", 0)), "fold": carry.get("fold"),
-            "last_status": carry.get("last_status")}
+            "last_within": carry.get("last_within")}
 
 
 def carry_from_json(data: dict, runner: PointRunner) -> dict:
@@ -520,7 +530,7 @@ def carry_from_json(data: dict, runner: PointRunner) -> dict:
 
     return {"done": [(float(v), arr(x), settled(st)) for v, x, st in data["done"]],
             "sensitivity": arr(data["sensitivity"]), "jac": arr(data["jac"]),
-            "since_check": int(data["since_check"]), "fold": data["fold"], "last_status": data.get("last_status")}
+            "since_check": int(data["since_check"]), "fold": data["fold"], "last_within": data.get("last_within")}
 
 
 def _past_the_failure(runner: PointRunner, values: Mapping[str, float], axis: str, done: Sequence[tuple]):
